@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# scanshade_add_test(NAME SOURCE... LIBS lib...)
+function(scanshade_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main scanshade_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SCANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SCANSHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# One line per component test file; keep them sorted.
+scanshade_add_test(test_png test_png.cpp LIBS scanshade_png)
+scanshade_add_test(test_scene_load test_scene_load.cpp LIBS scanshade_scene)
+scanshade_add_test(test_hal_panel test_hal_panel.cpp LIBS scanshade_hal)
+scanshade_add_test(test_hal_dirty test_hal_dirty.cpp LIBS scanshade_hal)
