@@ -71,4 +71,13 @@ const std::vector<rect>& dirty_tracker::plan(int y0, const pixel_view& band) {
   return rects_;
 }
 
+status band_flusher::band(int y0, const pixel_view& band) {
+  for (const rect& r : tracker_.plan(y0, band)) {
+    const pixel_view part{band.row(r.y - y0) + r.x, r.w, r.h, band.stride};
+    if (status s = panel_.flush(r, part); !s) return s;
+    ++rectangles_;
+  }
+  return {};
+}
+
 }  // namespace scanshade::hal

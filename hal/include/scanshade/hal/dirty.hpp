@@ -42,4 +42,24 @@ class dirty_tracker {
   std::vector<rect> rects_;
 };
 
+// A frame arrives as bands; each band is planned and flushed as
+// CASET/RASET/RAMWR per rectangle.
+class band_flusher {
+ public:
+  band_flusher(panel_device& panel, dirty_mode mode, int transfer_overhead = 8)
+      : panel_(panel),
+        tracker_(panel.width(), panel.height(), mode, window_cost_bytes(transfer_overhead)) {}
+
+  // `band` holds band.height full-width rows starting at row y0.
+  status band(int y0, const pixel_view& band);
+  void end_frame() { tracker_.end_frame(); }
+  void invalidate() { tracker_.invalidate(); }
+  std::uint64_t rectangles() const { return rectangles_; }
+
+ private:
+  panel_device& panel_;
+  dirty_tracker tracker_;
+  std::uint64_t rectangles_ = 0;
+};
+
 }  // namespace scanshade::hal
