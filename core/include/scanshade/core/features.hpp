@@ -1,0 +1,42 @@
+// What a scene needs, as a compile-time value. Every per-frame function takes
+// it as a template argument and `if constexpr` removes what is not needed; the
+// `generic` set serves any scene.
+#pragma once
+
+#include <cstdint>
+
+namespace scanshade::core {
+
+enum class pixel_format : std::uint8_t { rgb565, rgb888 };
+
+struct features {
+  bool flat = true;
+  bool gouraud = true;
+  bool phong = true;
+  bool specular = true;       // any material with ks > 0
+  bool blinn = true;          // any material with N.H specular
+  bool phong_specular = true; // any material with R.V specular
+  bool directional = true;    // any directional light
+  bool point = true;          // any point light
+  bool local_viewer = true;   // camera local_viewer may be true
+  bool color = true;          // false: every colour, light and ambient is grey; one channel
+  bool depth_test = true;
+  bool dither = true;         // dither may be on (rgb565)
+  bool screen_polygons = true;
+  pixel_format format = pixel_format::rgb565;
+  // Numeric configuration (the error-against-run-time report varies these).
+  int span_bits = 16;         // fraction bits of intensities stepped along spans (8..20)
+  int renormalise_newton = 2; // Newton steps of the per-pixel 1/sqrt (0..2)
+
+  constexpr bool operator==(const features&) const = default;
+};
+
+inline constexpr features generic_rgb565{};
+inline constexpr features generic_rgb888 = [] {
+  features f;
+  f.format = pixel_format::rgb888;
+  f.dither = false;
+  return f;
+}();
+
+}  // namespace scanshade::core

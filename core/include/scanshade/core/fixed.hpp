@@ -1,0 +1,93 @@
+// Q-format fixed point: one class template, the fraction bits part of the
+// type, and rounding / saturation as named operations applied exactly where
+// precision is lost. Freestanding: no heap, no exceptions, no floating point.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+namespace scanshade {
+
+// Rounding right shift, ties away from zero (so -2.5 -> -3, 2.5 -> 3):
+// symmetric about zero, which keeps interpolated values unbiased for negative
+// gradients. s may be 0.
+constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
+  if (s <= 0) return v;
+  const std::int64_t half = std::int64_t{1} << (s - 1);
+  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+}
+
+// Floor division and ceiling division for a positive divisor.
+constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
+  const std::int64_t q = n / d;
+  return (n % d != 0 && n < 0) ? q - 1 : q;
+}
+constexpr std::int64_t div_ceil(std::int64_t n, std::int64_t d) {
+  const std::int64_t q = n / d;
+  return (n % d != 0 && n > 0) ? q + 1 : q;
+}
+// Division rounded to nearest, ties away from zero, positive divisor.
+constexpr std::int64_t div_round(std::int64_t n, std::int64_t d) {
+  return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+}
+
+template <class T>
+constexpr T saturate_to(std::int64_t v) {
+  static_assert(std::is_integral_v<T>);
+  if (v > static_cast<std::int64_t>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+  if (v < static_cast<std::int64_t>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
+  return static_cast<T>(v);
+}
+
+constexpr std::int64_t clamp_i64(std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+// A Q-format number: raw / 2^F. Conversions from other formats are explicit
+// and say how they round; products go through a 64-bit intermediate.
+template <int F, class Rep = std::int32_t>
+class fixed {
+  static_assert(std::is_integral_v<Rep> && std::is_signed_v<Rep>);
+  static_assert(F >= 0 && F < static_cast<int>(sizeof(Rep) * 8) - 1);
+
+ public:
+  using rep = Rep;
+  static constexpr int fraction_bits = F;
+  static constexpr Rep one_raw = Rep{1} << F;
+
+  constexpr fixed() = default;
+  static constexpr fixed from_raw(Rep r) { fixed f; f.raw_ = r; return f; }
+  static constexpr fixed from_int(std::int64_t i) { return from_raw(saturate_to<Rep>(i * one_raw)); }
+  // From a value with G fraction bits, rounded to nearest and saturated.
+  template <int G>
+  static constexpr fixed from_raw_rounded(std::int64_t raw_g) {
+    if constexpr (G >= F) return from_raw(saturate_to<Rep>(shift_right_round(raw_g, G - F)));
+    else return from_raw(saturate_to<Rep>(raw_g * (std::int64_t{1} << (F - G))));
+  }
+  template <int G, class R2>
+  constexpr fixed<G, R2> convert_round() const { return fixed<G, R2>::template from_raw_rounded<F>(raw_); }
+
+  constexpr Rep raw() const { return raw_; }
+  constexpr std::int64_t round_to_int() const { return shift_right_round(raw_, F); }
+  constexpr std::int64_t floor_to_int() const { return static_cast<std::int64_t>(raw_) >> F; }
+
+  friend constexpr fixed operator+(fixed a, fixed b) { return from_raw(static_cast<Rep>(a.raw_ + b.raw_)); }
+  friend constexpr fixed operator-(fixed a, fixed b) { return from_raw(static_cast<Rep>(a.raw_ - b.raw_)); }
+  friend constexpr fixed operator-(fixed a) { return from_raw(static_cast<Rep>(-a.raw_)); }
+  // Product rounded to nearest (ties away from zero) and saturated.
+  friend constexpr fixed mul_round(fixed a, fixed b) {
+    return from_raw(saturate_to<Rep>(shift_right_round(std::int64_t{a.raw_} * b.raw_, F)));
+  }
+  friend constexpr bool operator==(fixed a, fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr auto operator<=>(fixed a, fixed b) { return a.raw_ <=> b.raw_; }
+
+ private:
+  Rep raw_ = 0;
+};
+
+// The formats the pipeline uses, named once.
+using q30 = fixed<30>;  // unit vectors, dot products, sin/cos: |v| < 2
+using q16 = fixed<16>;  // general values with 15 integer bits
+
+}  // namespace scanshade

@@ -1,0 +1,85 @@
+// What one frame's stages hand each other, all in caller-owned memory:
+// transform -> clip -> set-up -> bins per band -> spans. Sizes are computed
+// by the caller from the scene (see frame_capacity); the stages never write
+// past them, and count what they had to drop.
+#pragma once
+
+#include <cstdint>
+
+#include "scanshade/core/illumination.hpp"
+#include "scanshade/core/math.hpp"
+#include "scanshade/core/scene.hpp"
+
+namespace scanshade::core {
+
+inline constexpr std::uint32_t max_polygon_vertices = 64;       // after clipping
+inline constexpr std::uint32_t clip_planes = 6;                 // near, far, 4 guard-band sides
+inline constexpr std::uint32_t no_source = 0xffffffffu;
+
+// A vertex after the vertex stage, in screen space (snapped) with what the
+// shading mode interpolates.
+struct screen_vertex {
+  std::int32_t x, y;     // 1/16 px
+  std::uint32_t z;       // depth raw
+  std::int32_t rgb[3];   // Q16 intensity (Gouraud)
+  vec3_q30 n;            // unit eye-space normal (Phong)
+  std::int64_t p[3];     // eye-space position, Q24 (Phong with point lights / local viewer)
+  std::uint32_t source;  // mesh vertex index (or polygon vertex), no_source for a clip vertex
+};
+
+struct polygon_record {
+  std::uint32_t first_vertex;  // into frame_memory::screen_vertices
+  std::uint32_t count;
+  shading mode;
+  bool lit;                    // false: intensities given (screen polygons)
+  std::uint32_t material;
+  rgb_q16 flat;                // flat intensity
+  std::int32_t row_min, row_max;  // pixel rows that may be covered (inclusive)
+  std::uint32_t object;        // object index, or object_count + polygon index
+  std::uint32_t face;          // face index in the mesh
+  bool back_face;              // two-sided object seen from behind (normals flipped)
+  bool drawn;                  // set by the raster stage when a pixel was covered
+};
+
+// Per mesh vertex, per frame.
+struct transformed_vertex {
+  std::int64_t p[3];     // eye space, Q24
+  vec3_q30 n;            // eye space, unit
+  std::int32_t x, y;     // snapped, when inside every clip plane
+  std::uint32_t z;
+  std::uint8_t outside;  // bit per clip plane the vertex is outside of
+  std::uint8_t lit;      // rgb below computed (Gouraud)
+  rgb_q16 rgb;
+};
+
+struct frame_memory {
+  transformed_vertex* vertices;        // capacity: the largest mesh's vertex count
+  std::uint32_t vertex_capacity;
+  screen_vertex* screen_vertices;
+  std::uint32_t screen_vertex_capacity;
+  polygon_record* polygons;
+  std::uint32_t polygon_capacity;
+  std::uint32_t* bin_entries;          // polygon indices, grouped by band
+  std::uint32_t bin_entry_capacity;
+  std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
+  std::uint32_t band_capacity;
+};
+
+struct frame_stats {
+  std::uint32_t polygons = 0;          // faces and screen polygons in the scene
+  std::uint32_t polygons_emitted = 0;  // after culling and clipping
+  std::uint32_t polygons_drawn = 0;    // with at least one covered pixel
+  std::uint64_t pixels_shaded = 0;     // written (passed the depth test)
+  std::uint32_t clipped = 0;           // polygons that needed clipping
+  std::uint32_t dropped = 0;           // polygons dropped for lack of frame memory (should be 0)
+};
+
+// The output of the vertex and binning stages for one frame.
+struct frame_geometry {
+  std::uint32_t polygon_count = 0;
+  std::uint32_t screen_vertex_count = 0;
+  std::uint32_t band_lines = 0;
+  std::uint32_t band_count = 0;
+};
+
+}  // namespace scanshade::core

@@ -1,0 +1,164 @@
+// The illumination model, in fixed point, exactly as the scene format states
+// it (per channel c, O_d and the result in 0..255):
+//
+//   I_c = ka Ia_c Od_c + sum_lights f_att Il_c (kd Od_c max(0, N.L) + ks 255 max(0, S)^n)
+//
+// S = R.V (R = 2 (N.L) N - L) or N.H (H = (L + V)/|L + V|); the specular
+// term is zero where N.L <= 0; the sum saturates at 255. The same function
+// serves Gouraud (per vertex), flat (per face) and Phong (per pixel). Every
+// term is non-negative, so saturating after each addition is exact.
+#pragma once
+
+#include <cstdint>
+
+#include "scanshade/core/features.hpp"
+#include "scanshade/core/math.hpp"
+#include "scanshade/core/scene.hpp"
+#include "scanshade/core/wide.hpp"
+
+namespace scanshade::core {
+
+struct rgb_q16 {
+  std::int32_t c[3];
+};
+
+// max(0, S)^n from the material's table: g at S, linear between entries.
+constexpr std::int64_t specular_factor_q30(const specular_table& t, std::int32_t s_q30) {
+  if (s_q30 <= t.s_min) return 0;
+  if (s_q30 >= q30_one) return q30_one;
+  const std::int64_t u = (std::int64_t{s_q30 - t.s_min} * t.index_scale) >> 30;  // Q16 index
+  std::uint32_t i = static_cast<std::uint32_t>(u >> 16);
+  if (i >= t.entries) return q30_one;
+  const std::int64_t frac = u & 0xffff;
+  const std::int64_t g0 = t.g[i], g1 = t.g[i + 1];
+  return g0 + shift_right_round((g1 - g0) * frac, 16);
+}
+
+// Unit vector of v (Q24 eye-space difference), and its length in Q16 units.
+struct unit_and_length {
+  vec3_q30 unit;
+  std::int64_t length_q16;
+};
+template <int Steps = 2>
+constexpr unit_and_length normalise_q24(const std::int64_t v[3]) {
+  std::int64_t m = 0;
+  for (int i = 0; i < 3; ++i) { const std::int64_t a = v[i] < 0 ? -v[i] : v[i]; if (a > m) m = a; }
+  int s = 0;
+  while ((m >> s) >= (std::int64_t{1} << 30)) ++s;
+  std::int64_t w[3];
+  std::uint64_t d2 = 0;
+  for (int i = 0; i < 3; ++i) { w[i] = shift_right_round(v[i], s); d2 += static_cast<std::uint64_t>(w[i] * w[i]); }
+  if (d2 == 0) return {{0, 0, 0}, 0};
+  // |w| in units of 2^-(24 - s); 1/|w| as Q30 of the true reciprocal length
+  // needs FX = 2 * (24 - s), which is even.
+  unit_and_length r{};
+  const int fx = 2 * (position_bits - s);
+  std::int64_t inv = 0;
+  // s is at most 15 for |v| < 2^45 (Q24 values below 2^21 units)
+  switch (fx) {
+#define SCANSHADE_RSQ(FXV) case FXV: inv = rsqrt_fixed<FXV, 30, Steps>(d2); break;
+    SCANSHADE_RSQ(48) SCANSHADE_RSQ(46) SCANSHADE_RSQ(44) SCANSHADE_RSQ(42) SCANSHADE_RSQ(40)
+    SCANSHADE_RSQ(38) SCANSHADE_RSQ(36) SCANSHADE_RSQ(34) SCANSHADE_RSQ(32) SCANSHADE_RSQ(30)
+    SCANSHADE_RSQ(28) SCANSHADE_RSQ(26) SCANSHADE_RSQ(24) SCANSHADE_RSQ(22) SCANSHADE_RSQ(20)
+    SCANSHADE_RSQ(18)
+#undef SCANSHADE_RSQ
+    default: return {{0, 0, 0}, 0};
+  }
+  const int fw = position_bits - s;  // fraction bits of w
+  r.unit.x = static_cast<std::int32_t>(mul_shift_round(w[0], inv, fw));
+  r.unit.y = static_cast<std::int32_t>(mul_shift_round(w[1], inv, fw));
+  r.unit.z = static_cast<std::int32_t>(mul_shift_round(w[2], inv, fw));
+  // |w| = d2 * inv: Q(2 fw) * Q30 -> Q16
+  r.length_q16 = mul_shift_round(static_cast<std::int64_t>(d2), inv, 2 * fw + 30 - 16);
+  return r;
+}
+
+constexpr std::int32_t saturating_add_intensity(std::int64_t acc, std::int64_t term) {
+  const std::int64_t s = acc + term;
+  return static_cast<std::int32_t>(s > intensity_max_raw ? intensity_max_raw : s);
+}
+
+// I for a unit eye-space normal n at eye-space position p (Q24; used only by
+// point lights and a local viewer). Result Q16 per channel, in 0..255.
+template <features F>
+constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t light_count, const material& mat,
+                             const vec3_q30& n, const std::int64_t p[3]) {
+  constexpr int channels = F.color ? 3 : 1;
+  rgb_q16 out{};
+  std::int64_t acc[3];
+  for (int c = 0; c < channels; ++c) acc[c] = mat.ambient[c] > intensity_max_raw ? intensity_max_raw : mat.ambient[c];
+
+  vec3_q30 view{0, 0, q30_one};
+  if constexpr (F.local_viewer) {
+    if (sc.cam.local_viewer) {
+      const std::int64_t to_eye[3] = {-p[0], -p[1], -p[2]};
+      view = normalise_q24<F.renormalise_newton>(to_eye).unit;
+    }
+  }
+  const bool infinite_viewer = !(F.local_viewer && sc.cam.local_viewer);
+
+  for (std::uint32_t li = 0; li < light_count; ++li) {
+    const light& lt = lights[li];
+    vec3_q30 l{};
+    std::int64_t att_q30 = q30_one;
+    bool directional = true;
+    if constexpr (F.point) {
+      if (lt.kind == light_kind::point) {
+        directional = false;
+        const std::int64_t d[3] = {lt.position[0] - p[0], lt.position[1] - p[1], lt.position[2] - p[2]};
+        const unit_and_length ul = normalise_q24<F.renormalise_newton>(d);
+        l = ul.unit;
+        if (lt.attenuated) {
+          const std::int64_t dist = ul.length_q16;
+          const std::int64_t den = std::int64_t{lt.attenuation[0]} + shift_right_round(std::int64_t{lt.attenuation[1]} * dist, 16) +
+                                   mul_shift_round(mul_shift_round(dist, dist, 16), lt.attenuation[2], 16);
+          att_q30 = den <= 0 ? q30_one : reciprocal_fixed<16, 30>(static_cast<std::uint64_t>(den));
+        }
+      }
+    }
+    if constexpr (F.directional) {
+      if (directional) l = lt.direction;
+    } else {
+      if (directional) continue;
+    }
+    const std::int32_t nl = dot_q30(n, l);
+    if (nl <= 0) continue;
+
+    std::int64_t spec_q30 = 0;
+    if constexpr (F.specular) {
+      if (mat.model != specular_model::none) {
+        std::int32_t s = 0;
+        bool blinn = false;
+        if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
+        else blinn = F.blinn;
+        if (blinn) {
+          vec3_q30 h = lt.half_vector;
+          if (!(directional && infinite_viewer)) {
+            const std::int64_t hv[3] = {std::int64_t{l.x} + view.x, std::int64_t{l.y} + view.y, std::int64_t{l.z} + view.z};
+            // (L + V) in Q30 read as Q24-like units: normalise_q24 is scale-free
+            h = normalise_q24<F.renormalise_newton>(hv).unit;
+          }
+          s = dot_q30(n, h);
+        } else {
+          // R.V = 2 (N.L)(N.V) - L.V
+          const std::int64_t nv = dot_q30(n, view);
+          const std::int64_t lv = dot_q30(l, view);
+          s = static_cast<std::int32_t>(clamp_i64(shift_right_round(2 * std::int64_t{nl} * nv, 30) - lv, -q30_one, q30_one));
+        }
+        spec_q30 = specular_factor_q30(mat.table, s);
+      }
+    }
+    for (int c = 0; c < channels; ++c) {
+      const std::int64_t il = lt.intensity[c];
+      std::int64_t term = shift_right_round(shift_right_round(std::int64_t{mat.diffuse[c]} * il, 16) * nl, 30);
+      if constexpr (F.specular) term += shift_right_round(shift_right_round(std::int64_t{mat.specular} * il, 16) * spec_q30, 30);
+      if (att_q30 != q30_one) term = mul_shift_round(term, att_q30, 30);
+      acc[c] = saturating_add_intensity(acc[c], term);
+    }
+  }
+  for (int c = 0; c < channels; ++c) out.c[c] = static_cast<std::int32_t>(acc[c]);
+  if constexpr (!F.color) out.c[1] = out.c[2] = out.c[0];
+  return out;
+}
+
+}  // namespace scanshade::core

@@ -1,0 +1,195 @@
+// Integer maths for the per-frame path: fixed-point vectors, sine and cosine
+// of an exact integer angle, reciprocal square root and reciprocal by table
+// seed plus Newton steps (no division), all in Q30 with 64-bit products.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "scanshade/core/fixed.hpp"
+
+namespace scanshade {
+
+constexpr std::int32_t q30_one = std::int32_t{1} << 30;
+
+// A vector of Q30 components (unit vectors, directions).
+struct vec3_q30 {
+  std::int32_t x = 0, y = 0, z = 0;
+};
+
+// Dot product of two Q30 vectors in Q60: each product < 2^62 / 3 as long as
+// the components stay below 2^30.2, which every unit (or interpolated unit)
+// vector does.
+constexpr std::int64_t dot_q60(const vec3_q30& a, const vec3_q30& b) {
+  return std::int64_t{a.x} * b.x + std::int64_t{a.y} * b.y + std::int64_t{a.z} * b.z;
+}
+constexpr std::int32_t dot_q30(const vec3_q30& a, const vec3_q30& b) {
+  return static_cast<std::int32_t>(shift_right_round(dot_q60(a, b), 30));
+}
+
+constexpr int bit_width_u64(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
+
+// Integer square root, floor(sqrt(v)). Per vertex and at set-up only.
+constexpr std::uint64_t isqrt_u64(std::uint64_t v) {
+  if (v < 2) return v;
+  std::uint64_t r = std::uint64_t{1} << ((bit_width_u64(v) + 1) / 2);  // >= sqrt(v)
+  while (true) {
+    const std::uint64_t next = (r + v / r) / 2;
+    if (next >= r) break;
+    r = next;
+  }
+  while (r * r > v) --r;
+  return r;
+}
+
+namespace detail {
+// Seeds of 1/sqrt(r) for r = m / 2^60 in [1, 4), indexed by m >> 54 in
+// [64, 256), taken at the middle of each cell, in Q30. Built at compile time
+// with integer arithmetic.
+struct rsqrt_seed_table {
+  std::array<std::int32_t, 192> v{};
+  constexpr rsqrt_seed_table() {
+    for (int i = 0; i < 192; ++i) {
+      const std::uint64_t m_mid = (static_cast<std::uint64_t>(i + 64) << 54) + (std::uint64_t{1} << 53);
+      // 2^30 / sqrt(m_mid / 2^60) = 2^60 / sqrt(m_mid)
+      v[static_cast<std::size_t>(i)] = static_cast<std::int32_t>((std::uint64_t{1} << 60) / isqrt_u64(m_mid));
+    }
+  }
+};
+inline constexpr rsqrt_seed_table rsqrt_seeds{};
+
+// Seeds of 1/r for r = m / 2^61 in [1, 2), indexed by m >> 54 in [128, 256).
+struct recip_seed_table {
+  std::array<std::int32_t, 128> v{};
+  constexpr recip_seed_table() {
+    for (int i = 0; i < 128; ++i) {
+      const std::uint64_t m_mid = (static_cast<std::uint64_t>(i + 128) << 54) + (std::uint64_t{1} << 53);
+      v[static_cast<std::size_t>(i)] = static_cast<std::int32_t>((std::uint64_t{1} << 62) / (m_mid >> 29));  // Q30 of 2^61/m
+    }
+  }
+};
+inline constexpr recip_seed_table recip_seeds{};
+
+constexpr std::int64_t shift_signed_round(std::int64_t v, int s) {
+  // s > 0: round right; s < 0: left (callers keep the result in range)
+  return s >= 0 ? shift_right_round(v, s) : v * (std::int64_t{1} << (-s));
+}
+}  // namespace detail
+
+// 1/sqrt(x) for x > 0 given with FX fraction bits (FX even), result with FO
+// fraction bits, saturated to int64. Relative error below 2^-29: an 8-bit
+// table seed, then two Newton steps y' = y (3 - r y^2) / 2. x = 0 gives 0
+// (the defined result for a vector that interpolated to zero length).
+template <int FX, int FO, int Steps = 2>
+constexpr std::int64_t rsqrt_fixed(std::uint64_t x) {
+  static_assert(FX % 2 == 0, "rsqrt_fixed needs an even number of fraction bits");
+  if (x == 0) return 0;
+  const int e = bit_width_u64(x) - 1;
+  // x = m * 4^k with m in [2^60, 2^62)
+  int k = (e - 60) >= 0 ? (e - 60) / 2 : -((61 - e) / 2);
+  const std::uint64_t m = k >= 0 ? (x >> (2 * k)) : (x << (-2 * k));
+  const std::int64_t r = static_cast<std::int64_t>(m >> 30);  // Q30 in [1, 4)
+  std::int64_t y = detail::rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)];
+  for (int step = 0; step < Steps; ++step) {
+    const std::int64_t y2 = shift_right_round(y * y, 30);       // Q30
+    const std::int64_t ry2 = shift_right_round(r * y2, 30);     // Q30, near 1
+    y = shift_right_round(y * ((std::int64_t{3} << 30) - ry2), 31);
+  }
+  // 1/sqrt(x) = y / 2^30 * 2^-30 * 2^-k * 2^(FX/2); times 2^FO
+  const int s = 60 + k - FX / 2 - FO;
+  if (s < 0 && y > (INT64_MAX >> (-s))) return INT64_MAX;
+  return detail::shift_signed_round(y, s);
+}
+
+// 1/x for x > 0 with FX fraction bits, result with FO fraction bits. Table
+// seed and two Newton steps y' = y (2 - r y); relative error below 2^-29.
+template <int FX, int FO>
+constexpr std::int64_t reciprocal_fixed(std::uint64_t x) {
+  if (x == 0) return INT64_MAX;
+  const int e = bit_width_u64(x) - 1;
+  const int k = e - 61;  // x = m * 2^k with m in [2^61, 2^62)
+  const std::uint64_t m = k >= 0 ? (x >> k) : (x << (-k));
+  const std::int64_t r = static_cast<std::int64_t>(m >> 31);  // Q30 in [1, 2)
+  std::int64_t y = detail::recip_seeds.v[static_cast<std::size_t>((m >> 54) - 128)];
+  for (int step = 0; step < 2; ++step) {
+    const std::int64_t ry = shift_right_round(r * y, 30);
+    y = shift_right_round(y * ((std::int64_t{2} << 30) - ry), 30);
+  }
+  // 1/x = y / 2^30 * 2^-61 * 2^-k * 2^FX; times 2^FO
+  const int s = 91 + k - FX - FO;
+  if (s < 0 && y > (INT64_MAX >> (-s))) return INT64_MAX;
+  return detail::shift_signed_round(y, s);
+}
+
+// ---- Angles ---------------------------------------------------------------
+// Angles are exact integers: micro-degrees. A frame's angle is
+// base + rate * frame reduced modulo one turn in integer arithmetic, so frame
+// 100000 is as exact as frame 0; only then are sine and cosine taken.
+constexpr std::int64_t micro_degrees_per_turn = 360'000'000;
+
+constexpr std::int64_t reduce_angle(std::int64_t udeg) {
+  const std::int64_t r = udeg % micro_degrees_per_turn;
+  return r < 0 ? r + micro_degrees_per_turn : r;
+}
+
+// Angle at a frame: (base + rate * frame) mod turn, without overflow for any
+// frame number (rate is reduced first; products stay below 2^63).
+constexpr std::int64_t angle_at_frame(std::int64_t base_udeg, std::int64_t rate_udeg, std::uint64_t frame) {
+  const std::int64_t rate = reduce_angle(rate_udeg);
+  const std::int64_t f = static_cast<std::int64_t>(frame % static_cast<std::uint64_t>(micro_degrees_per_turn));
+  // rate < 3.6e8 and f < 3.6e8: the product < 1.3e17
+  return reduce_angle(reduce_angle(base_udeg) + rate * f % micro_degrees_per_turn);
+}
+
+struct sin_cos_q30 {
+  std::int32_t s, c;
+};
+
+namespace detail {
+// pi / 180e6 * 2^60, rounded: converts micro-degrees to Q60 radians.
+inline constexpr std::int64_t radians_per_udeg_q60 = 20122276272;
+
+// sin and cos of x in [0, pi/4] (Q30) by their Taylor series to x^11 and
+// x^12 (truncation below 2^-35), Horner in Q30.
+constexpr std::int64_t sin_poly_q30(std::int64_t x) {
+  const std::int64_t x2 = shift_right_round(x * x, 30);
+  std::int64_t p = -27;                                  // -1/11!
+  p = 2959 + shift_right_round(p * x2, 30);              // 1/9!
+  p = -213044 + shift_right_round(p * x2, 30);           // -1/7!
+  p = 8947849 + shift_right_round(p * x2, 30);           // 1/5!
+  p = -178956971 + shift_right_round(p * x2, 30);        // -1/3!
+  p = q30_one + shift_right_round(p * x2, 30);
+  return shift_right_round(p * x, 30);
+}
+constexpr std::int64_t cos_poly_q30(std::int64_t x) {
+  const std::int64_t x2 = shift_right_round(x * x, 30);
+  std::int64_t p = 2;                                    // 1/12!
+  p = -296 + shift_right_round(p * x2, 30);              // -1/10!
+  p = 26631 + shift_right_round(p * x2, 30);             // 1/8!
+  p = -1491308 + shift_right_round(p * x2, 30);          // -1/6!
+  p = 44739243 + shift_right_round(p * x2, 30);          // 1/4!
+  p = -536870912 + shift_right_round(p * x2, 30);        // -1/2!
+  return q30_one + shift_right_round(p * x2, 30);
+}
+}  // namespace detail
+
+// sin and cos of an angle in micro-degrees, Q30, error within a few 2^-30.
+constexpr sin_cos_q30 sin_cos(std::int64_t udeg) {
+  const std::int64_t a = reduce_angle(udeg);
+  const std::int64_t quarter = micro_degrees_per_turn / 4;
+  const std::int64_t eighth = micro_degrees_per_turn / 8;
+  const int quadrant = static_cast<int>(a / quarter);
+  std::int64_t r = a % quarter;
+  const bool swap = r > eighth;
+  if (swap) r = quarter - r;
+  const std::int64_t x = shift_right_round(r * detail::radians_per_udeg_q60, 30);
+  std::int64_t s = detail::sin_poly_q30(x);
+  std::int64_t c = detail::cos_poly_q30(x);
+  if (swap) { const std::int64_t t = s; s = c; c = t; }
+  // rotate by quadrant * 90 degrees
+  for (int i = 0; i < quadrant; ++i) { const std::int64_t t = s; s = c; c = -t; }
+  return {static_cast<std::int32_t>(clamp_i64(s, -q30_one, q30_one)),
+          static_cast<std::int32_t>(clamp_i64(c, -q30_one, q30_one))};
+}
+
+}  // namespace scanshade

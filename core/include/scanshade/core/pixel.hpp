@@ -1,0 +1,91 @@
+// Pixel targets: the last step of the per-pixel path. 8-bit intensities are
+// packed into the band buffer as RGB565 (optionally with a 4x4 ordered
+// dither) or RGB888. Buffers are views the caller owns.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "scanshade/core/features.hpp"
+
+namespace scanshade::core {
+
+// A band of rows [y0, y0 + lines) of the frame, as caller-owned memory.
+struct band_target {
+  void* color;           // uint16_t per pixel (rgb565, host order) or 3 bytes (rgb888)
+  std::uint16_t* depth;  // one per pixel, same layout
+  int width;             // pixels per row actually drawn
+  int stride;            // pixels between rows
+  int y0;
+  int lines;
+};
+
+namespace detail {
+// Nearest 5- or 6-bit code for an 8-bit value, as the PNG expansion
+// (v << 3 | v >> 2, v << 2 | v >> 4) reads it back.
+template <int Bits>
+struct quantise_table {
+  std::array<std::uint8_t, 256> v{};
+  constexpr quantise_table() {
+    constexpr int levels = (1 << Bits) - 1;
+    for (int i = 0; i < 256; ++i) {
+      int best = 0, best_err = 1 << 20;
+      for (int c = 0; c <= levels; ++c) {
+        const int e8 = Bits == 5 ? ((c << 3) | (c >> 2)) : ((c << 2) | (c >> 4));
+        const int err = e8 > i ? e8 - i : i - e8;
+        if (err < best_err) { best_err = err; best = c; }
+      }
+      v[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(best);
+    }
+  }
+};
+inline constexpr quantise_table<5> quantise5{};
+inline constexpr quantise_table<6> quantise6{};
+
+// 4x4 Bayer thresholds, (m + 0.5) / 16 of one code step, in 1/32 of an 8-bit LSB... expressed
+// as an offset added to the 8-bit value before quantising: (m - 7.5) / 16 of a code step.
+inline constexpr std::array<std::int8_t, 16> bayer4 = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
+}  // namespace detail
+
+constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
+  return static_cast<std::uint16_t>((detail::quantise5.v[static_cast<std::size_t>(r)] << 11) |
+                                    (detail::quantise6.v[static_cast<std::size_t>(g)] << 5) |
+                                    detail::quantise5.v[static_cast<std::size_t>(b)]);
+}
+
+constexpr int clamp_u8(int v) { return v < 0 ? 0 : (v > 255 ? 255 : v); }
+
+// Ordered dither: each channel moved by a fraction of its own code step
+// (8 LSB for 5 bits, 4 for 6 bits) before taking the nearest code.
+constexpr std::uint16_t pack_rgb565_dithered(int r, int g, int b, int x, int y) {
+  const int m = detail::bayer4[static_cast<std::size_t>(((y & 3) << 2) | (x & 3))];
+  const int d5 = ((2 * m - 15) * 8) / 32;  // -3..3 of 8 LSB steps
+  const int d6 = ((2 * m - 15) * 4) / 32;  // -1..1 of 4 LSB steps
+  return pack_rgb565(clamp_u8(r + d5), clamp_u8(g + d6), clamp_u8(b + d5));
+}
+
+// Expansion of a packed pixel back to 8 bits per channel, as PNG files show it.
+constexpr void unpack_rgb565(std::uint16_t v, std::uint8_t out[3]) {
+  const int r = v >> 11, g = (v >> 5) & 63, b = v & 31;
+  out[0] = static_cast<std::uint8_t>((r << 3) | (r >> 2));
+  out[1] = static_cast<std::uint8_t>((g << 2) | (g >> 4));
+  out[2] = static_cast<std::uint8_t>((b << 3) | (b >> 2));
+}
+
+template <features F>
+inline void store_pixel(const band_target& t, int x, int row, int r, int g, int b, bool dither) {
+  if constexpr (F.format == pixel_format::rgb565) {
+    auto* p = static_cast<std::uint16_t*>(t.color) + row * t.stride + x;
+    if constexpr (F.dither) {
+      if (dither) { *p = pack_rgb565_dithered(r, g, b, x, t.y0 + row); return; }
+    }
+    *p = pack_rgb565(r, g, b);
+  } else {
+    auto* p = static_cast<std::uint8_t*>(t.color) + 3 * (row * t.stride + x);
+    p[0] = static_cast<std::uint8_t>(r);
+    p[1] = static_cast<std::uint8_t>(g);
+    p[2] = static_cast<std::uint8_t>(b);
+  }
+}
+
+}  // namespace scanshade::core

@@ -1,0 +1,366 @@
+// Scan conversion of convex polygons of any vertex count, the classic way:
+// the left and right edge chains are walked down the scan lines, and each
+// scan line's span runs between the two crossings. Coverage is exact: the
+// crossing of an edge with a row's sample line is tracked as an integer
+// quotient and remainder (no rounding), so the top-left rule holds on the
+// snapped vertices and polygons sharing an edge cover each pixel once.
+//
+// Interpolants (depth; intensities for Gouraud; normals, and positions where
+// point lights or a local viewer need them, for Phong) are stepped down the
+// edges (A' = A + dA per scan line) and along each span (per pixel), with a
+// sub-pixel pre-step to the first row's and the first pixel's centre. Along
+// a triangle's spans the step is the plane's constant gradient (set up once);
+// along a polygon with more vertices it is (A_r - A_l) / (x_r - x_l), one
+// reciprocal per span:
+//
+//   I_p = (x_5 - x_p)/(x_5 - x_4) I_4 + (x_p - x_4)/(x_5 - x_4) I_5
+#pragma once
+
+#include <cstdint>
+
+#include "scanshade/core/features.hpp"
+#include "scanshade/core/frame.hpp"
+#include "scanshade/core/illumination.hpp"
+#include "scanshade/core/pixel.hpp"
+#include "scanshade/core/scene.hpp"
+#include "scanshade/core/wide.hpp"
+
+namespace scanshade::core {
+
+inline constexpr int edge_extra_bits = 16;  // attributes down edges carry 16 bits below their own format
+inline constexpr int max_attributes = 7;
+inline constexpr int depth_span_bits = 15;  // depth along spans: Q15 in int32, 0..65535
+
+// Which attributes a polygon interpolates.
+struct attribute_set {
+  int count;          // 1 + ...
+  bool rgb;           // [1..3] intensities (Q16)
+  bool normal;        // [1..3] normal (Q30)
+  bool position;      // [4..6] eye position (Q24)
+};
+
+constexpr std::int64_t attribute(const screen_vertex& v, const attribute_set& s, int k) {
+  if (k == 0) return static_cast<std::int64_t>(v.z);
+  if (s.rgb) return v.rgb[k - 1];
+  if (k <= 3) return k == 1 ? v.n.x : (k == 2 ? v.n.y : v.n.z);
+  return v.p[k - 4];
+}
+
+// One edge of a chain, positioned at a row.
+struct edge_walk {
+  std::int64_t q, r, den, sq, sr;  // ceil((X - 8) / 16) = q + (r > 0), X the exact crossing in 1/16 px
+  std::int64_t x, dx;              // crossing in Q32 pixels (for interpolation only)
+  std::int64_t a[max_attributes], da[max_attributes];
+  std::int32_t y_end;
+};
+
+inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
+                       const attribute_set& s) {
+  const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
+  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  const std::int64_t ty = std::int64_t{yc} - va.y;    // >= 0
+  e.den = dy * subpixel_one;
+  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + ty * dxs;
+  e.q = div_floor(n, e.den);
+  e.r = n - e.q * e.den;
+  const std::int64_t step = dxs * subpixel_one;
+  e.sq = div_floor(step, e.den);
+  e.sr = step - e.sq * e.den;
+  e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
+  e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
+  for (int k = 0; k < s.count; ++k) {
+    const std::int64_t a0 = attribute(va, s, k) << edge_extra_bits;
+    const std::int64_t d = (attribute(vb, s, k) << edge_extra_bits) - a0;
+    e.a[k] = a0 + mul_div_round(d, ty, dy);
+    e.da[k] = mul_div_round(d, subpixel_one, dy);
+  }
+  e.y_end = vb.y;
+}
+
+inline void edge_step(edge_walk& e, int count) {
+  e.q += e.sq;
+  e.r += e.sr;
+  if (e.r >= e.den) { e.r -= e.den; ++e.q; }
+  e.x += e.dx;
+  for (int k = 0; k < count; ++k) e.a[k] += e.da[k];
+}
+
+// The first pixel whose centre is at or right of the crossing.
+constexpr std::int64_t edge_first_pixel(const edge_walk& e) { return e.q + (e.r > 0 ? 1 : 0); }
+
+struct raster_context {
+  const scene* sc;
+  band_target target;
+  frame_stats* stats;
+};
+
+namespace detail {
+
+// Twice the signed area of triangle (a, b, c).
+constexpr std::int64_t cross3(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c) {
+  return (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{b.y} - a.y) * (std::int64_t{c.x} - a.x);
+}
+
+template <features F>
+inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
+                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da) {
+  const band_target& t = ctx.target;
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  const bool dither = ctx.sc->out.dither;
+  std::uint64_t written = 0;
+  const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
+  // depth along the span, Q15
+  std::int32_t z = static_cast<std::int32_t>(shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits));
+  const std::int32_t dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(da[0], edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
+  auto depth_pass = [&](int x) -> bool {
+    if constexpr (F.depth_test) {
+      int z16 = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
+      z16 = z16 < 0 ? 0 : (z16 > 65535 ? 65535 : z16);
+      if (z16 >= zrow[x]) return false;  // nearer wins; ties keep what was drawn first
+      zrow[x] = static_cast<std::uint16_t>(z16);
+    }
+    return true;
+  };
+  if (pr.mode == shading::flat || (!F.gouraud && !F.phong)) {
+    const int r = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits)));
+    const int g = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits)));
+    const int b = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)));
+    for (int x = xa; x <= xb; ++x, z += dz) {
+      if (!depth_pass(x)) continue;
+      store_pixel<F>(t, x, row, r, g, b, dither);
+      ++written;
+    }
+  } else if (s.rgb) {
+    if constexpr (F.gouraud || F.screen_polygons || F.phong) {
+      constexpr int sb = F.span_bits;
+      constexpr int down = edge_extra_bits + intensity_bits - sb;
+      std::int32_t c[3], dc[3];
+      for (int k = 0; k < 3; ++k) {
+        c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
+        dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(da[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
+      }
+      constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
+      for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {
+        if (!depth_pass(x)) continue;
+        store_pixel<F>(t, x, row, clamp_u8((c[0] + half) >> sb), clamp_u8((c[1] + half) >> sb),
+                       clamp_u8((c[2] + half) >> sb), dither);
+        ++written;
+      }
+    }
+  } else {
+    if constexpr (F.phong) {
+      const scene& sc = *ctx.sc;
+      const material& mat = sc.materials[pr.material];
+      std::int64_t n[3] = {a_first[1], a_first[2], a_first[3]};
+      std::int64_t p[3] = {0, 0, 0};
+      const bool pos = s.position;
+      if (pos) for (int k = 0; k < 3; ++k) p[k] = a_first[4 + k];
+      const int sign = pr.back_face ? -1 : 1;
+      for (int x = xa; x <= xb; ++x, z += dz) {
+        if (depth_pass(x)) {
+          // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
+          const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
+                           static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
+                           static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
+          const std::int64_t l2 = dot_q60(m, m);
+          const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
+          const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(m.x * inv, 30)),
+                           static_cast<std::int32_t>(sign * shift_right_round(m.y * inv, 30)),
+                           static_cast<std::int32_t>(sign * shift_right_round(m.z * inv, 30))};
+          std::int64_t pq[3];
+          for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
+          const bool poly = pr.object >= sc.object_count;
+          const rgb_q16 c = illuminate<F>(sc, poly ? sc.polygon_lights : sc.lights, sc.light_count, mat, u, pq);
+          store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(shift_right_round(c.c[0], intensity_bits))),
+                         clamp_u8(static_cast<int>(shift_right_round(c.c[1], intensity_bits))),
+                         clamp_u8(static_cast<int>(shift_right_round(c.c[2], intensity_bits))), dither);
+          ++written;
+        }
+        n[0] += da[1]; n[1] += da[2]; n[2] += da[3];
+        if (pos) { p[0] += da[4]; p[1] += da[5]; p[2] += da[6]; }
+      }
+    }
+  }
+  ctx.stats->pixels_shaded += written;
+}
+
+}  // namespace detail
+
+constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc, const features& f) {
+  attribute_set s{1, false, false, false};
+  if (pr.mode == shading::gouraud || (pr.mode == shading::phong && !pr.lit)) { s.rgb = true; s.count = 4; }
+  else if (pr.mode == shading::phong) {
+    s.normal = true; s.count = 4;
+    bool need_pos = false;
+    if (f.local_viewer && sc.cam.local_viewer) need_pos = true;
+    if (f.point)
+      for (std::uint32_t i = 0; i < sc.light_count; ++i) need_pos = need_pos || sc.lights[i].kind == light_kind::point;
+    if (need_pos) { s.position = true; s.count = 7; }
+  }
+  return s;
+}
+
+// Scan-converts one convex polygon (vertices in either winding, no two
+// consecutive equal, non-zero area) into the band. Returns pixels covered.
+template <features F>
+inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_record& pr, const screen_vertex* const* v,
+                                   std::uint32_t n, std::int64_t area2) {
+  const attribute_set s = attributes_for(pr, *ctx.sc, F);
+  const band_target& t = ctx.target;
+  std::uint32_t top = 0, bottom = 0;
+  for (std::uint32_t i = 1; i < n; ++i) {
+    if (v[i]->y < v[top]->y) top = i;
+    if (v[i]->y > v[bottom]->y) bottom = i;
+  }
+  const std::int32_t ytop = v[top]->y, ybot = v[bottom]->y;
+  std::int64_t row0 = div_ceil(std::int64_t{ytop} - sample_offset, subpixel_one);
+  std::int64_t row1 = div_ceil(std::int64_t{ybot} - sample_offset, subpixel_one) - 1;
+  if (row0 < t.y0) row0 = t.y0;
+  if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
+  if (row0 > row1) return 0;
+
+  // Triangles: the span gradient is the plane's, the same on every row.
+  const bool triangle = n == 3;
+  std::int64_t grad[max_attributes] = {};
+  if (triangle) {
+    // sort by y: the widest span is at the middle vertex
+    const screen_vertex* a = v[top];
+    const screen_vertex* c = v[bottom];
+    const screen_vertex* b = v[3 - top - bottom];
+    const std::int64_t dy_ac = std::int64_t{c->y} - a->y;  // > 0 for a non-degenerate triangle
+    const std::int64_t dy_ab = std::int64_t{b->y} - a->y;
+    // x and A on edge a-c at the middle vertex's y, then (A_b - A_ac) / (x_b - x_ac)
+    // with x_b - x_ac = -cross(a, b, c) / dy_ac (1/16 px)
+    const std::int64_t width_q4_times_dy = detail::cross3(*a, *b, *c);  // (x_b - x_ac) * dy_ac
+    for (int k = 0; k < s.count; ++k) {
+      const std::int64_t aa = attribute(*a, s, k) << edge_extra_bits;
+      const std::int64_t d_ac = (attribute(*c, s, k) << edge_extra_bits) - aa;
+      const std::int64_t d_ab = (attribute(*b, s, k) << edge_extra_bits) - aa;
+      const std::int64_t d_mid = d_ab - mul_div_round(d_ac, dy_ab, dy_ac);
+      // per pixel: d_mid / ((x_b - x_ac) / 16) = d_mid * 16 * dy_ac / width_q4_times_dy
+      grad[k] = mul_div_round(d_mid, dy_ac * subpixel_one, width_q4_times_dy < 0 ? -width_q4_times_dy : width_q4_times_dy);
+      if (width_q4_times_dy < 0) grad[k] = -grad[k];
+    }
+  }
+
+  // area2 > 0 (clockwise on the y-down screen): walking forward from the top
+  // vertex follows the right chain.
+  const bool forward_is_right = area2 > 0;
+  struct chain {
+    std::uint32_t cur, next;
+    int dir;
+    bool started;
+    edge_walk e;
+  } left{top, top, forward_is_right ? -1 : 1, false, {}}, right{top, top, forward_is_right ? 1 : -1, false, {}};
+  auto step_index = [n](std::uint32_t i, int dir) { return dir > 0 ? (i + 1) % n : (i + n - 1) % n; };
+  // Positions the chain on the edge whose y-range holds yc; false when it ran out.
+  auto advance = [&](chain& ch, std::int32_t yc, bool with_attributes) -> bool {
+    bool moved = !ch.started;
+    if (!ch.started) { ch.next = step_index(ch.cur, ch.dir); ch.started = true; }
+    while (v[ch.next]->y <= yc) {
+      if (ch.next == bottom) return false;
+      ch.cur = ch.next;
+      ch.next = step_index(ch.cur, ch.dir);
+      moved = true;
+    }
+    if (moved) {
+      edge_start(ch.e, *v[ch.cur], *v[ch.next], yc, with_attributes ? s : attribute_set{0, false, false, false});
+    }
+    return true;
+  };
+
+  std::uint64_t covered = 0;
+  const std::int64_t x_max = t.width - 1;
+  std::int64_t span_grad[max_attributes];
+  std::int64_t a_first[max_attributes];
+  for (std::int64_t row = row0; row <= row1; ++row) {
+    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
+    if (!advance(left, yc, true) || !advance(right, yc, !triangle)) break;
+    const std::int64_t il = edge_first_pixel(left.e);
+    const std::int64_t ir = edge_first_pixel(right.e) - 1;
+    std::int64_t x0 = il < 0 ? 0 : il;
+    std::int64_t x1 = ir > x_max ? x_max : ir;
+    if (x0 <= x1) {
+      const std::int64_t* g = grad;
+      if (!triangle) {
+        // (A_r - A_l) / (x_r - x_l): one reciprocal per span
+        const std::int64_t w = right.e.x - left.e.x;  // Q32 px, > 0 when a pixel is covered
+        if (w > 0) {
+          const int e = bit_width_u64(static_cast<std::uint64_t>(w));
+          const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+          for (int k = 0; k < s.count; ++k)
+            span_grad[k] = mul_shift_round(right.e.a[k] - left.e.a[k], inv, 61 + e - 32);
+        } else {
+          for (int k = 0; k < s.count; ++k) span_grad[k] = 0;
+        }
+        g = span_grad;
+      }
+      // pre-step from the left crossing to the first pixel centre
+      const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x;  // Q32 px
+      for (int k = 0; k < s.count; ++k) a_first[k] = left.e.a[k] + mul_shift_round(d, g[k], 32);
+      detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, a_first, g);
+      covered += static_cast<std::uint64_t>(x1 - x0 + 1);
+    }
+    edge_step(left.e, s.count);
+    edge_step(right.e, triangle ? 0 : s.count);
+  }
+  return covered;
+}
+
+// Any simple polygon: convex ones directly; one that snapping made concave
+// is cut into triangles by ear clipping (the reference cuts it the same way).
+template <features F>
+inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const screen_vertex* sv) {
+  const screen_vertex* v[max_polygon_vertices];
+  std::uint32_t n = 0;
+  for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
+    const screen_vertex* p = &sv[pr.first_vertex + i];
+    if (n > 0 && p->x == v[n - 1]->x && p->y == v[n - 1]->y) continue;
+    v[n++] = p;
+  }
+  while (n > 1 && v[0]->x == v[n - 1]->x && v[0]->y == v[n - 1]->y) --n;
+  if (n < 3) return 0;
+  std::int64_t area2 = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const screen_vertex& p = *v[i];
+    const screen_vertex& q = *v[(i + 1) % n];
+    area2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+  }
+  if (area2 == 0) return 0;
+  bool convex = true;
+  for (std::uint32_t i = 0; i < n && convex; ++i) {
+    const std::int64_t c = detail::cross3(*v[i], *v[(i + 1) % n], *v[(i + 2) % n]);
+    if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
+  }
+  if (convex) return raster_convex<F>(ctx, pr, v, n, area2);
+  std::uint64_t covered = 0;
+  while (n > 3) {
+    bool cut = false;
+    for (std::uint32_t i = 0; i < n && !cut; ++i) {
+      const screen_vertex* a = v[(i + n - 1) % n];
+      const screen_vertex* b = v[i];
+      const screen_vertex* c = v[(i + 1) % n];
+      const std::int64_t cr = detail::cross3(*a, *b, *c);
+      if ((area2 > 0) ? cr <= 0 : cr >= 0) continue;
+      bool empty = true;
+      for (std::uint32_t j = 0; j < n && empty; ++j) {
+        const screen_vertex* p = v[j];
+        if (p == a || p == b || p == c) continue;
+        const std::int64_t c1 = detail::cross3(*a, *b, *p), c2 = detail::cross3(*b, *c, *p), c3 = detail::cross3(*c, *a, *p);
+        if (area2 > 0 ? (c1 >= 0 && c2 >= 0 && c3 >= 0) : (c1 <= 0 && c2 <= 0 && c3 <= 0)) empty = false;
+      }
+      if (!empty) continue;
+      const screen_vertex* tri[3] = {a, b, c};
+      covered += raster_convex<F>(ctx, pr, tri, 3, cr);
+      for (std::uint32_t j = i; j + 1 < n; ++j) v[j] = v[j + 1];
+      --n;
+      cut = true;
+    }
+    if (!cut) return covered;  // not simple: stop rather than draw twice
+  }
+  const std::int64_t cr = detail::cross3(*v[0], *v[1], *v[2]);
+  if (cr != 0) covered += raster_convex<F>(ctx, pr, v, 3, cr);
+  return covered;
+}
+
+}  // namespace scanshade::core

@@ -1,0 +1,292 @@
+// One frame, stage by stage: transform -> clip -> set-up -> bins per band ->
+// spans -> shade -> pack. build_frame runs the vertex stage and bins the
+// polygons; render_band fills one band of rows. Everything lives in caller
+// memory; nothing allocates.
+#pragma once
+
+#include <cstdint>
+
+#include "scanshade/core/features.hpp"
+#include "scanshade/core/frame.hpp"
+#include "scanshade/core/illumination.hpp"
+#include "scanshade/core/pixel.hpp"
+#include "scanshade/core/raster.hpp"
+#include "scanshade/core/scene.hpp"
+#include "scanshade/core/vertex.hpp"
+
+namespace scanshade::core {
+
+namespace detail {
+
+constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
+
+struct emitter {
+  frame_memory* mem;
+  frame_geometry* geo;
+  frame_stats* stats;
+
+  screen_vertex* reserve(std::uint32_t n) {
+    if (geo->screen_vertex_count + n > mem->screen_vertex_capacity || geo->polygon_count >= mem->polygon_capacity)
+      return nullptr;
+    return mem->screen_vertices + geo->screen_vertex_count;
+  }
+  void commit(polygon_record r, std::uint32_t n) {
+    r.first_vertex = geo->screen_vertex_count;
+    r.count = n;
+    polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
+    r.drawn = false;
+    mem->polygons[geo->polygon_count++] = r;
+    geo->screen_vertex_count += n;
+    ++stats->polygons_emitted;
+  }
+};
+
+template <features F>
+inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, frame_memory& mem, emitter& em) {
+  const object& ob = sc.objects[oi];
+  const mesh& me = sc.meshes[ob.mesh];
+  const material& mat = sc.materials[ob.material];
+  const object_pose pose = pose_at_frame(sc, ob, frame);
+  const std::uint32_t nv = me.vertex_count <= mem.vertex_capacity ? me.vertex_count : mem.vertex_capacity;
+  const shading mode = ob.mode;
+  for (std::uint32_t i = 0; i < nv; ++i) {
+    transformed_vertex& tv = mem.vertices[i];
+    transform_position(pose, me.vertices[i].position, tv.p);
+    if (mode != shading::flat) {
+      tv.n = mat_apply(pose.normal, me.vertices[i].normal);
+      if (!pose.uniform) tv.n = renormalise(tv.n);
+    }
+    tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
+    if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
+    tv.lit = 0;
+  }
+  em.stats->polygons += me.face_count;
+  for (std::uint32_t fi = 0; fi < me.face_count; ++fi) {
+    const mesh_face& face = me.faces[fi];
+    const std::uint32_t* idx = me.indices + face.first_index;
+    const std::uint32_t cn = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+    std::uint8_t any = 0, all = 0xff;
+    bool in_range = true;
+    for (std::uint32_t k = 0; k < cn; ++k) {
+      if (idx[k] >= nv) { in_range = false; break; }
+      any = static_cast<std::uint8_t>(any | mem.vertices[idx[k]].outside);
+      all = static_cast<std::uint8_t>(all & mem.vertices[idx[k]].outside);
+    }
+    if (!in_range || all != 0) continue;
+
+    polygon_record rec{};
+    rec.mode = mode;
+    rec.lit = true;
+    rec.material = ob.material;
+    rec.object = oi;
+    rec.face = fi;
+    screen_vertex* out = em.reserve(any == 0 ? cn : max_polygon_vertices);
+    if (out == nullptr) { ++em.stats->dropped; continue; }
+
+    bool back = false;
+    std::uint32_t n = 0;
+    if (any == 0) {
+      for (std::uint32_t k = 0; k < cn; ++k) {
+        const transformed_vertex& tv = mem.vertices[idx[k]];
+        screen_vertex& s = out[k];
+        s.x = tv.x; s.y = tv.y; s.z = tv.z;
+        s.source = idx[k];
+      }
+      n = cn;
+      const std::int64_t a2 = signed_area2(out, n);
+      if (a2 == 0 || (a2 < 0 && !ob.two_sided)) continue;
+      back = a2 < 0;
+    } else {
+      // facing from the eye-space plane, then clip, project, snap
+      ++em.stats->clipped;
+      clip_vertex cv[max_polygon_vertices], scratch[max_polygon_vertices];
+      vec3_q30 fnormal = mat_apply(pose.normal, face.normal);
+      const transformed_vertex& t0 = mem.vertices[idx[0]];
+      const std::int64_t facing = mul_shift_round(fnormal.x, t0.p[0], 30) + mul_shift_round(fnormal.y, t0.p[1], 30) +
+                                  mul_shift_round(fnormal.z, t0.p[2], 30);
+      if (facing >= 0 && !ob.two_sided) continue;
+      back = facing >= 0;
+      for (std::uint32_t k = 0; k < cn; ++k) {
+        transformed_vertex& tv = mem.vertices[idx[k]];
+        clip_vertex& c = cv[k];
+        for (int j = 0; j < 3; ++j) c.p[j] = tv.p[j];
+        c.n = tv.n;
+        c.source = idx[k];
+        if constexpr (F.gouraud) {
+          if (mode == shading::gouraud) {
+            if (back) {
+              const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+              for (int j = 0; j < 3; ++j) c.rgb[j] = l.c[j];
+            } else {
+              if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
+              for (int j = 0; j < 3; ++j) c.rgb[j] = tv.rgb.c[j];
+            }
+          }
+        }
+      }
+      n = clip_polygon(sc.cam, cv, cn, scratch, any);
+      if (n < 3) continue;
+      for (std::uint32_t k = 0; k < n; ++k) {
+        screen_vertex& s = out[k];
+        project_snap(sc.cam, cv[k].p, s.x, s.y, s.z);
+        for (int j = 0; j < 3; ++j) { s.rgb[j] = cv[k].rgb[j]; s.p[j] = cv[k].p[j]; }
+        s.n = cv[k].n;
+        s.source = cv[k].source;
+      }
+      const std::int64_t a2 = signed_area2(out, n);
+      if (a2 == 0 || (a2 < 0) != back) continue;
+    }
+    rec.back_face = back;
+
+    if (mode == shading::flat) {
+      vec3_q30 fn = mat_apply(pose.normal, face.normal);
+      if (!pose.uniform) fn = renormalise(fn);
+      if (back) fn = negate(fn);
+      std::int64_t centroid[3] = {0, 0, 0};
+      transform_position(pose, face.centroid, centroid);
+      rec.flat = illuminate<F>(sc, sc.lights, sc.light_count, mat, fn, centroid);
+    } else if (any == 0) {
+      for (std::uint32_t k = 0; k < n; ++k) {
+        transformed_vertex& tv = mem.vertices[idx[k]];
+        screen_vertex& s = out[k];
+        if (mode == shading::gouraud) {
+          if constexpr (F.gouraud) {
+            if (back) {
+              const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+              for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+            } else {
+              if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
+              for (int j = 0; j < 3; ++j) s.rgb[j] = tv.rgb.c[j];
+            }
+          }
+        } else {
+          s.n = tv.n;
+          for (int j = 0; j < 3; ++j) s.p[j] = tv.p[j];
+        }
+      }
+    }
+    em.commit(rec, n);
+  }
+}
+
+template <features F>
+inline void emit_screen_polygons(const scene& sc, emitter& em) {
+  const std::int64_t origin[3] = {0, 0, 0};  // screen polygons: lights see the surface at the eye-space origin
+  for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) {
+    const screen_polygon& sp = sc.polygons[pi];
+    ++em.stats->polygons;
+    const std::uint32_t n = sp.count < max_polygon_vertices ? sp.count : max_polygon_vertices;
+    screen_vertex* out = em.reserve(n);
+    if (out == nullptr) { ++em.stats->dropped; continue; }
+    polygon_record rec{};
+    rec.mode = sp.mode;
+    rec.lit = sp.lit;
+    rec.material = sp.material;
+    rec.object = sc.object_count + pi;
+    rec.face = 0;
+    std::int64_t sum_n[3] = {0, 0, 0}, sum_c[3] = {0, 0, 0};
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const screen_polygon_vertex& pv = sc.polygon_vertices[sp.first_vertex + k];
+      screen_vertex& s = out[k];
+      s.x = pv.x; s.y = pv.y; s.z = pv.z;
+      s.n = pv.normal;
+      for (int j = 0; j < 3; ++j) { s.p[j] = 0; s.rgb[j] = pv.rgb[j]; sum_c[j] += pv.rgb[j]; }
+      sum_n[0] += pv.normal.x; sum_n[1] += pv.normal.y; sum_n[2] += pv.normal.z;
+      s.source = sp.first_vertex + k;
+      if (sp.lit && sp.mode == shading::gouraud) {
+        const rgb_q16 l = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], pv.normal, origin);
+        for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+      }
+    }
+    if (sp.mode == shading::flat) {
+      if (sp.lit) {
+        // normalised sum of the vertex normals (Q30 sums of at most 64 unit vectors)
+        const std::int64_t sq[3] = {sum_n[0] >> 6, sum_n[1] >> 6, sum_n[2] >> 6};
+        const vec3_q30 nn = normalise_q24<F.renormalise_newton>(sq).unit;
+        rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], nn, origin);
+      } else {
+        for (int j = 0; j < 3; ++j) rec.flat.c[j] = static_cast<std::int32_t>(div_round(sum_c[j], n));
+      }
+    }
+    em.commit(rec, n);
+  }
+}
+
+}  // namespace detail
+
+// Vertex stage and binning for one frame. band_lines 0 means the whole frame.
+template <features F>
+inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_memory& mem, std::uint32_t band_lines,
+                                  frame_stats& stats) {
+  frame_geometry geo{};
+  const auto height = static_cast<std::uint32_t>(sc.out.height);
+  geo.band_lines = band_lines == 0 || band_lines > height ? height : band_lines;
+  geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
+  detail::emitter em{&mem, &geo, &stats};
+  for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) detail::emit_object<F>(sc, oi, frame, mem, em);
+  if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
+
+  // bins per band: counting sort of polygon indices by the bands they touch
+  if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
+  std::uint32_t* starts = mem.bin_starts;
+  for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
+  auto band_range = [&](const polygon_record& r, std::int64_t& b0, std::int64_t& b1) {
+    std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
+    std::int64_t hi = r.row_max >= static_cast<std::int32_t>(height) ? height - 1 : r.row_max;
+    b0 = lo / geo.band_lines;
+    b1 = hi < lo ? b0 - 1 : hi / geo.band_lines;
+    if (b1 >= geo.band_count) b1 = geo.band_count - 1;
+  };
+  std::uint64_t total = 0;
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+    std::int64_t b0, b1;
+    band_range(mem.polygons[i], b0, b1);
+    for (std::int64_t b = b0; b <= b1; ++b) { ++starts[b + 1]; ++total; }
+  }
+  if (total > mem.bin_entry_capacity) {
+    // cannot bin: keep nothing rather than write past the caller's memory
+    stats.dropped += geo.polygon_count;
+    geo.polygon_count = 0;
+    for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
+    return geo;
+  }
+  for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+    std::int64_t b0, b1;
+    band_range(mem.polygons[i], b0, b1);
+    for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
+  }
+  for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
+  starts[0] = 0;
+  return geo;
+}
+
+// Clears a band to the background and draws the polygons binned to it.
+template <features F>
+inline void render_band(const scene& sc, frame_memory& mem, const frame_geometry& geo, std::uint32_t band,
+                        const band_target& target, frame_stats& stats) {
+  const std::uint16_t bg565 = pack_rgb565(sc.out.background[0], sc.out.background[1], sc.out.background[2]);
+  for (int row = 0; row < target.lines; ++row) {
+    if constexpr (F.format == pixel_format::rgb565) {
+      auto* p = static_cast<std::uint16_t*>(target.color) + row * target.stride;
+      for (int x = 0; x < target.width; ++x) p[x] = bg565;
+    } else {
+      auto* p = static_cast<std::uint8_t*>(target.color) + 3 * row * target.stride;
+      for (int x = 0; x < target.width; ++x)
+        for (int c = 0; c < 3; ++c) p[3 * x + c] = sc.out.background[c];
+    }
+    if constexpr (F.depth_test) {
+      std::uint16_t* z = target.depth + row * target.stride;
+      for (int x = 0; x < target.width; ++x) z[x] = 0xffff;
+    }
+  }
+  if (band >= geo.band_count) return;
+  const raster_context ctx{&sc, target, &stats};
+  for (std::uint32_t e = mem.bin_starts[band]; e < mem.bin_starts[band + 1]; ++e) {
+    polygon_record& pr = mem.polygons[mem.bin_entries[e]];
+    const std::uint64_t covered = raster_polygon<F>(ctx, pr, mem.screen_vertices);
+    if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
+  }
+}
+
+}  // namespace scanshade::core

@@ -1,0 +1,310 @@
+#include "scanshade/sim/quantise.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+namespace scanshade::sim {
+
+namespace {
+
+constexpr double two30 = 1073741824.0;
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) { throw input_error(file, 0, what); }
+
+std::int64_t to_udeg(double deg) { return std::llround(std::fmod(deg, 360.0) * 1e6); }
+
+int exponent_for(double max_abs) {
+  // smallest e with max_abs <= 2^e
+  if (max_abs <= 0.0) return 0;
+  return static_cast<int>(std::ceil(std::log2(max_abs)));
+}
+
+}  // namespace
+
+std::int32_t to_q30(double v) { return static_cast<std::int32_t>(std::llround(std::clamp(v, -1.999999, 1.999999) * two30)); }
+std::int64_t to_q24(double v) { return std::llround(v * 16777216.0); }
+std::int32_t to_q16(double v) {
+  return static_cast<std::int32_t>(std::llround(std::clamp(v * 65536.0, -2147483647.0, 2147483647.0)));
+}
+std::int32_t snap_coordinate(double px) { return static_cast<std::int32_t>(std::llround(px * core::subpixel_one)); }
+std::uint32_t depth_to_raw(double d) {
+  return static_cast<std::uint32_t>(std::llround(std::clamp(d, 0.0, 1.0) * static_cast<double>(core::depth_far_raw)));
+}
+
+quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& options) {
+  const std::string& file = d.path;
+  core::scene& s = scene_;
+  s.out.width = d.output.width;
+  s.out.height = d.output.height;
+  for (int c = 0; c < 3; ++c) s.out.background[c] = static_cast<std::uint8_t>(d.output.background[static_cast<std::size_t>(c)]);
+  s.out.dither = d.output.dither;
+
+  // ---- camera
+  const camera_desc& cd = d.camera;
+  const glm::dvec3 f = glm::normalize(cd.target - cd.eye);
+  const glm::dvec3 r = glm::normalize(glm::cross(f, cd.up));
+  const glm::dvec3 u = glm::cross(r, f);
+  const glm::dvec3 rows[3] = {r, u, -f};
+  core::camera& cam = s.cam;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) cam.view[i][j] = to_q30(rows[i][j]);
+    cam.view_translate[i] = to_q24(-glm::dot(rows[i], cd.eye));
+  }
+  cam.perspective = cd.projection == projection_kind::perspective;
+  cam.centre_x = d.output.width * core::subpixel_one / 2;
+  cam.centre_y = d.output.height * core::subpixel_one / 2;
+  // image centre at W/2, H/2 pixels: stored as pixels, so odd sizes keep the half
+  const double scale = cam.perspective ? (d.output.height / 2.0) / std::tan(cd.fov_y_deg * M_PI / 360.0)
+                                       : d.output.height / cd.height_world;
+  if (scale * 256.0 > static_cast<double>(1ll << 26)) fail(file, "the camera magnifies too much for the fixed-point range");
+  cam.scale_q8 = std::llround(scale * 256.0);
+  if (cd.far > static_cast<double>(core::max_world_extent))
+    fail(file, "[camera] far = " + std::to_string(cd.far) + " is beyond the fixed-point range (at most 512 world units)");
+  cam.near_q24 = to_q24(cd.near);
+  cam.far_q24 = to_q24(cd.far);
+  const double zf = static_cast<double>(core::depth_far_raw);
+  cam.depth_k1 = std::llround(cd.far / (cd.far - cd.near) * zf);
+  cam.depth_k2 = std::llround(cd.far * cd.near / (cd.far - cd.near) * zf * 16777216.0);
+  cam.depth_ortho_q40 = std::llround(zf * 65536.0 / (cd.far - cd.near));
+  cam.local_viewer = cd.local_viewer;
+
+  // ---- lights (eye space; the screen-polygon copy reads them as eye-space vectors)
+  auto make_light = [&](const light_desc& ld, bool through_view) {
+    core::light l{};
+    l.kind = ld.kind == light_kind::point ? core::light_kind::point : core::light_kind::directional;
+    glm::dvec3 dir = -glm::normalize(ld.direction);
+    glm::dvec3 pos = ld.position;
+    if (through_view) {
+      dir = glm::dvec3(glm::dot(rows[0], dir), glm::dot(rows[1], dir), glm::dot(rows[2], dir));
+      pos = glm::dvec3(glm::dot(rows[0], pos - cd.eye), glm::dot(rows[1], pos - cd.eye), glm::dot(rows[2], pos - cd.eye));
+    }
+    if (glm::length(pos) > static_cast<double>(core::max_world_extent))
+      fail(file, "a point light is more than 512 world units from the eye (the fixed-point range)");
+    const glm::dvec3 h = glm::normalize(dir + glm::dvec3(0, 0, 1));
+    l.direction = {to_q30(dir.x), to_q30(dir.y), to_q30(dir.z)};
+    const bool h_ok = glm::length(dir + glm::dvec3(0, 0, 1)) > 1e-9;
+    l.half_vector = h_ok ? core::vec3_q30{to_q30(h.x), to_q30(h.y), to_q30(h.z)} : core::vec3_q30{0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+      l.position[i] = to_q24(pos[i]);
+      if (ld.intensity[i] > 64.0) fail(file, "a light intensity above 64 is outside the fixed-point range");
+      l.intensity[i] = to_q16(ld.intensity[i]);
+      l.attenuation[i] = to_q16(ld.attenuation[i]);
+    }
+    l.attenuated = l.kind == core::light_kind::point &&
+                   !(ld.attenuation[0] == 1.0 && ld.attenuation[1] == 0.0 && ld.attenuation[2] == 0.0);
+    return l;
+  };
+  for (const light_desc& ld : d.lights) {
+    lights_.push_back(make_light(ld, true));
+    polygon_lights_.push_back(make_light(ld, false));
+  }
+
+  // ---- materials, each with its specular table
+  const std::uint32_t entries = std::max<std::uint32_t>(2, options.specular_table_entries);
+  for (const material_desc& md : d.materials) {
+    core::material m{};
+    for (int c = 0; c < 3; ++c) {
+      if (d.ambient[c] > 64.0) fail(file, "an ambient intensity above 64 is outside the fixed-point range");
+      m.ambient[c] = to_q16(md.ka * d.ambient[c] * md.color[c]);
+      m.diffuse[c] = to_q16(md.kd * md.color[c]);
+    }
+    m.specular = to_q16(md.ks * 255.0);
+    m.model = md.ks <= 0.0 ? core::specular_model::none
+                           : (md.specular == specular_model::blinn ? core::specular_model::blinn : core::specular_model::phong);
+    // g over S in [s_min, 1]: t = n (1 - S) up to min(n, 16); beyond, (1 - t/n)^n < e^-16
+    const double n = md.shininess;
+    const double s_min = n <= 16.0 ? 0.0 : 1.0 - 16.0 / n;
+    std::vector<std::int32_t> g(entries + 1);
+    for (std::uint32_t i = 0; i <= entries; ++i) {
+      const double sv = s_min + (1.0 - s_min) * i / entries;
+      g[i] = static_cast<std::int32_t>(std::llround(std::pow(sv, n) * two30));
+    }
+    tables_.push_back(std::move(g));
+    m.table.entries = entries;
+    m.table.s_min = to_q30(s_min);
+    m.table.index_scale = std::llround(entries * 65536.0 / (1.0 - s_min));
+    materials_.push_back(m);
+  }
+
+  // ---- meshes and objects
+  for (const object_desc& od : d.objects) {
+    const mesh_desc& md = od.mesh;
+    double max_abs = 0.0, radius = 0.0;
+    for (const auto& v : md.vertices) {
+      for (int i = 0; i < 3; ++i) max_abs = std::max(max_abs, std::abs(v.position[i]));
+      radius = std::max(radius, glm::length(v.position));
+    }
+    const int e = exponent_for(max_abs);
+    const double inv = std::ldexp(1.0, -e);
+    std::vector<core::mesh_vertex> verts;
+    verts.reserve(md.vertices.size());
+    for (const auto& v : md.vertices) {
+      core::mesh_vertex mv{};
+      for (int i = 0; i < 3; ++i) mv.position[i] = to_q30(v.position[i] * inv);
+      mv.normal = {to_q30(v.normal.x), to_q30(v.normal.y), to_q30(v.normal.z)};
+      verts.push_back(mv);
+    }
+    std::vector<core::mesh_face> faces;
+    std::vector<std::uint32_t> indices;
+    for (const auto& fc : md.faces) {
+      core::mesh_face mf{};
+      mf.first_index = static_cast<std::uint32_t>(indices.size());
+      mf.count = static_cast<std::uint32_t>(std::min<std::size_t>(fc.vertices.size(), core::max_polygon_vertices - core::clip_planes));
+      if (fc.vertices.size() > mf.count)
+        fail(od.source, "a face has " + std::to_string(fc.vertices.size()) + " vertices; the renderer takes at most " +
+                            std::to_string(mf.count));
+      glm::dvec3 c(0.0);
+      for (std::uint32_t k = 0; k < mf.count; ++k) {
+        indices.push_back(fc.vertices[k]);
+        c += md.vertices[fc.vertices[k]].position;
+      }
+      c /= static_cast<double>(mf.count);
+      mf.normal = {to_q30(fc.normal.x), to_q30(fc.normal.y), to_q30(fc.normal.z)};
+      for (int i = 0; i < 3; ++i) mf.centroid[i] = to_q30(c[i] * inv);
+      faces.push_back(mf);
+    }
+    mesh_vertices_.push_back(std::move(verts));
+    mesh_faces_.push_back(std::move(faces));
+    mesh_indices_.push_back(std::move(indices));
+    core::mesh cm{};
+    cm.position_exponent = e;
+    meshes_.push_back(cm);
+
+    core::object ob{};
+    ob.mesh = static_cast<std::uint32_t>(meshes_.size() - 1);
+    ob.material = static_cast<std::uint32_t>(od.material);
+    ob.mode = od.shading == shading_mode::flat ? core::shading::flat
+                                               : (od.shading == shading_mode::phong ? core::shading::phong : core::shading::gouraud);
+    ob.two_sided = od.two_sided;
+    for (int i = 0; i < 3; ++i) {
+      ob.rotate_udeg[i] = to_udeg(od.rotate_deg[i]);
+      ob.spin_udeg[i] = to_udeg(od.spin_deg_per_frame[i]);
+      ob.translate[i] = to_q24(od.translate[i]);
+    }
+    const double smax = std::max({std::abs(od.scale.x), std::abs(od.scale.y), std::abs(od.scale.z)});
+    const double extent = glm::length(od.translate - cd.eye) + smax * radius;
+    if (extent > static_cast<double>(core::max_world_extent))
+      fail(od.source, "the object reaches " + std::to_string(extent) +
+                          " world units from the eye; the fixed-point range is 512");
+    const int ea = exponent_for(smax * std::ldexp(1.0, e));
+    const double inv_max = std::max({1.0 / std::abs(od.scale.x), 1.0 / std::abs(od.scale.y), 1.0 / std::abs(od.scale.z)});
+    for (int i = 0; i < 3; ++i) {
+      ob.scale[i] = to_q30(od.scale[i] * std::ldexp(1.0, e - ea));
+      ob.normal_scale[i] = to_q30((1.0 / od.scale[i]) / inv_max);
+    }
+    ob.uniform_scale = od.scale.x == od.scale.y && od.scale.y == od.scale.z;
+    ob.matrix_exponent = ea;
+    objects_.push_back(ob);
+  }
+
+  // ---- screen polygons
+  for (const screen_polygon_desc& pd : d.polygons) {
+    core::screen_polygon sp{};
+    sp.first_vertex = static_cast<std::uint32_t>(polygon_vertices_.size());
+    sp.count = static_cast<std::uint32_t>(pd.vertices.size());
+    if (sp.count > core::max_polygon_vertices)
+      fail(pd.source, "a polygon has " + std::to_string(sp.count) + " vertices; at most 64");
+    sp.mode = pd.shading == shading_mode::flat ? core::shading::flat
+                                               : (pd.shading == shading_mode::phong ? core::shading::phong : core::shading::gouraud);
+    sp.lit = pd.lit;
+    sp.material = pd.lit ? static_cast<std::uint32_t>(pd.material) : 0;
+    for (const auto& v : pd.vertices) {
+      core::screen_polygon_vertex pv{};
+      pv.x = snap_coordinate(v.x);
+      pv.y = snap_coordinate(v.y);
+      pv.z = depth_to_raw(v.depth);
+      for (int c = 0; c < 3; ++c) pv.rgb[c] = to_q16(v.intensity[c]);
+      pv.normal = {to_q30(v.normal.x), to_q30(v.normal.y), to_q30(v.normal.z)};
+      polygon_vertices_.push_back(pv);
+    }
+    polygons_.push_back(sp);
+  }
+  link();
+}
+
+void quantised_scene::link() {
+  for (std::size_t i = 0; i < meshes_.size(); ++i) {
+    meshes_[i].vertices = mesh_vertices_[i].data();
+    meshes_[i].vertex_count = static_cast<std::uint32_t>(mesh_vertices_[i].size());
+    meshes_[i].faces = mesh_faces_[i].data();
+    meshes_[i].face_count = static_cast<std::uint32_t>(mesh_faces_[i].size());
+    meshes_[i].indices = mesh_indices_[i].data();
+  }
+  for (std::size_t i = 0; i < materials_.size(); ++i) materials_[i].table.g = tables_[i].data();
+  scene_.materials = materials_.data();
+  scene_.material_count = static_cast<std::uint32_t>(materials_.size());
+  scene_.lights = lights_.data();
+  scene_.polygon_lights = polygon_lights_.data();
+  scene_.light_count = static_cast<std::uint32_t>(lights_.size());
+  scene_.meshes = meshes_.data();
+  scene_.mesh_count = static_cast<std::uint32_t>(meshes_.size());
+  scene_.objects = objects_.data();
+  scene_.object_count = static_cast<std::uint32_t>(objects_.size());
+  scene_.polygons = polygons_.data();
+  scene_.polygon_count = static_cast<std::uint32_t>(polygons_.size());
+  scene_.polygon_vertices = polygon_vertices_.data();
+}
+
+std::uint32_t quantised_scene::max_mesh_vertices() const {
+  std::uint32_t m = 0;
+  for (const auto& v : mesh_vertices_) m = std::max(m, static_cast<std::uint32_t>(v.size()));
+  return m;
+}
+
+std::uint32_t quantised_scene::total_face_vertices() const {
+  std::uint32_t n = 0;
+  for (const auto& f : mesh_faces_)
+    for (const auto& fc : f) n += fc.count + core::clip_planes;
+  n += static_cast<std::uint32_t>(polygon_vertices_.size());
+  return n + core::max_polygon_vertices;
+}
+
+std::uint32_t quantised_scene::total_polygons() const {
+  std::uint32_t n = static_cast<std::uint32_t>(polygons_.size());
+  for (const auto& f : mesh_faces_) n += static_cast<std::uint32_t>(f.size());
+  return n;
+}
+
+core::features quantised_scene::needed_features(core::pixel_format format) const {
+  core::features f{};
+  f.flat = f.gouraud = f.phong = false;
+  for (const auto& o : objects_) {
+    f.flat |= o.mode == core::shading::flat;
+    f.gouraud |= o.mode == core::shading::gouraud;
+    f.phong |= o.mode == core::shading::phong;
+  }
+  for (const auto& p : polygons_) {
+    f.flat |= p.mode == core::shading::flat;
+    f.gouraud |= p.mode == core::shading::gouraud || (p.mode == core::shading::phong && !p.lit);
+    f.phong |= p.mode == core::shading::phong && p.lit;
+  }
+  f.specular = f.blinn = f.phong_specular = false;
+  for (const auto& m : materials_) {
+    f.blinn |= m.model == core::specular_model::blinn;
+    f.phong_specular |= m.model == core::specular_model::phong;
+  }
+  f.specular = f.blinn || f.phong_specular;
+  f.directional = f.point = false;
+  for (const auto& l : lights_) {
+    f.directional |= l.kind == core::light_kind::directional;
+    f.point |= l.kind == core::light_kind::point;
+  }
+  f.local_viewer = scene_.cam.local_viewer;
+  bool grey = true;
+  for (const auto& m : materials_)
+    grey = grey && m.ambient[0] == m.ambient[1] && m.ambient[1] == m.ambient[2] && m.diffuse[0] == m.diffuse[1] &&
+           m.diffuse[1] == m.diffuse[2];
+  for (const auto& l : lights_) grey = grey && l.intensity[0] == l.intensity[1] && l.intensity[1] == l.intensity[2];
+  for (const auto& v : polygon_vertices_) grey = grey && v.rgb[0] == v.rgb[1] && v.rgb[1] == v.rgb[2];
+  f.color = !grey;
+  f.depth_test = true;
+  f.format = format;
+  f.dither = format == core::pixel_format::rgb565 && scene_.out.dither;
+  f.screen_polygons = !polygons_.empty();
+  return f;
+}
+
+}  // namespace scanshade::sim
