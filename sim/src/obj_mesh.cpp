@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -120,10 +119,19 @@ scan_result scan_obj(const std::string& path) {
   return r;
 }
 
+// tinyobjloader writes "line 12" or "line: 12"; 0 when there is none.
 int line_in_message(const std::string& text) {
-  static const std::regex re(R"(line:? ?([0-9]+))");
-  std::smatch m;
-  return std::regex_search(text, m, re) ? std::stoi(m[1].str()) : 0;
+  for (auto at = text.find("line"); at != std::string::npos; at = text.find("line", at + 1)) {
+    std::size_t i = at + 4;
+    while (i < text.size() && (text[i] == ':' || text[i] == ' ')) ++i;
+    int line = 0;
+    bool digits = false;
+    for (; i < text.size() && text[i] >= '0' && text[i] <= '9' && line < 100000000; ++i, digits = true) {
+      line = line * 10 + (text[i] - '0');
+    }
+    if (digits) return line;
+  }
+  return 0;
 }
 
 }  // namespace
