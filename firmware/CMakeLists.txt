@@ -1,0 +1,36 @@
+# firmware/: scanshade-fw, its module presets and the systemd unit.
+
+add_library(scanshade_fw_config STATIC src/fw_config.cpp)
+target_include_directories(scanshade_fw_config PUBLIC src)
+target_link_libraries(scanshade_fw_config
+  PUBLIC scanshade_hal
+  PRIVATE tomlplusplus::tomlplusplus scanshade_warnings)
+
+add_executable(scanshade-fw src/main.cpp)
+target_link_libraries(scanshade-fw PRIVATE
+  scanshade_fw_config scanshade_hal_linux scanshade_panel_sim CLI11::CLI11 scanshade_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(scanshade-fw PRIVATE Threads::Threads)
+if(TARGET scanshade_render AND TARGET scanshade_scene)
+  target_link_libraries(scanshade-fw PRIVATE scanshade_render scanshade_scene)
+  target_compile_definitions(scanshade-fw PRIVATE SCANSHADE_FW_HAVE_RENDER=1)
+else()
+  message(STATUS "scanshade-fw: no scanshade_render yet, only the built-in test pattern")
+  target_compile_definitions(scanshade-fw PRIVATE SCANSHADE_FW_HAVE_RENDER=0)
+endif()
+target_compile_definitions(scanshade-fw PRIVATE
+  SCANSHADE_FW_PRESET_DIR="${CMAKE_INSTALL_FULL_DATADIR}/scanshade/presets"
+  SCANSHADE_FW_SOURCE_PRESET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/presets")
+
+# cmake --install: the binary, the presets, an example config and the unit.
+install(TARGETS scanshade-fw RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB SCANSHADE_FW_PRESETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/presets/*.toml)
+install(FILES ${SCANSHADE_FW_PRESETS} DESTINATION ${CMAKE_INSTALL_DATADIR}/scanshade/presets)
+set(SCANSHADE_FW_BIN ${CMAKE_INSTALL_FULL_BINDIR}/scanshade-fw)
+set(SCANSHADE_FW_CONF ${CMAKE_INSTALL_FULL_SYSCONFDIR}/scanshade/scanshade-fw.toml)
+configure_file(scanshade-fw.service.in ${CMAKE_CURRENT_BINARY_DIR}/scanshade-fw.service @ONLY)
+set(SCANSHADE_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
+  "where the systemd unit goes, relative to the install prefix")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scanshade-fw.service DESTINATION ${SCANSHADE_SYSTEMD_UNIT_DIR})
+install(FILES presets/st7789-240x240-hat.toml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/scanshade
+  RENAME scanshade-fw.toml.example)
