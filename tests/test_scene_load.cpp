@@ -563,6 +563,26 @@ TEST(ScreenPolygons, ConcaveIsSplitIntoConvexParts) {
   EXPECT_EQ(s.polygons[2].vertices.size(), 5u);
 }
 
+TEST(ScreenPolygons, StraightCornersOfASplitPolygonAreKept) {
+  // An L (clockwise on screen) with an extra corner half-way along its
+  // bottom edge and a repeated corner: every written vertex with its own
+  // intensity still appears in some part.
+  scratch dir;
+  const auto s = load_scene(dir.write("s.toml",
+                                      "[[polygon]]\n"
+                                      "vertices = [[0,0,0],[0,20,0],[10,20,0],[20,20,0],[20,10,0],[10,10,0],[10,0,0],[10,0,0]]\n"
+                                      "intensities = [[1,0,0],[2,0,0],[3,0,0],[4,0,0],[5,0,0],[6,0,0],[7,0,0],[8,0,0]]\n"));
+  ASSERT_EQ(s.polygons.size(), 2u);
+  std::set<double> seen;
+  std::size_t count = 0;
+  for (const auto& p : s.polygons) {
+    for (const auto& v : p.vertices) seen.insert(v.intensity.x);
+    count += p.vertices.size();
+  }
+  EXPECT_EQ(seen, (std::set<double>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(count, 8u + 2u);  // the diagonal's two ends appear in both parts
+}
+
 // --- primitives ----------------------------------------------------------------
 
 namespace {

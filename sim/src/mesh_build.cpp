@@ -120,9 +120,19 @@ std::vector<index_list> partition(const std::vector<glm::dvec2>& pts, bool merge
   std::vector<index_list> parts;
   if (merge && is_convex_2d(pts)) {
     parts.push_back(ring);
-  } else {
+  } else if (!merge) {
     parts = ear_clip_ccw(pts, ring);
-    if (merge) merge_convex(pts, parts);
+  } else {
+    // Which ears are cut first decides how well they merge: for small
+    // polygons try every starting corner and keep the fewest parts.
+    const std::size_t starts = n <= 48 ? n : 1;
+    for (std::size_t start = 0; start < starts; ++start) {
+      index_list rotated(ring.begin() + static_cast<std::ptrdiff_t>(start), ring.end());
+      rotated.insert(rotated.end(), ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(start));
+      auto candidate = ear_clip_ccw(pts, rotated);
+      merge_convex(pts, candidate);
+      if (start == 0 || candidate.size() < parts.size()) parts = std::move(candidate);
+    }
   }
   if (cw) {
     for (auto& part : parts) std::reverse(part.begin(), part.end());

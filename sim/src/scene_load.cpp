@@ -35,6 +35,9 @@ constexpr double max_world = 1e6;   // |coordinate| in world or object space
 constexpr double max_screen = 1e7;  // |x|, |y| of a screen-space polygon
 
 std::string number_text(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
+    return std::to_string(static_cast<long long>(v));
+  }
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
@@ -104,7 +107,8 @@ class table_reader {
     }
     if (!std::isfinite(v)) fail(n, name + " = " + describe(n) + " is not a finite number");
     if (!r.contains(v)) {
-      fail(n, name + " = " + describe(n) + (r.hi == inf ? " must be " : " is outside ") + r.text());
+      const bool interval = !r.lo_open && r.hi != inf;
+      fail(n, name + " = " + describe(n) + (interval ? " is outside " : " must be ") + r.text());
     }
     return v;
   }
@@ -432,7 +436,10 @@ object_desc read_object(const toml::table& t, const std::string& file, const fs:
   mesh_build_stats stats;
   o.mesh = build_mesh(soup, build, &stats);
   o.degenerate_faces_dropped = stats.dropped_degenerate;
-  if (o.mesh.faces.empty()) r.fail(r.line(), "the mesh has no face with a non-zero area");
+  if (o.mesh.faces.empty()) {
+    if (mesh_node) throw input_error((dir / *r.string("mesh")).string(), 0, "the mesh has no face with a non-zero area");
+    r.fail(r.line(), "the mesh has no face with a non-zero area");
+  }
   return o;
 }
 
@@ -499,13 +506,25 @@ void read_polygon(const toml::table& t, const std::string& file, int index,
     out.push_back(std::move(p));
     return;
   }
-  // Parts are cut from the polygon without its repeated and straight corners.
+  // Parts are cut from the polygon without its repeated and straight corners:
+  // first one corner of each run of equal points, then no corner on the line
+  // through its neighbours, until none is left.
   std::vector<std::uint32_t> kept;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const glm::dvec2 a = pts[(i + n - 1) % n], b = pts[i], c = pts[(i + 1) % n];
-    const glm::dvec2 e0 = b - a, e1 = c - b;
-    const double cr = e0.x * e1.y - e0.y * e1.x;
-    if (glm::length(e0) > 0.0 && std::abs(cr) > 1e-12 * glm::length(e0) * glm::length(e1)) kept.push_back(i);
+    if (kept.empty() || pts[i] != pts[kept.back()]) kept.push_back(i);
+  }
+  while (kept.size() > 1 && pts[kept.back()] == pts[kept.front()]) kept.pop_back();
+  for (bool changed = true; changed && kept.size() >= 3;) {
+    changed = false;
+    for (std::size_t i = 0, m = kept.size(); i < m; ++i) {
+      const glm::dvec2 a = pts[kept[(i + m - 1) % m]], b = pts[kept[i]], c = pts[kept[(i + 1) % m]];
+      const glm::dvec2 e0 = b - a, e1 = c - b;
+      if (std::abs(e0.x * e1.y - e0.y * e1.x) <= 1e-12 * glm::length(e0) * glm::length(e1)) {
+        kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+        break;
+      }
+    }
   }
   std::vector<glm::dvec2> kept_pts;
   for (auto i : kept) kept_pts.push_back(pts[i]);
@@ -514,10 +533,23 @@ void read_polygon(const toml::table& t, const std::string& file, int index,
     out.push_back(std::move(p));
     return;
   }
+  // Corners left out of the partition lie on a boundary edge between two
+  // kept corners; they go back into the part that has that edge, so their
+  // intensities and normals still shape the interpolation along it.
+  const std::size_t m = kept.size();
   for (const auto& part : parts) {
     screen_polygon_desc q = p;
     q.vertices.clear();
-    for (auto k : part) q.vertices.push_back(p.vertices[kept[k]]);
+    for (std::size_t i = 0; i < part.size(); ++i) {
+      const std::uint32_t a = part[i], b = part[(i + 1) % part.size()];
+      q.vertices.push_back(p.vertices[kept[a]]);
+      const bool forward = b == (a + 1) % m, backward = a == (b + 1) % m;
+      if (forward) {
+        for (std::size_t k = (kept[a] + 1) % n; k != kept[b]; k = (k + 1) % n) q.vertices.push_back(p.vertices[k]);
+      } else if (backward) {
+        for (std::size_t k = (kept[a] + n - 1) % n; k != kept[b]; k = (k + n - 1) % n) q.vertices.push_back(p.vertices[k]);
+      }
+    }
     out.push_back(std::move(q));
   }
 }
