@@ -21,3 +21,12 @@ target_link_libraries(scanshade_png PRIVATE PNG::PNG scanshade_warnings)
 add_library(scanshade_panel_sim src/panel_sim.cpp)
 target_include_directories(scanshade_panel_sim PUBLIC include)
 target_link_libraries(scanshade_panel_sim PUBLIC scanshade_hal PRIVATE scanshade_png scanshade_warnings)
+
+# The load-and-quantise boundary and the host facade over the core.
+add_library(scanshade_render src/quantise.cpp src/frame_renderer.cpp src/frame_image.cpp)
+target_include_directories(scanshade_render PUBLIC include)
+target_link_libraries(scanshade_render PUBLIC scanshade_core scanshade_scene glm::glm PRIVATE scanshade_warnings)
+
+add_executable(scanshade-sim src/main.cpp)
+target_link_libraries(scanshade-sim PRIVATE scanshade_render scanshade_png CLI11::CLI11 scanshade_warnings)
+install(TARGETS scanshade-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

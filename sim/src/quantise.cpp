@@ -86,7 +86,7 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     const glm::dvec3 h = glm::normalize(dir + glm::dvec3(0, 0, 1));
     l.direction = {to_q30(dir.x), to_q30(dir.y), to_q30(dir.z)};
     const bool h_ok = glm::length(dir + glm::dvec3(0, 0, 1)) > 1e-9;
-    l.half_vector = h_ok ? core::vec3_q30{to_q30(h.x), to_q30(h.y), to_q30(h.z)} : core::vec3_q30{0, 0, 0};
+    l.half_vector = h_ok ? scanshade::vec3_q30{to_q30(h.x), to_q30(h.y), to_q30(h.z)} : scanshade::vec3_q30{0, 0, 0};
     for (int i = 0; i < 3; ++i) {
       l.position[i] = to_q24(pos[i]);
       if (ld.intensity[i] > 64.0) fail(file, "a light intensity above 64 is outside the fixed-point range");
@@ -211,6 +211,8 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
                                                : (pd.shading == shading_mode::phong ? core::shading::phong : core::shading::gouraud);
     sp.lit = pd.lit;
     sp.material = pd.lit ? static_cast<std::uint32_t>(pd.material) : 0;
+    for (int c = 0; c < 3; ++c) sp.flat_rgb[c] = to_q16(pd.flat_intensity[c]);
+    sp.flat_normal = {to_q30(pd.flat_normal.x), to_q30(pd.flat_normal.y), to_q30(pd.flat_normal.z)};
     for (const auto& v : pd.vertices) {
       core::screen_polygon_vertex pv{};
       pv.x = snap_coordinate(v.x);

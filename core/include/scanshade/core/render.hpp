@@ -94,8 +94,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       }
       n = cn;
       const std::int64_t a2 = signed_area2(out, n);
-      if (a2 == 0 || (a2 < 0 && !ob.two_sided)) continue;
-      back = a2 < 0;
+      if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
+      back = a2 > 0;
     } else {
       // facing from the eye-space plane, then clip, project, snap
       ++em.stats->clipped;
@@ -134,7 +134,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         s.source = cv[k].source;
       }
       const std::int64_t a2 = signed_area2(out, n);
-      if (a2 == 0 || (a2 < 0) != back) continue;
+      if (a2 == 0 || (a2 > 0) != back) continue;
     }
     rec.back_face = back;
 
@@ -184,14 +184,12 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
     rec.material = sp.material;
     rec.object = sc.object_count + pi;
     rec.face = 0;
-    std::int64_t sum_n[3] = {0, 0, 0}, sum_c[3] = {0, 0, 0};
     for (std::uint32_t k = 0; k < n; ++k) {
       const screen_polygon_vertex& pv = sc.polygon_vertices[sp.first_vertex + k];
       screen_vertex& s = out[k];
       s.x = pv.x; s.y = pv.y; s.z = pv.z;
       s.n = pv.normal;
-      for (int j = 0; j < 3; ++j) { s.p[j] = 0; s.rgb[j] = pv.rgb[j]; sum_c[j] += pv.rgb[j]; }
-      sum_n[0] += pv.normal.x; sum_n[1] += pv.normal.y; sum_n[2] += pv.normal.z;
+      for (int j = 0; j < 3; ++j) { s.p[j] = 0; s.rgb[j] = pv.rgb[j]; }
       s.source = sp.first_vertex + k;
       if (sp.lit && sp.mode == shading::gouraud) {
         const rgb_q16 l = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], pv.normal, origin);
@@ -199,14 +197,8 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
       }
     }
     if (sp.mode == shading::flat) {
-      if (sp.lit) {
-        // normalised sum of the vertex normals (Q30 sums of at most 64 unit vectors)
-        const std::int64_t sq[3] = {sum_n[0] >> 6, sum_n[1] >> 6, sum_n[2] >> 6};
-        const vec3_q30 nn = normalise_q24<F.renormalise_newton>(sq).unit;
-        rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], nn, origin);
-      } else {
-        for (int j = 0; j < 3; ++j) rec.flat.c[j] = static_cast<std::int32_t>(div_round(sum_c[j], n));
-      }
+      if (sp.lit) rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], sp.flat_normal, origin);
+      else for (int j = 0; j < 3; ++j) rec.flat.c[j] = sp.flat_rgb[j];
     }
     em.commit(rec, n);
   }

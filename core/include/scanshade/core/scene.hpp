@@ -121,6 +121,8 @@ struct screen_polygon {
   shading mode;
   bool lit;
   std::uint32_t material;      // lit polygons
+  std::int32_t flat_rgb[3];    // flat, unlit: mean of the vertex intensities (Q16)
+  vec3_q30 flat_normal;        // flat, lit: normalised sum of the vertex normals
 };
 
 struct camera {

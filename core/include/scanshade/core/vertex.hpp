@@ -197,8 +197,9 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
   return n;
 }
 
-// Twice the signed area of a snapped polygon; > 0 for a face that winds
-// counter-clockwise seen from the front (clockwise on the y-down screen).
+// Twice the signed area of a snapped polygon in y-down screen coordinates:
+// < 0 for a face that winds counter-clockwise as seen (a front face), > 0
+// for one that winds clockwise as seen.
 constexpr std::int64_t signed_area2(const screen_vertex* v, std::uint32_t n) {
   std::int64_t a = 0;
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scanshade/core/features.hpp"
+#include "scanshade/core/frame.hpp"
 #include "scanshade/core/scene.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
