@@ -37,7 +37,11 @@ void write_png_rgb8(const std::string& path, int width, int height, const std::u
   if (width <= 0 || height <= 0 || !rgb) fail(path, "no image to write (empty size or no pixels)");
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string tmp = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
+  // A hidden sibling, ".NAME.XXXXXX" (built by append: GCC 12 -O3 warns
+  // -Wrestrict on "literal" + std::string).
+  std::string tmp_name(1, '.');
+  tmp_name.append(target.filename().string()).append(".XXXXXX");
+  std::string tmp = (dir / tmp_name).string();
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) fail(path, std::string("cannot create a temporary file in ") + dir.string() + ": " + std::strerror(errno));
   std::unique_ptr<std::FILE, file_closer> file(::fdopen(fd, "wb"));
