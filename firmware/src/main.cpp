@@ -189,6 +189,9 @@ struct run_options {
 int run(const fw::fw_config& cfg, const run_options& opt) {
   const hal::bus_clocks clocks{cfg.spi.command_hz ? cfg.spi.command_hz : cfg.spi.pixel_hz,
                                cfg.spi.pixel_hz};
+  // The scene first: a bad scene file is bad input whatever the hardware does.
+  const hal::panel_geometry geom = hal::compute_geometry(cfg.panel);
+  band_source source(cfg, geom.width, geom.height);
   std::unique_ptr<hal::spidev_link> spidev;
   std::unique_ptr<sim::panel_sim> simulated;
   hal::dbi_link* link = nullptr;
@@ -220,7 +223,6 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
     bus.set_log(&log);
   }
   hal::panel_device panel(bus, cfg.panel);
-  band_source source(cfg, panel.width(), panel.height());
   auto device_error = [&](const hal::status& s) {
     return exit_with{exit_device, s.message()};
   };
@@ -331,7 +333,7 @@ std::string find_preset(const std::string& name) {
 int main(int argc, char** argv) {
   CLI::App app{"scanshade-fw: render a scene to an SPI panel (or the simulated one)"};
   std::string config_path, preset, display, spi, scene, dirty, overlap;
-  std::optional<std::uint64_t> frames, first_frame;
+  std::optional<long long> frames, first_frame;
   std::optional<int> band_lines, rotation;
   std::optional<std::uint32_t> speed;
   run_options opt;
@@ -342,8 +344,8 @@ int main(int argc, char** argv) {
   app.add_option("--spi", spi, "SPI device, /dev/spidevB.C");
   app.add_option("--speed", speed, "SPI pixel clock in Hz");
   app.add_option("--scene", scene, "scene file, or \"pattern\" for the bring-up picture");
-  app.add_option("--frames", frames, "frames to show (0: until stopped)");
-  app.add_option("--frame", first_frame, "first animation frame");
+  app.add_option("--frames", frames, "frames to show (0: until stopped)")->check(CLI::Range(0LL, 1LL << 40));
+  app.add_option("--frame", first_frame, "first animation frame")->check(CLI::Range(0LL, 1LL << 40));
   app.add_option("--rotation", rotation, "0|90|180|270")->check(CLI::IsMember({0, 90, 180, 270}));
   app.add_option("--band-lines", band_lines, "scan lines per band")->check(CLI::Range(1, 320));
   app.add_option("--dirty", dirty, "off|rows|spans")->check(CLI::IsMember({"off", "rows", "spans"}));
@@ -382,8 +384,8 @@ int main(int argc, char** argv) {
     if (!spi.empty()) cfg.spi.device = spi;
     if (speed) cfg.spi.pixel_hz = *speed;
     if (!scene.empty()) cfg.scene = scene;
-    if (frames) cfg.frames = *frames;
-    if (first_frame) cfg.first_frame = *first_frame;
+    if (frames) cfg.frames = static_cast<std::uint64_t>(*frames);
+    if (first_frame) cfg.first_frame = static_cast<std::uint64_t>(*first_frame);
     if (rotation) cfg.panel.rotation = *rotation;
     if (band_lines) cfg.band_lines = *band_lines;
     if (!dirty.empty()) hal::parse_dirty_mode(dirty, cfg.dirty);

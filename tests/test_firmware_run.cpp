@@ -1,0 +1,187 @@
+// scanshade-fw end to end on the simulated panel: exit codes and messages,
+// the SPI log decodes to the frame shown, dirty mode, SIGTERM shutdown, and
+// a 20,000-frame soak with flat memory.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <thread>
+
+#include "scanshade/hal/spi_log.hpp"
+#include "scanshade/hal/test_pattern.hpp"
+#include "scanshade/sim/panel_sim.hpp"
+
+namespace fs = std::filesystem;
+using namespace scanshade;
+
+namespace {
+
+std::string firmware() {
+  if (const char* e = std::getenv("SCANSHADE_FW")) return e;
+  const fs::path self = fs::read_symlink("/proc/self/exe").parent_path();
+  for (const fs::path& p : {self / "../firmware/scanshade-fw", self / "fw/scanshade-fw",
+                           self / "firmware/scanshade-fw"})
+    if (fs::exists(p)) return fs::canonical(p).string();
+  return "scanshade-fw";
+}
+
+struct result {
+  int status = -1;
+  std::string out, err;
+};
+
+result run(const std::string& args) {
+  const std::string dir = testing::TempDir();
+  const std::string o = dir + "/fw_out.txt", e = dir + "/fw_err.txt";
+  result r;
+  const int rc = std::system((firmware() + " " + args + " >" + o + " 2>" + e).c_str());
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream fo(o), fe(e);
+  r.out.assign(std::istreambuf_iterator<char>(fo), {});
+  r.err.assign(std::istreambuf_iterator<char>(fe), {});
+  return r;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return -1;
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+std::vector<std::uint8_t> read_all(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+const std::string data = std::string(SCANSHADE_TEST_DATA) + "/fw/";
+
+}  // namespace
+
+TEST(FirmwareRun, MissingSpidevExitsThreeWithTheFix) {
+  const result r = run("--display st7789 --spi /dev/spidev9.9 --frames 1");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("error: /dev/spidev9.9", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("dtparam=spi=on"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(FirmwareRun, ConfigErrorsExitTwoAndWriteNothing) {
+  const std::string log = testing::TempDir() + "/fw_bad.log";
+  const std::string out = testing::TempDir() + "/fw_bad_frames";
+  fs::remove_all(out);
+  fs::remove(log);
+  const result r = run("--config " + data + "unknown_key.toml --display sim --frames 1 --spi-log " +
+                       log + " --out-dir " + out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("error: " + data + "unknown_key.toml:4: ", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(log));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("--frames -3").status, 2);
+  EXPECT_EQ(run("--display sim --scene " + data + "no_scene.toml --frames 1").status, 2);
+}
+
+TEST(FirmwareRun, SpiLogReplaysToTheFrameShown) {
+  const std::string log = testing::TempDir() + "/fw_replay.log";
+  const std::string out = testing::TempDir() + "/fw_replay";
+  fs::remove_all(out);
+  for (int rot : {0, 90, 180, 270}) {
+    SCOPED_TRACE(rot);
+    const result r = run("--config " + data + "sim_st7735.toml --rotation " + std::to_string(rot) +
+                         " --frames 5 --frame 40 --spi-log " + log + " --out-dir " + out + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out + "/frame-0004.png"));
+    EXPECT_EQ(json_number(r.out, "protocol_faults"), 0);
+    std::vector<hal::spi_record> recs;
+    ASSERT_TRUE(hal::parse_spi_log(read_all(log), recs));
+    // The log as a logic analyser saw it, fed to a fresh panel of the same module.
+    hal::panel_config c;
+    c.model = hal::controller::st7735;
+    c.width = 128;
+    c.height = 160;
+    c.offset_x = 2;
+    c.offset_y = 1;
+    c.order = hal::colour_order::bgr;
+    sim::panel_sim_config sc = sim::sim_config_for(c, {});
+    sc.reset_line = false;
+    sim::panel_sim panel(sc);
+    ASSERT_TRUE(panel.set_backlight(true).ok());
+    std::size_t i = 0;
+    for (; i < recs.size(); ++i) {
+      // Stop before the shutdown (DISPOFF, SLPIN) so the picture is still on.
+      if (recs[i].level == hal::dc_level::command && recs[i].bytes.size() == 1 &&
+          recs[i].bytes[0] == hal::dcs::dispoff)
+        break;
+      ASSERT_TRUE(panel.transfer(recs[i].level, recs[i].bytes, hal::clock_class::pixel).ok());
+      panel.delay_us(200'000);  // the log has no timing
+    }
+    ASSERT_EQ(recs.size() - i, 2u);  // DISPOFF, SLPIN
+    EXPECT_EQ(recs.back().bytes[0], hal::dcs::slpin);
+    int w, h;
+    const auto seen = panel.view_rgb565(rot, w, h);
+    std::vector<std::uint16_t> expected(static_cast<std::size_t>(w) * h);
+    hal::test_pattern_band(expected.data(), 0, h, w, h, 44);
+    EXPECT_EQ(seen, expected);
+  }
+}
+
+TEST(FirmwareRun, DirtyModeSendsFewerBytes) {
+  const result full = run("--display sim --frames 40 --dirty off --json");
+  const result dirty = run("--display sim --frames 40 --dirty spans --json");
+  const result rows = run("--display sim --frames 40 --dirty rows --json");
+  ASSERT_EQ(full.status, 0) << full.err;
+  ASSERT_EQ(dirty.status, 0) << dirty.err;
+  ASSERT_EQ(rows.status, 0) << rows.err;
+  const double f = json_number(full.out, "spi_bytes_per_frame");
+  const double d = json_number(dirty.out, "spi_bytes_per_frame");
+  const double r = json_number(rows.out, "spi_bytes_per_frame");
+  EXPECT_GT(f, 115200);
+  EXPECT_LT(d * 4, f) << dirty.out;
+  EXPECT_LT(d, r);
+  EXPECT_LT(r, f);
+  for (const char* key : {"frames", "fps", "render_ms_per_frame", "spi_bytes_per_frame", "spi_ms_per_frame"})
+    EXPECT_GE(json_number(full.out, key), 0) << key;
+}
+
+TEST(FirmwareRun, SigtermFinishesTheBandSleepsThePanelAndExitsZero) {
+  const std::string log = testing::TempDir() + "/fw_term.log";
+  fs::remove(log);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    const std::string fw = firmware();
+    execl(fw.c_str(), fw.c_str(), "--display", "sim", "--frames", "0", "--spi-log", log.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  kill(pid, SIGTERM);
+  int st = 0;
+  ASSERT_EQ(waitpid(pid, &st, 0), pid);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 0);
+  std::vector<hal::spi_record> recs;
+  ASSERT_TRUE(hal::parse_spi_log(read_all(log), recs));
+  ASSERT_GE(recs.size(), 4u);
+  EXPECT_EQ(recs[recs.size() - 2].bytes, std::vector<std::uint8_t>{hal::dcs::dispoff});
+  EXPECT_EQ(recs.back().bytes, std::vector<std::uint8_t>{hal::dcs::slpin});
+}
+
+TEST(FirmwareRun, SoakTwentyThousandFramesWithFlatMemory) {
+  const result r = run("--config " + data + "sim_st7735.toml --frames 20000 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json_number(r.out, "frames"), 20000);
+  EXPECT_EQ(json_number(r.out, "protocol_faults"), 0);
+  const double first = json_number(r.out, "rss_kb_first_frame");
+  const double end = json_number(r.out, "rss_kb_end");
+  EXPECT_GT(first, 0);
+  EXPECT_LT(end - first, 256) << r.out;  // kB: nothing grows per frame
+}
