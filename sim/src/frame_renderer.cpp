@@ -1,5 +1,6 @@
 #include "scanshade/sim/frame_renderer.hpp"
 
+#include <stdexcept>
 #include <vector>
 
 #include "scanshade/core/render.hpp"
@@ -19,7 +20,11 @@ struct frame_renderer::impl {
   core::frame_memory mem{};
   int band_lines = 0;
 
-  impl(const scene_desc& d, render_options o) : q(d), options(o) {
+  core::frame_geometry geo{};
+  const char* name = "generic";
+  frame_stats (impl::*run_fn)(std::uint64_t, const std::function<void(const band_view&)>&) = nullptr;
+
+  impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table}), options(o) {
     const core::scene& s = q.scene();
     band_lines = o.band_lines <= 0 || o.band_lines > s.out.height ? s.out.height : o.band_lines;
     const auto bands = static_cast<std::uint32_t>((s.out.height + band_lines - 1) / band_lines);
@@ -43,7 +48,7 @@ struct frame_renderer::impl {
   frame_stats run(std::uint64_t frame, const std::function<void(const band_view&)>& sink) {
     const core::scene& s = q.scene();
     core::frame_stats st{};
-    const core::frame_geometry geo = core::build_frame<F>(s, frame, mem, static_cast<std::uint32_t>(band_lines), st);
+    geo = core::build_frame<F>(s, frame, mem, static_cast<std::uint32_t>(band_lines), st);
     void* color = F.format == core::pixel_format::rgb565 ? static_cast<void*>(color565.data()) : static_cast<void*>(color888.data());
     for (std::uint32_t b = 0; b < geo.band_count; ++b) {
       const int y0 = static_cast<int>(b) * band_lines;
@@ -56,15 +61,101 @@ struct frame_renderer::impl {
   }
 };
 
+namespace {
+
+// Features with a numeric configuration and format applied.
+constexpr core::features with(core::features f, core::pixel_format fmt, int span_bits, int newton) {
+  f.format = fmt;
+  if (fmt == core::pixel_format::rgb888) f.dither = false;
+  f.span_bits = span_bits;
+  f.renormalise_newton = newton;
+  return f;
+}
+
+// Built-in specialised feature sets: a scene whose needs fit one of these
+// runs code with everything else compiled out.
+constexpr core::features gouraud_directional = [] {
+  core::features f;
+  f.flat = f.phong = false;
+  f.blinn = false;
+  f.point = false;
+  f.local_viewer = false;
+  f.dither = false;
+  f.screen_polygons = false;
+  return f;
+}();
+constexpr core::features phong_directional = [] {
+  core::features f;
+  f.flat = f.gouraud = false;
+  f.point = false;
+  f.local_viewer = false;
+  f.dither = false;
+  f.screen_polygons = false;
+  return f;
+}();
+
+constexpr bool covers(const core::features& have, const core::features& need) {
+  auto ok = [](bool h, bool n) { return h || !n; };
+  return ok(have.flat, need.flat) && ok(have.gouraud, need.gouraud) && ok(have.phong, need.phong) &&
+         ok(have.specular, need.specular) && ok(have.blinn, need.blinn) && ok(have.phong_specular, need.phong_specular) &&
+         ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
+         ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
+         ok(have.screen_polygons, need.screen_polygons) && have.format == need.format;
+}
+
+using run_ptr = frame_stats (frame_renderer::impl::*)(std::uint64_t, const std::function<void(const band_view&)>&);
+
+template <core::pixel_format Fmt, int SpanBits, int Newton>
+run_ptr pick(const core::features& need, bool specialise, const char*& name) {
+  constexpr core::features g = with(core::features{}, Fmt, SpanBits, Newton);
+  constexpr core::features gd = with(gouraud_directional, Fmt, SpanBits, Newton);
+  constexpr core::features pd = with(phong_directional, Fmt, SpanBits, Newton);
+  if (specialise && covers(gd, need)) { name = "gouraud-directional"; return &frame_renderer::impl::run<gd>; }
+  if (specialise && covers(pd, need)) { name = "phong-directional"; return &frame_renderer::impl::run<pd>; }
+  name = "generic";
+  return &frame_renderer::impl::run<g>;
+}
+
+template <core::pixel_format Fmt>
+run_ptr pick_numeric(const numeric_config& n, const core::features& need, bool specialise, const char*& name) {
+  if (n.newton_steps == 2) {
+    switch (n.span_bits) {
+      case 8: return pick<Fmt, 8, 2>(need, specialise, name);
+      case 12: return pick<Fmt, 12, 2>(need, specialise, name);
+      case 16: return pick<Fmt, 16, 2>(need, specialise, name);
+      case 20: return pick<Fmt, 20, 2>(need, specialise, name);
+      default: break;
+    }
+  } else if (n.span_bits == 16) {
+    if (n.newton_steps == 0) return pick<Fmt, 16, 0>(need, specialise, name);
+    if (n.newton_steps == 1) return pick<Fmt, 16, 1>(need, specialise, name);
+  }
+  throw std::invalid_argument("numeric configuration not built in: span_bits 8/12/16/20 with 2 Newton steps, "
+                              "or span_bits 16 with 0/1/2 Newton steps");
+}
+
+}  // namespace
+
 frame_renderer::frame_renderer(const scene_desc& scene, render_options options)
-    : impl_(std::make_unique<impl>(scene, options)) {}
+    : impl_(std::make_unique<impl>(scene, options)) {
+  const core::pixel_format fmt = options.format == pixel_format::rgb565 ? core::pixel_format::rgb565 : core::pixel_format::rgb888;
+  const core::features need = impl_->q.needed_features(fmt);
+  impl_->run_fn = fmt == core::pixel_format::rgb565
+                      ? pick_numeric<core::pixel_format::rgb565>(options.numeric, need, options.specialise, impl_->name)
+                      : pick_numeric<core::pixel_format::rgb888>(options.numeric, need, options.specialise, impl_->name);
+}
 frame_renderer::~frame_renderer() = default;
 int frame_renderer::width() const { return impl_->q.scene().out.width; }
 int frame_renderer::height() const { return impl_->q.scene().out.height; }
 
 frame_stats frame_renderer::render(std::uint64_t frame, const std::function<void(const band_view&)>& sink) {
-  if (impl_->options.format == pixel_format::rgb565) return impl_->run<core::generic_rgb565>(frame, sink);
-  return impl_->run<core::generic_rgb888>(frame, sink);
+  return (impl_.get()->*(impl_->run_fn))(frame, sink);
 }
+
+frame_geometry_view frame_renderer::last_geometry() const {
+  return {&impl_->q.scene(), impl_->polygons.data(), impl_->geo.polygon_count, impl_->screen_vertices.data()};
+}
+
+const char* frame_renderer::instantiation() const { return impl_->name; }
 
 }  // namespace scanshade::sim

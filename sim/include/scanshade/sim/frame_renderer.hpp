@@ -13,9 +13,20 @@ namespace scanshade::sim {
 
 enum class pixel_format : std::uint8_t { rgb565, rgb888 };
 
+// The numeric configuration of the core (what the error-against-run-time
+// report varies). Defaults are the shipped configuration.
+struct numeric_config {
+  int span_bits = 16;                 // fraction bits of intensities along spans: 8, 12, 16 or 20
+  int newton_steps = 2;               // Newton steps of the per-pixel 1/sqrt: 0, 1 or 2
+  std::uint32_t specular_table = 1024;  // entries of the specular power table
+  bool operator==(const numeric_config&) const = default;
+};
+
 struct render_options {
   pixel_format format = pixel_format::rgb565;
   int band_lines = 0;  // 0: the whole frame in one band
+  numeric_config numeric{};
+  bool specialise = true;  // use an instantiation with only the features the scene needs, when one is built in
 };
 
 // One band of finished pixels. For rgb565 `pixels` holds uint16_t values in
@@ -35,6 +46,23 @@ struct frame_stats {
   std::uint64_t pixels_shaded = 0;   // pixels that passed the depth test and were written
 };
 
+}  // namespace scanshade::sim
+namespace scanshade::core {
+struct scene;
+struct polygon_record;
+struct screen_vertex;
+}  // namespace scanshade::core
+namespace scanshade::sim {
+
+// What the vertex stage produced for the last rendered frame: the snapped
+// polygons the references and tests read (valid until the next render).
+struct frame_geometry_view {
+  const core::scene* scene = nullptr;
+  const core::polygon_record* polygons = nullptr;
+  std::uint32_t polygon_count = 0;
+  const core::screen_vertex* vertices = nullptr;
+};
+
 class frame_renderer {
  public:
   frame_renderer(const scene_desc& scene, render_options options);
@@ -49,8 +77,13 @@ class frame_renderer {
   // and calls `sink` once per band, top to bottom.
   frame_stats render(std::uint64_t frame, const std::function<void(const band_view&)>& sink);
 
- private:
+  frame_geometry_view last_geometry() const;
+  // Name of the core instantiation in use ("generic" or a specialised one).
+  const char* instantiation() const;
+
   struct impl;
+
+ private:
   std::unique_ptr<impl> impl_;
 };
 
