@@ -140,6 +140,43 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
         dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(da[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
       }
       constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
+      // Fast path: when both ends of the span are inside 0..255 (and depth in
+      // range), every value between is too, so the loop needs no clamping.
+      const std::int64_t last = xb - xa;
+      bool in_range = F.format == pixel_format::rgb565 && !(F.dither && dither);
+      for (int k = 0; k < 3 && in_range; ++k) {
+        const std::int64_t e = std::int64_t{c[k]} + last * dc[k];
+        constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
+        in_range = c[k] >= -half && c[k] <= hi && e >= -half && e <= hi;
+      }
+      if constexpr (F.depth_test) {
+        const std::int64_t ze = std::int64_t{z} + last * dz;
+        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
+        in_range = in_range && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
+      }
+      if constexpr (F.format == pixel_format::rgb565) {
+        if (in_range) {
+          auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
+          std::int32_t r = c[0] + half, g = c[1] + half, b = c[2] + half;
+          std::int32_t zz = z + (1 << (depth_span_bits - 1));
+          for (int x = xa; x <= xb; ++x) {
+            if constexpr (F.depth_test) {
+              const auto z16 = static_cast<std::uint16_t>(zz >> depth_span_bits);
+              if (z16 < zrow[x]) {
+                zrow[x] = z16;
+                px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+                ++written;
+              }
+            } else {
+              px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+              ++written;
+            }
+            zz += dz; r += dc[0]; g += dc[1]; b += dc[2];
+          }
+          ctx.stats->pixels_shaded += written;
+          return;
+        }
+      }
       for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {
         if (!depth_pass(x)) continue;
         store_pixel<F>(t, x, row, clamp_u8((c[0] + half) >> sb), clamp_u8((c[1] + half) >> sb),

@@ -7,11 +7,23 @@
 
 namespace scanshade {
 
+namespace detail {
+// The common case: the product fits 62 bits, so 64-bit arithmetic is exact.
+constexpr bool product_fits(std::int64_t a, std::int64_t b, std::int64_t& p) {
+  return !__builtin_mul_overflow(a, b, &p) && p < (std::int64_t{1} << 62) && p > -(std::int64_t{1} << 62);
+}
+}  // namespace detail
+
 #if defined(__SIZEOF_INT128__)
 __extension__ typedef __int128 int128_native;
 
 // round(a * b / 2^s), ties away from zero, saturated; 0 <= s < 127.
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
+  if (std::int64_t q = 0; detail::product_fits(a, b, q)) {
+    if (s <= 0) return q;
+    const std::int64_t half = std::int64_t{1} << (s - 1);
+    return q >= 0 ? (q + half) >> s : -((-q + half) >> s);
+  }
   int128_native p = static_cast<int128_native>(a) * b;
   const bool neg = p < 0;
   if (neg) p = -p;
@@ -23,6 +35,8 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
 
 // round(a * b / c) for c > 0, ties away from zero, saturated.
 constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_t c) {
+  if (std::int64_t q = 0; detail::product_fits(a, b, q) && c < (std::int64_t{1} << 62))
+    return q >= 0 ? (q + c / 2) / c : -((-q + c / 2) / c);
   int128_native p = static_cast<int128_native>(a) * b;
   const bool neg = p < 0;
   if (neg) p = -p;
