@@ -1,0 +1,203 @@
+// Integer maths (core/math.hpp): sine and cosine of exact integer angles
+// against std::sin / std::cos, the frame angle for huge frame numbers,
+// reciprocal square root and reciprocal against double over sweeps, isqrt,
+// and the Q30 vector dot products. Bounds are measured, then asserted a
+// little above the measurement.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+
+#include "scanshade/core/math.hpp"
+
+namespace {
+
+using namespace scanshade;
+constexpr double two30 = 1073741824.0;
+__extension__ typedef __int128 i128;
+__extension__ typedef unsigned __int128 u128;
+
+// max |sin - std::sin| (and cos) in units of 1, over the given angles
+struct sc_error {
+  double s = 0, c = 0;
+};
+sc_error measure(std::int64_t udeg, sc_error e) {
+  const sin_cos_q30 r = sin_cos(udeg);
+  // reduced exactly first: long double cannot hold a huge angle in radians to 1e-9
+  std::int64_t red = udeg % micro_degrees_per_turn;
+  if (red < 0) red += micro_degrees_per_turn;
+  const long double rad = static_cast<long double>(red) * 3.14159265358979323846264338327950288L / 180e6L;
+  e.s = std::max(e.s, static_cast<double>(std::fabs(r.s / static_cast<long double>(two30) - std::sin(rad))));
+  e.c = std::max(e.c, static_cast<double>(std::fabs(r.c / static_cast<long double>(two30) - std::cos(rad))));
+  return e;
+}
+
+TEST(SinCos, AgainstStdOverATurn) {
+  sc_error e;
+  for (std::int64_t a = 0; a < micro_degrees_per_turn; a += 3'599) e = measure(a, e);  // ~100,000 angles
+  // octant edges and quadrant boundaries, where the reduction switches
+  for (std::int64_t k = -16; k <= 16; ++k)
+    for (std::int64_t d = -3; d <= 3; ++d) e = measure(k * 45'000'000 + d, e);
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 100000; ++i) e = measure(static_cast<std::int64_t>(rng() >> 1) - (std::int64_t{1} << 62), e);
+  std::printf("sin_cos max error: sin %.3g cos %.3g (2^-30 = %.3g)\n", e.s, e.c, 1.0 / two30);
+  // measured: 1.48e-9 (sin), 1.41e-9 (cos), 1.6 LSB of Q30; bound a little above it
+  EXPECT_LT(e.s, 2e-9);
+  EXPECT_LT(e.c, 2e-9);
+}
+
+TEST(SinCos, ExactValues) {
+  for (std::int64_t k = -8; k <= 8; ++k) {
+    const sin_cos_q30 r = sin_cos(k * 90'000'000);
+    const std::int64_t q = ((k % 4) + 4) % 4;
+    const std::int32_t s = q == 1 ? q30_one : (q == 3 ? -q30_one : 0);
+    const std::int32_t c = q == 0 ? q30_one : (q == 2 ? -q30_one : 0);
+    EXPECT_NEAR(r.s, s, 2) << k;
+    EXPECT_NEAR(r.c, c, 2) << k;
+  }
+  const sin_cos_q30 r30 = sin_cos(30'000'000);
+  EXPECT_NEAR(r30.s, q30_one / 2, 4);
+  // sin^2 + cos^2 = 1 within a few LSB
+  for (std::int64_t a = 0; a < micro_degrees_per_turn; a += 1'234'567) {
+    const sin_cos_q30 r = sin_cos(a);
+    const std::int64_t n = std::int64_t{r.s} * r.s + std::int64_t{r.c} * r.c;
+    EXPECT_NEAR(static_cast<double>(n) / (two30 * two30), 1.0, 8.0 / two30) << a;
+  }
+  static_assert(sin_cos(0).s == 0 && sin_cos(0).c == q30_one);
+}
+
+TEST(SinCos, PeriodicAndOddEven) {
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 20000; ++i) {
+    const auto a = static_cast<std::int64_t>(rng() % 1'000'000'000'000ull);
+    const sin_cos_q30 r = sin_cos(a), p = sin_cos(a + 7 * micro_degrees_per_turn), m = sin_cos(-a);
+    ASSERT_EQ(r.s, p.s);
+    ASSERT_EQ(r.c, p.c);
+    ASSERT_NEAR(m.s, -r.s, 1);
+    ASSERT_NEAR(m.c, r.c, 1);
+  }
+}
+
+TEST(AngleAtFrame, ExactForHugeFrames) {
+  auto exact = [](std::int64_t base, std::int64_t rate, std::uint64_t frame) {
+    const i128 t = static_cast<i128>(base) + static_cast<i128>(rate) * static_cast<i128>(frame);
+    i128 r = t % micro_degrees_per_turn;
+    if (r < 0) r += micro_degrees_per_turn;
+    return static_cast<std::int64_t>(r);
+  };
+  EXPECT_EQ(angle_at_frame(0, 3'000'000, 100'000), (3'000'000ll * 100'000) % micro_degrees_per_turn);
+  EXPECT_EQ(angle_at_frame(0, 3'000'000, 120), 0);
+  EXPECT_EQ(angle_at_frame(-1, 0, 0), micro_degrees_per_turn - 1);
+  EXPECT_EQ(angle_at_frame(0, -1, 1), micro_degrees_per_turn - 1);
+  EXPECT_EQ(angle_at_frame(0, 1, UINT64_MAX), exact(0, 1, UINT64_MAX));
+  EXPECT_EQ(angle_at_frame(0, 1'000'000, UINT64_MAX), exact(0, 1'000'000, UINT64_MAX));
+  EXPECT_EQ(angle_at_frame(INT64_MAX, INT64_MAX, UINT64_MAX), exact(INT64_MAX, INT64_MAX, UINT64_MAX));
+  EXPECT_EQ(angle_at_frame(INT64_MIN, INT64_MIN, UINT64_MAX), exact(INT64_MIN, INT64_MIN, UINT64_MAX));
+  std::mt19937_64 rng(9);
+  for (int i = 0; i < 100000; ++i) {
+    const auto base = static_cast<std::int64_t>(rng());
+    const auto rate = static_cast<std::int64_t>(rng()) >> (rng() % 64);
+    const std::uint64_t frame = rng() >> (rng() % 64);
+    const std::int64_t a = angle_at_frame(base, rate, frame);
+    ASSERT_EQ(a, exact(base, rate, frame)) << base << " + " << rate << " * " << frame;
+  }
+}
+
+TEST(Isqrt, FloorOfTheSquareRoot) {
+  for (std::uint64_t v = 0; v < 200000; ++v) {
+    const std::uint64_t r = isqrt_u64(v);
+    ASSERT_LE(r * r, v);
+    ASSERT_GT((r + 1) * (r + 1), v);
+  }
+  std::mt19937_64 rng(10);
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t v = rng() >> (rng() % 64);
+    const std::uint64_t r = isqrt_u64(v);
+    ASSERT_LE(static_cast<u128>(r) * r, v) << v;
+    ASSERT_GT(static_cast<u128>(r + 1) * (r + 1), v) << v;
+  }
+  EXPECT_EQ(isqrt_u64(UINT64_MAX), 4294967295u);
+  EXPECT_EQ(isqrt_u64((std::uint64_t{1} << 62)), std::uint64_t{1} << 31);
+  EXPECT_EQ(isqrt_u64((std::uint64_t{1} << 62) - 1), (std::uint64_t{1} << 31) - 1);
+  for (std::uint64_t k = 1; k < (std::uint64_t{1} << 32); k = k * 3 + 1) {
+    EXPECT_EQ(isqrt_u64(k * k), k);
+    EXPECT_EQ(isqrt_u64(k * k - 1), k - 1);
+  }
+}
+
+template <int FX, int FO, int Steps = 2>
+double rsqrt_rel_error(std::uint64_t x) {
+  const std::int64_t y = rsqrt_fixed<FX, FO, Steps>(x);
+  const long double exact = std::ldexp(1.0L, FO) / std::sqrt(std::ldexp(static_cast<long double>(x), -FX));
+  // beyond the result's own rounding to an integer (half an output LSB)
+  const long double err = std::fabs(static_cast<long double>(y) - exact) - 0.5L;
+  return err > 0 ? static_cast<double>(err / exact) : 0.0;
+}
+
+TEST(RsqrtFixed, RelativeErrorOverASweep) {
+  double e60 = 0, e30 = 0, e1 = 0;
+  std::mt19937_64 rng(11);
+  // Q60 unit-length-ish inputs (renormalising interpolated normals), and Q30
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t x60 = (std::uint64_t{1} << 59) + rng() % (std::uint64_t{3} << 60);  // 0.5 .. 3.5
+    e60 = std::max(e60, rsqrt_rel_error<60, 30>(x60));
+    const std::uint64_t x30 = (rng() >> (rng() % 60)) | 1;  // any magnitude
+    if (x30 >= (std::uint64_t{1} << 10)) e30 = std::max(e30, rsqrt_rel_error<30, 30>(x30));
+    e1 = std::max(e1, rsqrt_rel_error<60, 30, 1>(x60));
+  }
+  // every seed cell edge
+  for (std::uint64_t m = 64; m <= 256; ++m)
+    for (int d = -1; d <= 1; ++d) {
+      const std::uint64_t x = (m << 54) + static_cast<std::uint64_t>(d);
+      if (x < (std::uint64_t{1} << 62)) e60 = std::max(e60, rsqrt_rel_error<60, 30>(x));
+    }
+  std::printf("rsqrt_fixed relative error: Q60 in %.3g (2^%.1f), Q30 in %.3g (2^%.1f), one Newton step %.3g\n", e60,
+              std::log2(e60), e30, std::log2(e30), e1);
+  // measured beyond the output's own rounding: 2^-29.2 (Q60 in), 2^-28.9 (Q30 in,
+  // slightly above the 2^-29 the header states), 2.26e-5 with one Newton step
+  EXPECT_LT(e60, std::ldexp(1.0, -28));
+  EXPECT_LT(e30, std::ldexp(1.0, -28));
+  EXPECT_LT(e1, 3e-5);
+  EXPECT_EQ((rsqrt_fixed<60, 30>(0)), 0);
+  EXPECT_NEAR(static_cast<double>(rsqrt_fixed<60, 30>(std::uint64_t{1} << 60)), two30, 1.0);
+  EXPECT_NEAR(static_cast<double>(rsqrt_fixed<60, 30>(std::uint64_t{1} << 62)), two30 / 2, 1.0);
+  EXPECT_NEAR(static_cast<double>(rsqrt_fixed<30, 30>(std::uint64_t{4} << 30)), two30 / 2, 1.0);
+}
+
+template <int FX, int FO>
+double recip_rel_error(std::uint64_t x) {
+  const std::int64_t y = reciprocal_fixed<FX, FO>(x);
+  const long double exact = std::ldexp(1.0L, FO + FX) / static_cast<long double>(x);
+  const long double err = std::fabs(static_cast<long double>(y) - exact) - 0.5L;  // beyond the output rounding
+  return err > 0 ? static_cast<double>(err / exact) : 0.0;
+}
+
+TEST(ReciprocalFixed, RelativeErrorOverASweep) {
+  double e = 0;
+  std::mt19937_64 rng(12);
+  for (int i = 0; i < 200000; ++i) {
+    // Q16 denominators from 1/64 to 2^20 (attenuation 1 / (c0 + c1 d + c2 d^2))
+    const std::uint64_t x = (std::uint64_t{1} << 10) + (rng() >> (rng() % 28 + 28));
+    if (x > (std::uint64_t{1} << 36)) continue;
+    e = std::max(e, recip_rel_error<16, 30>(x));
+  }
+  for (std::uint64_t m = 128; m <= 256; ++m)
+    for (int d = -1; d <= 1; ++d) e = std::max(e, recip_rel_error<16, 30>(((m << 54) >> 30) + static_cast<std::uint64_t>(d)));
+  std::printf("reciprocal_fixed<16,30> relative error: %.3g (2^%.1f)\n", e, std::log2(e));
+  EXPECT_LT(e, std::ldexp(1.0, -28));  // measured 2^-29.5
+  EXPECT_EQ((reciprocal_fixed<16, 30>(65536)), std::int64_t{1} << 30);
+  EXPECT_EQ((reciprocal_fixed<16, 30>(0)), INT64_MAX);
+  EXPECT_NEAR(static_cast<double>(reciprocal_fixed<16, 30>(3 * 65536)), two30 / 3, 1.0);
+}
+
+TEST(Dot, Q30AndQ60) {
+  const vec3_q30 x{q30_one, 0, 0}, d{q30_one / 2, q30_one / 2, -q30_one / 2};
+  EXPECT_EQ(dot_q30(x, x), q30_one);
+  EXPECT_EQ(dot_q30(x, d), q30_one / 2);
+  EXPECT_EQ(dot_q60(d, d), 3 * (std::int64_t{1} << 58));
+  EXPECT_EQ(dot_q30(vec3_q30{1, 0, 0}, vec3_q30{-(1 << 29), 0, 0}), -1);  // -0.5 LSB -> -1 (away from zero)
+}
+
+}  // namespace
