@@ -25,3 +25,4 @@ scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scansh
 # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
 set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
 scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
+scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
