@@ -27,6 +27,18 @@ add_library(scanshade_render src/quantise.cpp src/frame_renderer.cpp src/frame_i
 target_include_directories(scanshade_render PUBLIC include)
 target_link_libraries(scanshade_render PUBLIC scanshade_core scanshade_scene glm::glm PRIVATE scanshade_warnings)
 
+# The double-precision references (same-model and ideal), the comparison and
+# the error-against-run-time report.
+add_library(scanshade_reference src/reference.cpp src/report.cpp)
+target_include_directories(scanshade_reference PUBLIC include)
+target_link_libraries(scanshade_reference PUBLIC scanshade_render glm::glm PRIVATE scanshade_warnings)
+
 add_executable(scanshade-sim src/main.cpp)
-target_link_libraries(scanshade-sim PRIVATE scanshade_render scanshade_png CLI11::CLI11 scanshade_warnings)
+target_link_libraries(scanshade-sim PRIVATE scanshade_render scanshade_reference scanshade_png CLI11::CLI11 scanshade_warnings)
 install(TARGETS scanshade-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Frame-time benchmarks (Google Benchmark); never run as a test.
+find_package(benchmark REQUIRED)
+add_executable(scanshade-bench src/bench_render.cpp)
+target_link_libraries(scanshade-bench PRIVATE scanshade_render benchmark::benchmark scanshade_warnings)
+target_compile_definitions(scanshade-bench PRIVATE SCANSHADE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
