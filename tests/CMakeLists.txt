@@ -26,3 +26,5 @@ scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scansh
 set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
 scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
+scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)
+scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference scanshade_scene)
