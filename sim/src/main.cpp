@@ -168,7 +168,7 @@ struct report_args {
   bool json = false;
   std::string markdown;
   std::string plot;
-  int timed_frames = 9;
+  int timed_frames = 31;
   std::string command;  // what produced the report, for the Markdown (default: this command line)
 };
 

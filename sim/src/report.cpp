@@ -117,7 +117,7 @@ std::string report_markdown(const std::vector<report_row>& rows, const std::stri
     << "Generated, not hand-typed: every figure below was produced by\n\n    " << command << "\n\n"
     << "on " << machine << ".\n\n"
     << "Each row renders one scene in one shading mode with one numeric configuration of the core.\n"
-    << "`ms_per_frame` is the median of " << (rows.empty() ? 9 : rows.front().timed_frames)
+    << "`ms_per_frame` is the median of " << (rows.empty() ? 31 : rows.front().timed_frames)
     << " timed rgb565 renders of the frame (after one warm-up; host CPU, not the board).\n"
     << "Errors are in 8-bit LSB over the three channels of the pixels both renderers cover, the core's rgb888\n"
     << "intensities against unrounded double-precision references drawn on the core's snapped geometry:\n"

@@ -36,7 +36,7 @@ struct report_row {
 // One row: `scene` already has the mode applied. `timed` renders (>= 5) after
 // one warm-up.
 report_row measure_row(const scene_desc& scene, const std::string& scene_name, const std::string& mode,
-                       const report_config& config, int timed = 9);
+                       const report_config& config, int timed = 31);
 
 std::string report_json(const std::vector<report_row>& rows);
 // `command`: what produced the report; `machine`: the machine class.
