@@ -28,3 +28,20 @@ scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)
 scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference scanshade_scene)
+scanshade_add_test(test_vertex test_vertex.cpp LIBS scanshade_core)
+
+# Every core header compiles alone and twice (include guard), freestanding,
+# without exceptions or RTTI (STYLE.md, habit 1): one generated .cpp per
+# header, an OBJECT library that is part of `all`.
+file(GLOB scanshade_core_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/core/include/scanshade/core/*.hpp")
+set(scanshade_header_check_sources "")
+foreach(header IN LISTS scanshade_core_headers)
+  get_filename_component(stem "${header}" NAME_WE)
+  set(source "${CMAKE_CURRENT_BINARY_DIR}/core_header_check/${stem}.cpp")
+  file(GENERATE OUTPUT "${source}"
+       CONTENT "#include \"scanshade/core/${stem}.hpp\"\n#include \"scanshade/core/${stem}.hpp\"\n")
+  list(APPEND scanshade_header_check_sources "${source}")
+endforeach()
+add_library(core_header_check OBJECT ${scanshade_header_check_sources})
+target_link_libraries(core_header_check PRIVATE scanshade_core scanshade_warnings)
+target_compile_options(core_header_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti)
