@@ -42,15 +42,29 @@ struct quantise_table {
 inline constexpr quantise_table<5> quantise5{};
 inline constexpr quantise_table<6> quantise6{};
 
+// The same codes already shifted into place: packing is three loads and two ors.
+struct rgb565_tables {
+  std::array<std::uint16_t, 256> r{}, g{}, b{};
+  constexpr rgb565_tables() {
+    for (std::size_t i = 0; i < 256; ++i) {
+      r[i] = static_cast<std::uint16_t>(quantise5.v[i] << 11);
+      g[i] = static_cast<std::uint16_t>(quantise6.v[i] << 5);
+      b[i] = quantise5.v[i];
+    }
+  }
+};
+inline constexpr rgb565_tables rgb565_codes{};
+
 // 4x4 Bayer thresholds, (m + 0.5) / 16 of one code step, in 1/32 of an 8-bit LSB... expressed
 // as an offset added to the 8-bit value before quantising: (m - 7.5) / 16 of a code step.
 inline constexpr std::array<std::int8_t, 16> bayer4 = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 }  // namespace detail
 
+// r, g, b in 0..255 (callers clamp or prove the range).
 constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
-  return static_cast<std::uint16_t>((detail::quantise5.v[static_cast<std::size_t>(r)] << 11) |
-                                    (detail::quantise6.v[static_cast<std::size_t>(g)] << 5) |
-                                    detail::quantise5.v[static_cast<std::size_t>(b)]);
+  return static_cast<std::uint16_t>(detail::rgb565_codes.r[static_cast<std::uint8_t>(r)] |
+                                    detail::rgb565_codes.g[static_cast<std::uint8_t>(g)] |
+                                    detail::rgb565_codes.b[static_cast<std::uint8_t>(b)]);
 }
 
 constexpr int clamp_u8(int v) { return v < 0 ? 0 : (v > 255 ? 255 : v); }

@@ -48,7 +48,7 @@ constexpr std::int64_t attribute(const screen_vertex& v, const attribute_set& s,
 
 // One edge of a chain, positioned at a row.
 struct edge_walk {
-  std::int64_t q, r, den, sq, sr;  // ceil((X - 8) / 16) = q + (r > 0), X the exact crossing in 1/16 px
+  std::int64_t q, r, den, sq, sr;  // q = ceil((X - 8) / 16) exactly, X the crossing in 1/16 px; r its error term
   std::int64_t x, dx;              // crossing in Q32 pixels (for interpolation only)
   std::int64_t a[max_attributes], da[max_attributes];
   std::int32_t y_end;
@@ -61,8 +61,10 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
   const std::int64_t ty = std::int64_t{yc} - va.y;    // >= 0
   e.den = dy * subpixel_one;
   const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + ty * dxs;
-  e.q = div_floor(n, e.den);
-  e.r = n - e.q * e.den;
+  // ceil(n / den) = floor((n + den - 1) / den): tracked as a floor so that
+  // each row adds sq or sq + 1 to the first pixel
+  e.q = div_floor(n + e.den - 1, e.den);
+  e.r = n + e.den - 1 - e.q * e.den;
   const std::int64_t step = dxs * subpixel_one;
   e.sq = div_floor(step, e.den);
   e.sr = step - e.sq * e.den;
@@ -77,22 +79,42 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
   e.y_end = vb.y;
 }
 
-inline void edge_step(edge_walk& e, int count) {
+template <int K>
+inline void edge_step(edge_walk& e) {
   e.q += e.sq;
   e.r += e.sr;
   if (e.r >= e.den) { e.r -= e.den; ++e.q; }
   e.x += e.dx;
-  for (int k = 0; k < count; ++k) e.a[k] += e.da[k];
+  for (int k = 0; k < K; ++k) e.a[k] += e.da[k];
 }
 
 // The first pixel whose centre is at or right of the crossing.
-constexpr std::int64_t edge_first_pixel(const edge_walk& e) { return e.q + (e.r > 0 ? 1 : 0); }
+constexpr std::int64_t edge_first_pixel(const edge_walk& e) { return e.q; }
 
 struct raster_context {
   const scene* sc;
   band_target target;
   frame_stats* stats;
 };
+
+// Per-pixel steps in the inner loops' own formats, derived from the
+// gradients once per triangle (or once per span of a longer polygon).
+struct span_steps {
+  std::int32_t dz;     // depth, Q15
+  std::int32_t dc[3];  // intensities, Q(span_bits)
+};
+
+template <features F, int K>
+constexpr span_steps inner_steps(const std::int64_t* g, bool rgb) {
+  span_steps st{};
+  st.dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[0], edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
+  if (K >= 4 && rgb) {
+    constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
+    for (int k = 0; k < 3; ++k)
+      st.dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
+  }
+  return st;
+}
 
 namespace detail {
 
@@ -103,7 +125,8 @@ constexpr std::int64_t cross3(const screen_vertex& a, const screen_vertex& b, co
 
 template <features F>
 inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
-                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da) {
+                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da,
+                       const span_steps& steps) {
   const band_target& t = ctx.target;
   std::uint16_t* zrow = t.depth + row * t.stride;
   const bool dither = ctx.sc->out.dither;
@@ -111,7 +134,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
   const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
   // depth along the span, Q15
   std::int32_t z = static_cast<std::int32_t>(shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits));
-  const std::int32_t dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(da[0], edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
+  const std::int32_t dz = steps.dz;
   auto depth_pass = [&](int x) -> bool {
     if constexpr (F.depth_test) {
       int z16 = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
@@ -134,11 +157,9 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
     if constexpr (F.gouraud || F.screen_polygons || F.phong) {
       constexpr int sb = F.span_bits;
       constexpr int down = edge_extra_bits + intensity_bits - sb;
-      std::int32_t c[3], dc[3];
-      for (int k = 0; k < 3; ++k) {
-        c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
-        dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(da[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
-      }
+      std::int32_t c[3];
+      const std::int32_t* dc = steps.dc;
+      for (int k = 0; k < 3; ++k) c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
       constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
       // Fast path: when both ends of the span are inside 0..255 (and depth in
       // range), every value between is too, so the loop needs no clamping.
@@ -177,7 +198,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
           return;
         }
       }
-      for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {
+      for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {  // clamping path
         if (!depth_pass(x)) continue;
         store_pixel<F>(t, x, row, clamp_u8((c[0] + half) >> sb), clamp_u8((c[1] + half) >> sb),
                        clamp_u8((c[2] + half) >> sb), dither);
@@ -239,10 +260,9 @@ constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc
 
 // Scan-converts one convex polygon (vertices in either winding, no two
 // consecutive equal, non-zero area) into the band. Returns pixels covered.
-template <features F>
-inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_record& pr, const screen_vertex* const* v,
-                                   std::uint32_t n, std::int64_t area2) {
-  const attribute_set s = attributes_for(pr, *ctx.sc, F);
+template <features F, int K>
+inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
+                                   const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
   const band_target& t = ctx.target;
   std::uint32_t top = 0, bottom = 0;
   for (std::uint32_t i = 1; i < n; ++i) {
@@ -269,7 +289,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
     // x and A on edge a-c at the middle vertex's y, then (A_b - A_ac) / (x_b - x_ac)
     // with x_b - x_ac = -cross(a, b, c) / dy_ac (1/16 px)
     const std::int64_t width_q4_times_dy = detail::cross3(*a, *b, *c);  // (x_b - x_ac) * dy_ac
-    for (int k = 0; k < s.count; ++k) {
+    for (int k = 0; k < K; ++k) {
       const std::int64_t aa = attribute(*a, s, k) << edge_extra_bits;
       const std::int64_t d_ac = (attribute(*c, s, k) << edge_extra_bits) - aa;
       const std::int64_t d_ab = (attribute(*b, s, k) << edge_extra_bits) - aa;
@@ -279,6 +299,9 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
       if (width_q4_times_dy < 0) grad[k] = -grad[k];
     }
   }
+
+  span_steps steps{};
+  if (triangle) steps = inner_steps<F, K>(grad, s.rgb);
 
   // area2 > 0 (clockwise on the y-down screen): walking forward from the top
   // vertex follows the right chain.
@@ -308,8 +331,8 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
 
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
-  std::int64_t span_grad[max_attributes];
-  std::int64_t a_first[max_attributes];
+  std::int64_t span_grad[max_attributes] = {};
+  std::int64_t a_first[max_attributes] = {};
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
     if (!advance(left, yc, true) || !advance(right, yc, !triangle)) break;
@@ -325,23 +348,190 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
         if (w > 0) {
           const int e = bit_width_u64(static_cast<std::uint64_t>(w));
           const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
-          for (int k = 0; k < s.count; ++k)
+          for (int k = 0; k < K; ++k)
             span_grad[k] = mul_shift_round(right.e.a[k] - left.e.a[k], inv, 61 + e - 32);
         } else {
-          for (int k = 0; k < s.count; ++k) span_grad[k] = 0;
+          for (int k = 0; k < K; ++k) span_grad[k] = 0;
         }
         g = span_grad;
+        steps = inner_steps<F, K>(g, s.rgb);
       }
       // pre-step from the left crossing to the first pixel centre
-      const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x;  // Q32 px
-      for (int k = 0; k < s.count; ++k) a_first[k] = left.e.a[k] + mul_shift_round(d, g[k], 32);
-      detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, a_first, g);
+      // (Q16 of a pixel is fine enough: 2^-17 px of the steepest 4080 LSB/px
+      // gradient is 0.03 LSB, and the product then fits 64 bits.)
+      const std::int64_t d = shift_right_round(((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x, 16);  // Q16 px
+      for (int k = 0; k < K; ++k) a_first[k] = left.e.a[k] + mul_shift_round(d, g[k], 16);
+      detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, a_first, g, steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
-    edge_step(left.e, s.count);
-    edge_step(right.e, triangle ? 0 : s.count);
+    edge_step<K>(left.e);
+    if (triangle) edge_step<0>(right.e);
+    else edge_step<K>(right.e);
   }
   return covered;
+}
+
+namespace detail {
+// The Gouraud inner loop for RGB565 with depth, no clamping: when a span has
+// two or more pixels its values stay inside 0..255 (they are convex
+// combinations of in-range values, off by at most the step rounding, 0.5 of
+// 2^-16 LSB per pixel, far below the half LSB of headroom the rounding
+// offset leaves); a single-pixel span is clamped by the caller.
+template <features F>
+inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int32_t z, std::int32_t r,
+                                      std::int32_t g, std::int32_t b, const span_steps& st) {
+  constexpr int sb = F.span_bits;
+  auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint64_t written = 0;
+  for (int x = xa; x <= xb; ++x) {
+    const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+    if (z16 < zrow[x]) {
+      zrow[x] = z16;
+      px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+      ++written;
+    }
+    z += st.dz; r += st.dc[0]; g += st.dc[1]; b += st.dc[2];
+  }
+  return written;
+}
+}  // namespace detail
+
+// A triangle: the span step is the plane's gradient, set up once. The value
+// at each row's first covered pixel is stepped down the left edge with the
+// edge's own error term: the first pixel moves by sq or sq + 1 columns, so the
+// value moves by dA/dy + sq dA/dx or that plus dA/dx. No multiply per row.
+template <features F, int K>
+inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
+                                     const screen_vertex* const* v, std::int64_t area2) {
+  const band_target& t = ctx.target;
+  std::uint32_t top = 0, bottom = 0;
+  for (std::uint32_t i = 1; i < 3; ++i) {
+    if (v[i]->y < v[top]->y) top = i;
+    if (v[i]->y >= v[bottom]->y) bottom = i;
+  }
+  if (top == bottom) return 0;
+  const std::uint32_t mid = 3 - top - bottom;
+  const screen_vertex& a = *v[top];
+  const screen_vertex& b = *v[mid];
+  const screen_vertex& c = *v[bottom];
+  std::int64_t row0 = div_ceil(std::int64_t{a.y} - sample_offset, subpixel_one);
+  std::int64_t row1 = div_ceil(std::int64_t{c.y} - sample_offset, subpixel_one) - 1;
+  if (row0 < t.y0) row0 = t.y0;
+  if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
+  if (row0 > row1) return 0;
+
+  // plane gradients, per pixel in x and per pixel in y, in edge precision
+  const std::int64_t dy_ac = std::int64_t{c.y} - a.y, dy_ab = std::int64_t{b.y} - a.y;
+  const std::int64_t dx_ac = std::int64_t{c.x} - a.x;
+  const std::int64_t cross = detail::cross3(a, b, c);  // (x_b - x_ac) * dy_ac, 1/256 px^2
+  const std::int64_t cabs = cross < 0 ? -cross : cross;
+  std::int64_t gx[K], gy[K], av[K];
+  for (int k = 0; k < K; ++k) {
+    av[k] = attribute(a, s, k) << edge_extra_bits;
+    const std::int64_t d_ac = (attribute(c, s, k) << edge_extra_bits) - av[k];
+    const std::int64_t d_ab = (attribute(b, s, k) << edge_extra_bits) - av[k];
+    const std::int64_t d_mid = d_ab - mul_div_round(d_ac, dy_ab, dy_ac);
+    gx[k] = mul_div_round(d_mid, dy_ac * subpixel_one, cabs);
+    if (cross < 0) gx[k] = -gx[k];
+    // d_ac = gx * dx_ac / 16 + gy * dy_ac / 16
+    gy[k] = mul_div_round(d_ac - mul_shift_round(gx[k], dx_ac, subpixel_bits), subpixel_one, dy_ac);
+  }
+  const span_steps steps = inner_steps<F, K>(gx, s.rgb);
+
+  // the middle vertex is right of the edge a-c when (x_b - x_ac) > 0
+  const bool mid_right = cross > 0;
+  (void)area2;
+  edge_walk le{}, re{};
+  const attribute_set none{0, false, false, false};
+  std::int64_t apix[K], step0[K], step1[K];
+  auto start_left = [&](const screen_vertex& p, const screen_vertex& q, std::int32_t yc) {
+    edge_start(le, p, q, yc, none);
+    // value at the first pixel centre (16 q + 8, yc), from the plane through a
+    const std::int64_t ox = 16 * le.q + sample_offset - a.x, oy = std::int64_t{yc} - a.y;
+    for (int k = 0; k < K; ++k) {
+      apix[k] = av[k] + mul_shift_round(ox, gx[k], subpixel_bits) + mul_shift_round(oy, gy[k], subpixel_bits);
+      step0[k] = gy[k] + mul_shift_round(le.sq, gx[k], 0);
+      step1[k] = step0[k] + gx[k];
+    }
+  };
+  const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
+  // left chain: a-c when the middle vertex is on the right, else a-b then b-c
+  bool left_upper = !mid_right && yc0 < b.y;
+  bool right_upper = mid_right && yc0 < b.y;
+  if (mid_right) start_left(a, c, yc0);
+  else if (left_upper) start_left(a, b, yc0);
+  else start_left(b, c, yc0);
+  if (!mid_right) edge_start(re, a, c, yc0, none);
+  else if (right_upper) edge_start(re, a, b, yc0, none);
+  else edge_start(re, b, c, yc0, none);
+
+  std::uint64_t covered = 0, written = 0;
+  const std::int64_t x_max = t.width - 1;
+  const bool fast565 = F.format == pixel_format::rgb565 && F.depth_test && F.span_bits >= 16 && K == 4 && s.rgb &&
+                       !(F.dither && ctx.sc->out.dither);
+  for (std::int64_t row = row0; row <= row1; ++row) {
+    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
+    if (left_upper && yc >= b.y) { left_upper = false; start_left(b, c, yc); }
+    if (right_upper && yc >= b.y) { right_upper = false; edge_start(re, b, c, yc, none); }
+    const std::int64_t il = le.q, ir = re.q - 1;
+    const std::int64_t x0 = il < 0 ? 0 : il;
+    const std::int64_t x1 = ir > x_max ? x_max : ir;
+    if (x0 <= x1) {
+      std::int64_t first[K];
+      for (int k = 0; k < K; ++k) first[k] = x0 == il ? apix[k] : apix[k] + mul_shift_round(x0 - il, gx[k], 0);
+      const int r = static_cast<int>(row - t.y0);
+      if (fast565) {
+        constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
+        constexpr std::int64_t half = std::int64_t{1} << (F.span_bits - 1);
+        constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
+        std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits) + zhalf;
+        std::int64_t cr = shift_right_round(first[1], down) + half;
+        std::int64_t cg = shift_right_round(first[2], down) + half;
+        std::int64_t cb = shift_right_round(first[3], down) + half;
+        if (x0 == x1) {  // one pixel: its value may come from an extreme gradient, so clamp it
+          constexpr std::int64_t chi = (std::int64_t{255} << F.span_bits) + half;
+          constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf;
+          z = clamp_i64(z, 0, zhi); cr = clamp_i64(cr, 0, chi); cg = clamp_i64(cg, 0, chi); cb = clamp_i64(cb, 0, chi);
+        }
+        written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), static_cast<std::int32_t>(z),
+                                               static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
+                                               static_cast<std::int32_t>(cb), steps);
+      } else {
+        detail::shade_span<F>(ctx, pr, s, r, x0, x1, first, gx, steps);
+      }
+      covered += static_cast<std::uint64_t>(x1 - x0 + 1);
+    }
+    // step both edges; the left value follows its first pixel
+    le.q += le.sq;
+    le.r += le.sr;
+    const bool carry = le.r >= le.den;
+    if (carry) { le.r -= le.den; ++le.q; }
+    for (int k = 0; k < K; ++k) apix[k] += carry ? step1[k] : step0[k];
+    re.q += re.sq;
+    re.r += re.sr;
+    if (re.r >= re.den) { re.r -= re.den; ++re.q; }
+  }
+  ctx.stats->pixels_shaded += written;
+  return covered;
+}
+
+template <features F>
+inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_record& pr,
+                                       const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
+  const attribute_set s = attributes_for(pr, *ctx.sc, F);
+  if (n == 3) {
+    if (s.count == 1) return raster_triangle<F, 1>(ctx, pr, s, v, area2);
+    if constexpr (F.phong && (F.point || F.local_viewer)) {
+      if (s.count == 7) return raster_triangle<F, 7>(ctx, pr, s, v, area2);
+    }
+    return raster_triangle<F, 4>(ctx, pr, s, v, area2);
+  }
+  if (s.count == 1) return raster_convex<F, 1>(ctx, pr, s, v, n, area2);
+  if constexpr (F.phong && (F.point || F.local_viewer)) {
+    if (s.count == 7) return raster_convex<F, 7>(ctx, pr, s, v, n, area2);
+  }
+  return raster_convex<F, 4>(ctx, pr, s, v, n, area2);
 }
 
 // Any simple polygon: convex ones directly; one that snapping made concave
@@ -369,7 +559,7 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
     const std::int64_t c = detail::cross3(*v[i], *v[(i + 1) % n], *v[(i + 2) % n]);
     if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
   }
-  if (convex) return raster_convex<F>(ctx, pr, v, n, area2);
+  if (convex) return raster_convex_any<F>(ctx, pr, v, n, area2);
   std::uint64_t covered = 0;
   while (n > 3) {
     bool cut = false;
@@ -388,7 +578,7 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
       }
       if (!empty) continue;
       const screen_vertex* tri[3] = {a, b, c};
-      covered += raster_convex<F>(ctx, pr, tri, 3, cr);
+      covered += raster_convex_any<F>(ctx, pr, tri, 3, cr);
       for (std::uint32_t j = i; j + 1 < n; ++j) v[j] = v[j + 1];
       --n;
       cut = true;
@@ -396,7 +586,7 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
     if (!cut) return covered;  // not simple: stop rather than draw twice
   }
   const std::int64_t cr = detail::cross3(*v[0], *v[1], *v[2]);
-  if (cr != 0) covered += raster_convex<F>(ctx, pr, v, 3, cr);
+  if (cr != 0) covered += raster_convex_any<F>(ctx, pr, v, 3, cr);
   return covered;
 }
 
