@@ -28,6 +28,7 @@ scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)
 scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference scanshade_scene)
+scanshade_add_test(test_render_golden test_render_golden.cpp LIBS scanshade_render scanshade_scene scanshade_png)
 scanshade_add_test(test_vertex test_vertex.cpp LIBS scanshade_core)
 
 # Every core header compiles alone and twice (include guard), freestanding,
