@@ -276,32 +276,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
   if (row0 > row1) return 0;
 
-  // Triangles: the span gradient is the plane's, the same on every row.
-  const bool triangle = n == 3;
-  std::int64_t grad[max_attributes] = {};
-  if (triangle) {
-    // sort by y: the widest span is at the middle vertex
-    const screen_vertex* a = v[top];
-    const screen_vertex* c = v[bottom];
-    const screen_vertex* b = v[3 - top - bottom];
-    const std::int64_t dy_ac = std::int64_t{c->y} - a->y;  // > 0 for a non-degenerate triangle
-    const std::int64_t dy_ab = std::int64_t{b->y} - a->y;
-    // x and A on edge a-c at the middle vertex's y, then (A_b - A_ac) / (x_b - x_ac)
-    // with x_b - x_ac = -cross(a, b, c) / dy_ac (1/16 px)
-    const std::int64_t width_q4_times_dy = detail::cross3(*a, *b, *c);  // (x_b - x_ac) * dy_ac
-    for (int k = 0; k < K; ++k) {
-      const std::int64_t aa = attribute(*a, s, k) << edge_extra_bits;
-      const std::int64_t d_ac = (attribute(*c, s, k) << edge_extra_bits) - aa;
-      const std::int64_t d_ab = (attribute(*b, s, k) << edge_extra_bits) - aa;
-      const std::int64_t d_mid = d_ab - mul_div_round(d_ac, dy_ab, dy_ac);
-      // per pixel: d_mid / ((x_b - x_ac) / 16) = d_mid * 16 * dy_ac / width_q4_times_dy
-      grad[k] = mul_div_round(d_mid, dy_ac * subpixel_one, width_q4_times_dy < 0 ? -width_q4_times_dy : width_q4_times_dy);
-      if (width_q4_times_dy < 0) grad[k] = -grad[k];
-    }
-  }
-
   span_steps steps{};
-  if (triangle) steps = inner_steps<F, K>(grad, s.rgb);
 
   // area2 > 0 (clockwise on the y-down screen): walking forward from the top
   // vertex follows the right chain.
@@ -335,38 +310,36 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   std::int64_t a_first[max_attributes] = {};
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
-    if (!advance(left, yc, true) || !advance(right, yc, !triangle)) break;
+    if (!advance(left, yc, true) || !advance(right, yc, true)) break;
     const std::int64_t il = edge_first_pixel(left.e);
     const std::int64_t ir = edge_first_pixel(right.e) - 1;
     std::int64_t x0 = il < 0 ? 0 : il;
     std::int64_t x1 = ir > x_max ? x_max : ir;
     if (x0 <= x1) {
-      const std::int64_t* g = grad;
-      if (!triangle) {
-        // (A_r - A_l) / (x_r - x_l): one reciprocal per span
-        const std::int64_t w = right.e.x - left.e.x;  // Q32 px, > 0 when a pixel is covered
-        if (w > 0) {
-          const int e = bit_width_u64(static_cast<std::uint64_t>(w));
-          const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
-          for (int k = 0; k < K; ++k)
-            span_grad[k] = mul_shift_round(right.e.a[k] - left.e.a[k], inv, 61 + e - 32);
-        } else {
-          for (int k = 0; k < K; ++k) span_grad[k] = 0;
+      // (A_r - A_l) / (x_r - x_l): one reciprocal per span; the first pixel's
+      // value is the convex combination A_l + (A_r - A_l) d / w, exact however
+      // narrow the span (its gradient is huge when it covers a single pixel)
+      const std::int64_t w = right.e.x - left.e.x;  // Q32 px, > 0 when a pixel is covered
+      const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x;  // Q32 px
+      if (w > 0) {
+        const int e = bit_width_u64(static_cast<std::uint64_t>(w));
+        const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+        const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
+        for (int k = 0; k < K; ++k) {
+          const std::int64_t delta = right.e.a[k] - left.e.a[k];
+          span_grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
+          a_first[k] = left.e.a[k] + mul_shift_round(delta, frac, 30);
         }
-        g = span_grad;
-        steps = inner_steps<F, K>(g, s.rgb);
+      } else {
+        for (int k = 0; k < K; ++k) { span_grad[k] = 0; a_first[k] = left.e.a[k]; }
       }
-      // pre-step from the left crossing to the first pixel centre
-      // (Q16 of a pixel is fine enough: 2^-17 px of the steepest 4080 LSB/px
-      // gradient is 0.03 LSB, and the product then fits 64 bits.)
-      const std::int64_t d = shift_right_round(((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x, 16);  // Q16 px
-      for (int k = 0; k < K; ++k) a_first[k] = left.e.a[k] + mul_shift_round(d, g[k], 16);
+      const std::int64_t* g = span_grad;
+      steps = inner_steps<F, K>(g, s.rgb);
       detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, a_first, g, steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     edge_step<K>(left.e);
-    if (triangle) edge_step<0>(right.e);
-    else edge_step<K>(right.e);
+    edge_step<K>(right.e);
   }
   return covered;
 }

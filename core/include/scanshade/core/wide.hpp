@@ -21,6 +21,7 @@ __extension__ typedef __int128 int128_native;
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   if (std::int64_t q = 0; detail::product_fits(a, b, q)) {
     if (s <= 0) return q;
+    if (s >= 63) return 0;  // |q| < 2^62 <= 2^(s-1): below one half
     const std::int64_t half = std::int64_t{1} << (s - 1);
     return q >= 0 ? (q + half) >> s : -((-q + half) >> s);
   }
@@ -60,6 +61,11 @@ constexpr u128 add_u64(u128 v, std::uint64_t x) {
   const std::uint64_t lo = v.lo + x;
   return {v.hi + (lo < v.lo ? 1u : 0u), lo};
 }
+// v + 2^bit
+constexpr u128 add_half(u128 v, int bit) {
+  if (bit >= 64) return {v.hi + (std::uint64_t{1} << (bit - 64)), v.lo};
+  return add_u64(v, std::uint64_t{1} << bit);
+}
 constexpr u128 shr(u128 v, int s) {
   if (s == 0) return v;
   if (s >= 64) return {0, v.hi >> (s - 64)};
@@ -93,7 +99,7 @@ constexpr std::int64_t signed_saturate(u128 m, bool neg) {
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   const bool neg = (a < 0) != (b < 0);
   detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
-  if (s > 0) p = detail::shr(detail::add_u64(p, std::uint64_t{1} << (s - 1) >> 0), s);
+  if (s > 0) p = detail::shr(detail::add_half(p, s - 1), s);
   return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
 }
 
