@@ -43,26 +43,23 @@ TEST(Png, RoundTrip) {
   fs::remove_all(dir);
 }
 
-TEST(Png, UnwritableDirectoryLeavesNothing) {
+TEST(Png, UncreatableFileLeavesNothing) {
+  // The parent "directory" is a regular file, so no file can be created in it
+  // (ENOTDIR): this fails for root as well, unlike a read-only directory.
   const fs::path dir = make_temp_dir();
-  const fs::path locked = dir / "locked";
-  fs::create_directory(locked);
-  ::chmod(locked.c_str(), 0555);
+  const fs::path not_a_dir = dir / "plain-file";
+  { std::ofstream(not_a_dir) << "x"; }
   const std::uint8_t px[3] = {1, 2, 3};
-  const std::string path = (locked / "out.png").string();
-  if (::access(locked.c_str(), W_OK) == 0) {
-    ::chmod(locked.c_str(), 0755);
-    fs::remove_all(dir);
-    GTEST_SKIP() << "running as root: permissions are not enforced";
-  }
+  const std::string path = (not_a_dir / "out.png").string();
   try {
     write_png_rgb8(path, 1, 1, px);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(fs::is_empty(locked));
-  ::chmod(locked.c_str(), 0755);
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u) << "only the plain file may be there";
   fs::remove_all(dir);
 }
 
