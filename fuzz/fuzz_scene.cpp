@@ -1,0 +1,52 @@
+// libFuzzer target: scene files through load_scene (toml++, every table
+// reader, the primitives, OBJ meshes and the mesh builder). The input is the
+// scene file; it sits in a scratch directory next to copies of the test
+// meshes (meshes/*.obj, also cube.obj at the top), so `mesh = "..."` can name
+// real files. input_error is the only expected failure; anything else
+// (another exception, a crash, a sanitizer report) is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string_view>
+
+#include "fuzz_common.hpp"
+#include "scanshade/sim/scene_desc.hpp"
+
+using namespace scanshade;
+
+namespace {
+
+const fuzz::scratch_dir& scene_dir() {
+  static const fuzz::scratch_dir dir = [] {
+    fuzz::scratch_dir d;
+    namespace fs = std::filesystem;
+    fs::create_directories(d.path() / "meshes");
+    for (const auto& e : fs::directory_iterator(SCANSHADE_FUZZ_MESH_DIR)) {
+      if (e.path().extension() == ".obj") fs::copy_file(e.path(), d.path() / "meshes" / e.path().filename());
+    }
+    fs::copy_file(d.path() / "meshes" / "cube.obj", d.path() / "cube.obj");
+    return d;
+  }();
+  return dir;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // mesh = "/proc/..." or "/sys/..." would read the machine's special files
+  // (regular files, some of them endless or blocking); keep to the scratch
+  // directory's meshes.
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  if (text.find("/proc") != std::string_view::npos || text.find("/sys") != std::string_view::npos ||
+      text.find("/dev") != std::string_view::npos) {
+    return -1;  // not added to the corpus
+  }
+  const std::string path = scene_dir().write("scene.toml", data, size);
+  try {
+    (void)sim::load_scene(path);
+  } catch (const sim::input_error&) {
+    // bad input, rejected as it should be
+  }
+  return 0;
+}
