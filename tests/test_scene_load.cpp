@@ -649,3 +649,11 @@ TEST(Primitives, SceneKeys) {
   EXPECT_EQ(s.objects[3].mesh.faces.size(), 12u);
   for (const auto& v : s.objects[3].mesh.vertices) EXPECT_EQ(std::abs(v.position.x), 0.5);
 }
+
+// Found by fuzz/fuzz_obj: the most negative long as an index was negated
+// (signed overflow) before the range check.
+TEST(ObjErrors, MostNegativeIndexIsOutOfRange) {
+  expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9223372036854775808\n", 4, "refers before the first");
+  expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//-9223372036854775808\n", 5,
+                   "refers before the first");
+}

@@ -91,7 +91,7 @@ scan_result scan_obj(const std::string& path) {
           long idx = 0;
           if (!parse_index(text, idx)) fail(std::string("face: ") + what + " index \"" + text + "\" is not an integer");
           if (idx == 0) fail(std::string("face: ") + what + " index 0 (OBJ indices start at 1)");
-          if (idx < 0 && -idx > count) {
+          if (idx < 0 && idx < -count) {  // not -idx: LONG_MIN has no negation
             fail(std::string("face: ") + what + " index " + text + " refers before the first of the " +
                  std::to_string(count) + " defined so far");
           }
