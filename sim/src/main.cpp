@@ -57,6 +57,7 @@ struct render_args {
   bool json = false;
   bool reference = false;   // --reference
   std::string error_map;    // --error-map FILE.png
+  numeric_config numeric{}; // --span-bits, --newton-steps, --specular-table
 };
 
 // ---- --reference and --error-map (issue 3) ---------------------------------
@@ -66,7 +67,7 @@ struct render_args {
 // packing to RGB565), and the error map when asked for.
 std::optional<reference_comparison> run_reference(const scene_desc& scene, const render_args& a) {
   if (!a.reference && a.error_map.empty()) return std::nullopt;
-  reference_comparison c = compare_with_reference(scene, numeric_config{}, a.first_frame, a.band_lines);
+  reference_comparison c = compare_with_reference(scene, a.numeric, a.first_frame, a.band_lines);
   if (!a.error_map.empty()) {
     const rgb_image map = error_map_image(c);
     write_png_rgb8(a.error_map, map.width, map.height, map.rgb.data());
@@ -111,6 +112,7 @@ int run_render(const render_args& a) {
   render_options opt;
   opt.format = a.pixel_format_name == "rgb888" ? pixel_format::rgb888 : pixel_format::rgb565;
   opt.band_lines = a.band_lines;
+  opt.numeric = a.numeric;
   frame_renderer renderer(scene, opt);
 
   const bool progress = isatty(fileno(stderr)) && a.frames > 1;
@@ -232,6 +234,9 @@ int main(int argc, char** argv) {
   render->add_option("--pixel-format", ra.pixel_format_name, "rgb565 (default) or rgb888")->check(CLI::IsMember({"rgb565", "rgb888"}));
   render->add_option("--band-lines", ra.band_lines, "render in bands of N scan lines")->check(CLI::Range(1, 4096));
   render->add_flag("--json", ra.json, "print one JSON object on standard output");
+  render->add_option("--span-bits", ra.numeric.span_bits, "fraction bits of intensities along spans")->check(CLI::IsMember({8, 12, 16, 20}));
+  render->add_option("--newton-steps", ra.numeric.newton_steps, "Newton steps of the per-pixel 1/sqrt (0, 1, 2; with 16 span bits)")->check(CLI::Range(0, 2));
+  render->add_option("--specular-table", ra.numeric.specular_table, "entries of the specular power table")->check(CLI::Range(2u, 65536u));
   render->add_flag("--reference", ra.reference, "also render the double-precision reference and compare (rgb888 intensities)");
   render->add_option("--error-map", ra.error_map, "heat map of the per-pixel error against the reference (PNG)");
   report_args rpa;
