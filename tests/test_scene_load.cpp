@@ -650,7 +650,8 @@ TEST(Primitives, SceneKeys) {
   for (const auto& v : s.objects[3].mesh.vertices) EXPECT_EQ(std::abs(v.position.x), 0.5);
 }
 
-// Found by fuzz/fuzz_obj: the most negative long as an index was negated
+// Seen reviewing the OBJ scan for fuzz/fuzz_obj (which reproduces it): the
+// most negative long as an index was negated
 // (signed overflow) before the range check.
 TEST(ObjErrors, MostNegativeIndexIsOutOfRange) {
   expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9223372036854775808\n", 4, "refers before the first");
