@@ -13,6 +13,8 @@ option(SCANSHADE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 add_library(scanshade_warnings INTERFACE)
 target_compile_options(scanshade_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # GCC 12 at -O3 reports std::string appends as overlapping memcpy (GCC bug 105329)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${SCANSHADE_WERROR}>:-Werror>)
 
 add_subdirectory(core)
