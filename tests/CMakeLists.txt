@@ -46,3 +46,19 @@ endforeach()
 add_library(core_header_check OBJECT ${scanshade_header_check_sources})
 target_link_libraries(core_header_check PRIVATE scanshade_core scanshade_warnings)
 target_compile_options(core_header_check PRIVATE -ffreestanding -fno-exceptions -fno-rtti)
+
+# The HAL against a real kernel (scripts/kernel-vm-test.sh: qemu, gpio-sim, an
+# SPI capture controller). Opt-in: it downloads Debian's kernel packages and
+# takes a minute or more. cmake -DSCANSHADE_KERNEL_VM_TEST=ON, then
+# ctest -R kernel_vm_hal (it uses build/release/firmware/scanshade-fw).
+option(SCANSHADE_KERNEL_VM_TEST "add the kernel-VM integration test of scanshade-fw (needs root/sudo for apt-get, qemu)" OFF)
+if(SCANSHADE_KERNEL_VM_TEST)
+  add_test(NAME kernel_vm_hal COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/kernel-vm-test.sh)
+  set_tests_properties(kernel_vm_hal PROPERTIES TIMEOUT 1200 LABELS kernel-vm)
+endif()
+
+# The stiff and extreme suite; it also runs the scanshade-sim binary on malformed input.
+scanshade_add_test(test_extreme test_extreme.cpp LIBS scanshade_reference scanshade_scene)
+target_compile_definitions(test_extreme PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
+add_dependencies(test_extreme scanshade-sim)
+scanshade_add_test(test_pixel test_pixel.cpp LIBS scanshade_render)
