@@ -17,6 +17,7 @@
 #                      built with the release preset when missing)
 #   KVM_FRAMES         frames per scene (default 3)
 #   KVM_TIMEOUT        seconds the VM may run (default 600)
+#   KVM_ODD_BUFSIZ     spidev.bufsiz of a second boot (default 1001; 0: no second boot)
 # Prints PASS:/FAIL: lines and a summary; exits 0 only when everything passed.
 set -euo pipefail
 
@@ -25,6 +26,7 @@ W=${SCANSHADE_KVM_DIR:-/tmp/scanshade-kvm}
 FW=${SCANSHADE_FW:-$REPO/build/release/firmware/scanshade-fw}
 FRAMES=${KVM_FRAMES:-3}
 TIMEOUT=${KVM_TIMEOUT:-600}
+ODD=${KVM_ODD_BUFSIZ:-1001}
 SRC=$REPO/tests/kernel-vm
 export DEBIAN_FRONTEND=noninteractive LC_ALL=C
 
@@ -40,7 +42,7 @@ case $W in "$REPO"/*) die "SCANSHADE_KVM_DIR must be outside the repository" ;; 
 
 # ---- 1. host packages ------------------------------------------------------
 need=()
-for p in qemu-system-x86 busybox-static cpio gzip xz-utils gpiod libgpiod2 gcc make libc6-dev; do
+for p in qemu-system-x86 busybox-static cpio gzip xz-utils gpiod libgpiod2 gcc make libc6-dev python3; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || need+=("$p")
 done
 if ((${#need[@]})); then
@@ -137,37 +139,46 @@ cp "$SRC/init.sh" "$F/init"; chmod +x "$F/init"
 
 # ---- 6. boot ---------------------------------------------------------------
 ACCEL=tcg; [ -w /dev/kvm ] && ACCEL=kvm
-step "booting $KVER under qemu ($ACCEL)"
-T1=$(date +%s)
-: >"$R/out.tgz"
-timeout "$TIMEOUT" qemu-system-x86_64 -machine pc -accel $ACCEL -m 768 -smp 2 -display none \
-  -no-reboot -monitor none -serial "file:$R/console.log" -serial "file:$R/out.tgz" \
-  -kernel "$K/img/boot/vmlinuz-$KVER" -initrd "$W/initramfs.cpio.gz" \
-  -append "console=ttyS0 panic=-1 loglevel=4 frames=$FRAMES" </dev/null || true
-T2=$(date +%s)
-
-# ---- 7. results --------------------------------------------------------------
-grep -a '^KVM' "$R/console.log" | tr -d '\r' | sed 's/^KVM-//' | grep -v '^OUT' || true
-grep -aq '^KVM-DONE' "$R/console.log" || { tail -n 40 "$R/console.log"; fail "the VM did not finish (console: $R/console.log)"; }
-read -r _ size sum < <(grep -a '^KVM-OUT ' "$R/console.log" | tail -n1 | tr -d '\r') || true
-if [ -n "${size:-}" ] && [ "$(head -c "$size" "$R/out.tgz" | sha256sum | cut -d' ' -f1)" = "$sum" ]; then
-  head -c "$size" "$R/out.tgz" | tar -xz -C "$R/vm"
-else
-  fail "copying the results out over the second serial port (size ${size:-?})"
-fi
+boot() {  # boot NAME SUITE [KERNEL ARGS...]: results in $R/NAME, the VM's files in $R/NAME/vm
+  local d=$R/$1 suite=$2 size sum t
+  shift 2
+  mkdir -p "$d/vm"; : >"$d/out.tgz"
+  step "booting $KVER under qemu ($ACCEL), suite $suite $*"
+  t=$(date +%s)
+  timeout "$TIMEOUT" qemu-system-x86_64 -machine pc -accel $ACCEL -m 768 -smp 2 -display none \
+    -no-reboot -monitor none -serial "file:$d/console.log" -serial "file:$d/out.tgz" \
+    -kernel "$K/img/boot/vmlinuz-$KVER" -initrd "$W/initramfs.cpio.gz" \
+    -append "console=ttyS0 panic=-1 loglevel=4 frames=$FRAMES suite=$suite $*" </dev/null || true
+  VMSECS=$((VMSECS + $(date +%s) - t))
+  grep -a '^KVM' "$d/console.log" | tr -d '\r' | sed 's/^KVM-//' | grep -v '^OUT' || true
+  grep -aq '^KVM-DONE' "$d/console.log" ||
+    { tail -n 40 "$d/console.log"; fail "$suite: the VM did not finish (console: $d/console.log)"; }
+  fails=$((fails + $(grep -ac '^KVM-FAIL' "$d/console.log" || true)))
+  read -r _ size sum < <(grep -a '^KVM-OUT ' "$d/console.log" | tail -n1 | tr -d '\r') || true
+  if [ -n "${size:-}" ] && [ "$(head -c "$size" "$d/out.tgz" | sha256sum | cut -d' ' -f1)" = "$sum" ]; then
+    head -c "$size" "$d/out.tgz" | tar -xz -C "$d/vm"
+  else
+    fail "$suite: copying the results out over the second serial port (size ${size:-?})"
+  fi
+}
+T1=$(date +%s); VMSECS=0
+boot main full
+V=$R/main/vm
+vmpass=$(grep -ac '^KVM-PASS' "$R/main/console.log" || true)
+[ "$vmpass" -ge 7 ] || fail "only $vmpass of 7 checks in the VM passed"
 
 same() {  # same FILE_A FILE_B WHAT
   if [ -f "$1" ] && [ -f "$2" ] && cmp -s "$1" "$2"; then pass "$3 ($(stat -c %s "$1") bytes)"
   else fail "$3: $1 and $2 differ or are missing ($(cmp "$1" "$2" 2>&1 | head -n1))"; fi
 }
 for s in pattern sphere; do
-  same "$R/vm/cap-$s.log" "$R/host/$s.log" "$s: the kernel's capture equals --display sim's --spi-log"
-  same "$R/vm/cap-$s.log" "$R/vm/fw-$s.log" "$s: the kernel's capture equals the firmware's own --spi-log"
+  same "$V/cap-$s.log" "$R/host/$s.log" "$s: the kernel's capture equals --display sim's --spi-log"
+  same "$V/cap-$s.log" "$V/fw-$s.log" "$s: the kernel's capture equals the firmware's own --spi-log"
 done
 
 # Line levels at each transfer (bit 0 D/C, 1 RESET, 2 backlight) and the ending.
 for s in pattern sphere sigterm; do
-  lev=$R/vm/lev-$s.bin; cap=$R/vm/cap-$s.log
+  lev=$V/lev-$s.bin; cap=$V/cap-$s.log
   [ -s "$lev" ] && [ -s "$cap" ] || { fail "$s: no capture"; continue; }
   read -r n in_reset lit first last < <(od -An -v -tu1 "$lev" | tr -s ' ' '\n' | grep . |
     awk '{n++; if (int($1 / 2) % 2 == 0) r++; if (int($1 / 4) % 2) l++; if (n == 1) f = $1; z = $1}
@@ -181,12 +192,39 @@ for s in pattern sphere sigterm; do
   [ "$tail" = 000100000028000100000010 ] && pass "$s: the stream ends DISPOFF, SLPIN (D/C low)" ||
     fail "$s: the stream does not end with DISPOFF, SLPIN: ...$tail"
 done
-vmfails=$(grep -ac '^KVM-FAIL' "$R/console.log" || true)
-vmpass=$(grep -ac '^KVM-PASS' "$R/console.log" || true)
-fails=$((fails + vmfails))
-[ "$vmpass" -ge 7 ] || fail "only $vmpass of 7 checks in the VM passed"
 
-echo "timings: prepare $((T1 - T0)) s, VM (boot, tests, poweroff) $((T2 - T1)) s, total $(($(date +%s) - T0)) s, accel $ACCEL"
+# ---- 8. an odd spidev.bufsiz: the HAL must chunk to it (no EMSGSIZE), the
+# picture must not change (same stream once adjacent same-D/C records merge).
+if [ "$ODD" != 0 ]; then
+  boot oddbuf bufsiz "spidev.bufsiz=$ODD"
+  V=$R/oddbuf/vm
+  for s in pattern sphere; do
+    same "$V/cap-$s.log" "$V/fw-$s.log" "$s, bufsiz $ODD: the kernel's capture equals the firmware's own --spi-log"
+    if out=$(python3 - "$V/cap-$s.log" "$R/host/$s.log" "$ODD" <<'PY'
+import sys
+def records(path):
+    b = open(path, 'rb').read(); i = 0; out = []
+    while i < len(b):
+        n = int.from_bytes(b[i + 1:i + 5], 'little'); out.append((b[i], b[i + 5:i + 5 + n])); i += 5 + n
+    return out
+def merged(recs):
+    out = []
+    for dc, data in recs:
+        if out and out[-1][0] == dc: out[-1][1].extend(data)
+        else: out.append([dc, bytearray(data)])
+    return out
+cap, ref, limit = records(sys.argv[1]), records(sys.argv[2]), int(sys.argv[3])
+longest = max(len(d) for _, d in cap)
+if longest > limit: sys.exit(f"a transfer of {longest} bytes, over bufsiz {limit}")
+if merged(cap) != merged(ref): sys.exit("the merged streams differ")
+print(f"{len(cap)} transfers (sim: {len(ref)}), longest {longest}")
+PY
+    ); then pass "$s, bufsiz $ODD: every transfer fits, same stream as --display sim once merged: $out"
+    else fail "$s, bufsiz $ODD: $out"; fi
+  done
+fi
+
+echo "timings: prepare $((T1 - T0)) s, VM (boots, tests, poweroffs) $VMSECS s, total $(($(date +%s) - T0)) s, accel $ACCEL"
 if [ "$fails" = 0 ]; then echo "kernel-vm-test: PASS"; exit 0; fi
 echo "kernel-vm-test: FAIL ($fails), details in $R"
 exit 1

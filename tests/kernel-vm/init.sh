@@ -9,6 +9,7 @@ mount -t debugfs none /sys/kernel/debug
 ok() { echo "KVM-PASS: $*"; }
 bad() { echo "KVM-FAIL: $*"; }
 FRAMES=$(sed -n 's/.*frames=\([0-9]*\).*/\1/p' /proc/cmdline); FRAMES=${FRAMES:-3}
+SUITE=$(sed -n 's/.*suite=\([a-z]*\).*/\1/p' /proc/cmdline)   # full, or bufsiz: the frame runs only
 CFG=/kvm/scanshade-kvm.toml
 CAP=/sys/kernel/debug/spi-capture
 
@@ -48,6 +49,7 @@ for s in pattern sphere; do
     bad "$s: capture trouble: $(tr '\n' ' ' < /out/stats-$s.txt)"
 done
 
+if [ "$SUITE" = full ]; then
 # 3: no such spidev.
 scanshade-fw --config $CFG --spi /dev/spidev7.0 --frames 1 > /dev/null 2> /out/missing.err; rc=$?
 if [ $rc = 3 ] && grep -q '^error: .*/dev/spidev7.0.*dtparam=spi=on' /out/missing.err; then
@@ -75,8 +77,10 @@ save sigterm
 if [ $rc = 0 ]; then ok "SIGTERM: exit 0 after $(sed -n 's/^transfers //p' $CAP/stats) transfers"
 else bad "SIGTERM: exit $rc: $(cat /out/sigterm.err)"; fi
 bl=$(cat /sys/devices/platform/$(cat $C/dev_name)/$CHIP/sim_gpio2/value)
-[ "$bl" = 0 ] && ok "SIGTERM: backlight line low after exit (gpio-sim value $bl)" ||
+[ "$bl" = 0 ] && ok "SIGTERM: backlight line low after exit (gpio-sim value $bl; released lines fall to their pull, the host checks the level at SLPIN)" ||
   bad "SIGTERM: backlight line is $bl after exit"
+
+fi
 
 # Results out over the second serial port, raw.
 dmesg > /out/dmesg.txt
