@@ -57,3 +57,8 @@ if(SCANSHADE_KERNEL_VM_TEST)
   set_tests_properties(kernel_vm_hal PROPERTIES TIMEOUT 1200 LABELS kernel-vm)
 endif()
 
+# The stiff and extreme suite; it also runs the scanshade-sim binary on malformed input.
+scanshade_add_test(test_extreme test_extreme.cpp LIBS scanshade_reference scanshade_scene)
+target_compile_definitions(test_extreme PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
+add_dependencies(test_extreme scanshade-sim)
+scanshade_add_test(test_pixel test_pixel.cpp LIBS scanshade_render)
