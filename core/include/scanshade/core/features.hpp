@@ -7,7 +7,12 @@
 
 namespace scanshade::core {
 
-enum class pixel_format : std::uint8_t { rgb565, rgb888 };
+// rgb565: 16-bit values in host order (R in bits 15..11); rgb565_be: the
+// same values stored big-endian, the panel's byte order on the SPI wire, so
+// a band can go to DMA as it is; rgb888: three bytes, R first.
+enum class pixel_format : std::uint8_t { rgb565, rgb565_be, rgb888 };
+
+constexpr bool is_rgb565(pixel_format f) { return f == pixel_format::rgb565 || f == pixel_format::rgb565_be; }
 
 struct features {
   bool flat = true;

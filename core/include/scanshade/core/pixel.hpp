@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #include "scanshade/core/features.hpp"
@@ -55,8 +56,8 @@ struct rgb565_tables {
 };
 inline constexpr rgb565_tables rgb565_codes{};
 
-// 4x4 Bayer thresholds, (m + 0.5) / 16 of one code step, in 1/32 of an 8-bit LSB... expressed
-// as an offset added to the 8-bit value before quantising: (m - 7.5) / 16 of a code step.
+// 4x4 Bayer matrix: pixel (x, y) is moved by (m - 7.5) / 16 of one code step
+// before the nearest code is taken, so flat areas average to the exact value.
 inline constexpr std::array<std::int8_t, 16> bayer4 = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 }  // namespace detail
 
@@ -86,14 +87,24 @@ constexpr void unpack_rgb565(std::uint16_t v, std::uint8_t out[3]) {
   out[2] = static_cast<std::uint8_t>((b << 3) | (b >> 2));
 }
 
+// A packed value in the target's byte order.
+template <features F>
+constexpr std::uint16_t target_order(std::uint16_t v) {
+  if constexpr (F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little) {
+    return __builtin_bswap16(v);
+  } else {
+    return v;
+  }
+}
+
 template <features F>
 inline void store_pixel(const band_target& t, int x, int row, int r, int g, int b, bool dither) {
-  if constexpr (F.format == pixel_format::rgb565) {
+  if constexpr (is_rgb565(F.format)) {
     auto* p = static_cast<std::uint16_t*>(t.color) + row * t.stride + x;
     if constexpr (F.dither) {
-      if (dither) { *p = pack_rgb565_dithered(r, g, b, x, t.y0 + row); return; }
+      if (dither) { *p = target_order<F>(pack_rgb565_dithered(r, g, b, x, t.y0 + row)); return; }
     }
-    *p = pack_rgb565(r, g, b);
+    *p = target_order<F>(pack_rgb565(r, g, b));
   } else {
     auto* p = static_cast<std::uint8_t*>(t.color) + 3 * (row * t.stride + x);
     p[0] = static_cast<std::uint8_t>(r);

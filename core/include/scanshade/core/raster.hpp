@@ -164,7 +164,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
       // Fast path: when both ends of the span are inside 0..255 (and depth in
       // range), every value between is too, so the loop needs no clamping.
       const std::int64_t last = xb - xa;
-      bool in_range = F.format == pixel_format::rgb565 && !(F.dither && dither);
+      bool in_range = is_rgb565(F.format) && !(F.dither && dither);
       for (int k = 0; k < 3 && in_range; ++k) {
         const std::int64_t e = std::int64_t{c[k]} + last * dc[k];
         constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
@@ -175,7 +175,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
         constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
         in_range = in_range && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
       }
-      if constexpr (F.format == pixel_format::rgb565) {
+      if constexpr (is_rgb565(F.format)) {
         if (in_range) {
           auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
           std::int32_t r = c[0] + half, g = c[1] + half, b = c[2] + half;
@@ -185,11 +185,11 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
               const auto z16 = static_cast<std::uint16_t>(zz >> depth_span_bits);
               if (z16 < zrow[x]) {
                 zrow[x] = z16;
-                px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+                px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
                 ++written;
               }
             } else {
-              px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+              px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
               ++written;
             }
             zz += dz; r += dc[0]; g += dc[1]; b += dc[2];
@@ -361,7 +361,7 @@ inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int
     const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
     if (z16 < zrow[x]) {
       zrow[x] = z16;
-      px[x] = pack_rgb565(r >> sb, g >> sb, b >> sb);
+      px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
       ++written;
     }
     z += st.dz; r += st.dc[0]; g += st.dc[1]; b += st.dc[2];
@@ -441,7 +441,7 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
 
   std::uint64_t covered = 0, written = 0;
   const std::int64_t x_max = t.width - 1;
-  const bool fast565 = F.format == pixel_format::rgb565 && F.depth_test && F.span_bits >= 16 && K == 4 && s.rgb &&
+  const bool fast565 = is_rgb565(F.format) && F.depth_test && F.span_bits >= 16 && K == 4 && s.rgb &&
                        !(F.dither && ctx.sc->out.dither);
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);

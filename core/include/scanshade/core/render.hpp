@@ -257,9 +257,9 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
 template <features F>
 inline void render_band(const scene& sc, frame_memory& mem, const frame_geometry& geo, std::uint32_t band,
                         const band_target& target, frame_stats& stats) {
-  const std::uint16_t bg565 = pack_rgb565(sc.out.background[0], sc.out.background[1], sc.out.background[2]);
+  const std::uint16_t bg565 = target_order<F>(pack_rgb565(sc.out.background[0], sc.out.background[1], sc.out.background[2]));
   for (int row = 0; row < target.lines; ++row) {
-    if constexpr (F.format == pixel_format::rgb565) {
+    if constexpr (is_rgb565(F.format)) {
       auto* p = static_cast<std::uint16_t*>(target.color) + row * target.stride;
       for (int x = 0; x < target.width; ++x) p[x] = bg565;
     } else {
