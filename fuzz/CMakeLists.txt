@@ -16,4 +16,5 @@ function(scanshade_add_fuzzer name source)
 endfunction()
 
 scanshade_add_fuzzer(fuzz_scene fuzz_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE tomlplusplus::tomlplusplus)  # to skip huge primitives
 scanshade_add_fuzzer(fuzz_obj fuzz_obj.cpp)

@@ -6,9 +6,11 @@
 // (another exception, a crash, a sanitizer report) is a bug.
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <string_view>
+
+#include <toml++/toml.h>
 
 #include "fuzz_common.hpp"
 #include "scanshade/sim/scene_desc.hpp"
@@ -31,6 +33,37 @@ const fuzz::scratch_dir& scene_dir() {
   return dir;
 }
 
+// Primitives may have up to 1024 x 1024 faces: a three-line scene with one
+// such sphere takes about 5 minutes and 1.3 GB under ASan, so the fuzzer
+// would report every big primitive as a hang. Those are valid (if slow)
+// scenes, not bugs; skip scenes whose primitives would have more than
+// max_faces faces in all. Returns false for them.
+constexpr std::int64_t max_faces = 20000;
+
+bool small_enough(std::string_view text) {
+  toml::table root;
+  try {
+    root = toml::parse(text);
+  } catch (const toml::parse_error&) {
+    return true;  // the loader rejects it before building anything
+  }
+  const toml::array* objects = root["object"].as_array();
+  if (!objects) return true;
+  std::int64_t faces = 0;
+  for (const auto& node : *objects) {
+    const toml::table* t = node.as_table();
+    if (!t) continue;
+    auto get = [&](const char* key, std::int64_t fallback) {
+      const auto v = (*t)[key].value<std::int64_t>();
+      return v ? std::clamp<std::int64_t>(*v, 0, 1 << 20) : fallback;
+    };
+    faces += std::max({get("segments", 32) * get("rings", 16), get("subdivisions", 1) * get("subdivisions", 1),
+                       std::int64_t{6}});
+    if (faces > max_faces) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -42,6 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       text.find("/dev") != std::string_view::npos) {
     return -1;  // not added to the corpus
   }
+  if (!small_enough(text)) return -1;
   const std::string path = scene_dir().write("scene.toml", data, size);
   try {
     (void)sim::load_scene(path);
