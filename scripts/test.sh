@@ -14,3 +14,7 @@ if [ "${SCANSHADE_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --build --preset sanitize -j"$jobs"
   ctest --preset sanitize -j"$jobs"
 fi
+# libFuzzer targets of the scene and OBJ loaders, briefly (scripts/fuzz.sh).
+if [ "${SCANSHADE_SKIP_FUZZ:-0}" != 1 ]; then
+  FUZZ_SECONDS=30 bash scripts/fuzz.sh
+fi
