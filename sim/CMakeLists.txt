@@ -23,7 +23,7 @@ target_include_directories(scanshade_panel_sim PUBLIC include)
 target_link_libraries(scanshade_panel_sim PUBLIC scanshade_hal PRIVATE scanshade_png scanshade_warnings)
 
 # The load-and-quantise boundary and the host facade over the core.
-add_library(scanshade_render src/quantise.cpp src/frame_renderer.cpp src/frame_image.cpp)
+add_library(scanshade_render src/quantise.cpp src/frame_renderer.cpp src/frame_image.cpp src/measure.cpp)
 target_include_directories(scanshade_render PUBLIC include)
 target_link_libraries(scanshade_render PUBLIC scanshade_core scanshade_scene glm::glm PRIVATE scanshade_warnings)
 

@@ -14,6 +14,7 @@
 
 #include "scanshade/sim/frame_image.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
+#include "scanshade/sim/measure.hpp"
 #include "scanshade/sim/png_io.hpp"
 #include "scanshade/sim/reference.hpp"
 #include "scanshade/sim/report.hpp"
@@ -27,23 +28,6 @@ namespace {
 struct usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-    else o += c;
-  }
-  return o;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct render_args {
   std::string scene;

@@ -1,5 +1,7 @@
 #include "scanshade/sim/report.hpp"
 
+#include "scanshade/sim/measure.hpp"
+
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -18,28 +20,11 @@ namespace scanshade::sim {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string num(double v, int precision = 6) {
   if (!std::isfinite(v)) return "null";
   char b[32];
   std::snprintf(b, sizeof b, "%.*g", precision, v);
   return b;
-}
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') { o += '\\'; o += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-    else o += c;
-  }
-  return o;
 }
 
 std::string xml(const std::string& s) {
@@ -99,8 +84,8 @@ std::string report_json(const std::vector<report_row>& rows) {
   o << "{\"rows\": [";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const report_row& r = rows[i];
-    o << (i ? ",\n  " : "\n  ") << "{\"scene\": \"" << esc(r.scene) << "\", \"mode\": \"" << r.mode << "\", \"config\": \""
-      << esc(r.config) << "\", \"ms_per_frame\": " << num(r.ms_per_frame) << ", \"max_abs_err\": " << num(r.same_model.max_abs_err)
+    o << (i ? ",\n  " : "\n  ") << "{\"scene\": \"" << json_escape(r.scene) << "\", \"mode\": \"" << r.mode << "\", \"config\": \""
+      << json_escape(r.config) << "\", \"ms_per_frame\": " << num(r.ms_per_frame) << ", \"max_abs_err\": " << num(r.same_model.max_abs_err)
       << ", \"rmse\": " << num(r.same_model.rmse) << ", \"psnr_db\": " << num(r.same_model.psnr_db)
       << ", \"coverage_mismatch\": " << r.same_model.coverage_mismatch << ", \"model_max_abs_err\": " << num(r.model.max_abs_err)
       << ", \"model_rmse\": " << num(r.model.rmse) << ", \"compared_pixels\": " << r.same_model.compared_pixels
