@@ -9,7 +9,9 @@
 # runs the host-built build/release/firmware/scanshade-fw in it (test pattern,
 # scenes/bench-sphere.toml, a missing spidev, a busy GPIO line, SIGTERM) and
 # compares the captured stream byte-for-byte with the --spi-log of the same
-# run on `--display sim` on the host. See docs/firmware.md, "Kernel VM test".
+# run on `--display sim` on the host; checks the RESET/backlight levels and the
+# clock of every transfer, and a second boot with an odd spidev.bufsiz.
+# See docs/firmware.md, "Kernel VM test".
 #
 # Usage: scripts/kernel-vm-test.sh            (root, or sudo, for apt-get only)
 #   SCANSHADE_KVM_DIR  work dir, cached between runs (default /tmp/scanshade-kvm)
@@ -37,13 +39,13 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 die() { echo "FAIL: setup: $*" >&2; exit 1; }
 step() { echo "== $* ($(($(date +%s) - T0)) s)"; }
 
+case $W in "$REPO" | "$REPO"/*) die "SCANSHADE_KVM_DIR must be outside the repository" ;; esac
 mkdir -p "$W"
-case $W in "$REPO"/*) die "SCANSHADE_KVM_DIR must be outside the repository" ;; esac
 
 # ---- 1. host packages ------------------------------------------------------
 need=()
 for p in qemu-system-x86 busybox-static cpio gzip xz-utils gpiod libgpiod2 gcc make libc6-dev python3; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || need+=("$p")
+  [[ $(dpkg-query -W -f='${Status}' "$p" 2>/dev/null) == *"ok installed"* ]] || need+=("$p")
 done
 if ((${#need[@]})); then
   step "apt-get install ${need[*]}"
@@ -63,9 +65,9 @@ if [ ! -f "$K/.done" ]; then
   KSER=$(echo "$KVER" | cut -d. -f1,2)
   V=$(apt-cache show "linux-image-$KVER" | sed -n 's/^Version: //p' | head -n1)
   rm -rf "$K"; mkdir -p "$K/debs" "$K/img" "$K/hdr" "$K/src"
-  (cd "$K/debs" && apt-get download -qq "linux-image-$KVER=$V" "linux-headers-$KVER=$V" \
-     "linux-headers-$KABI-common=$V" "linux-kbuild-$KSER=$V" "linux-source-$KSER=$V") ||
-    die "apt-get download of the kernel packages failed"
+  fetch() { (cd "$K/debs" && apt-get download -qq "linux-image-$KVER=$V" "linux-headers-$KVER=$V" \
+     "linux-headers-$KABI-common=$V" "linux-kbuild-$KSER=$V" "linux-source-$KSER=$V"); }
+  fetch || { apt-get update -qq && fetch; } || die "apt-get download of the kernel packages failed"
   dpkg-deb --fsys-tarfile "$K"/debs/linux-image-"${KVER}"_*.deb | tar -x -C "$K/img" --wildcards \
     "./boot/vmlinuz-$KVER" "./boot/config-$KVER" '*/fs/configfs/configfs.ko'
   for p in "linux-headers-$KVER" "linux-headers-$KABI-common" "linux-kbuild-$KSER"; do
@@ -109,7 +111,7 @@ if [ ! -x "$FW" ]; then
     die "building scanshade-fw failed"
 fi
 [[ $(ldd "$FW") == *libgpiod.so.2* ]] || die "$FW is not linked against libgpiod 1.x (libgpiod.so.2)"
-R=$W/run; rm -rf "$R"; mkdir -p "$R/host" "$R/vm"
+R=$W/run; rm -rf "$R"; mkdir -p "$R/host"
 step "reference runs on --display sim"
 SPHERE=$REPO/scenes/bench-sphere.toml
 for s in pattern sphere; do
@@ -164,6 +166,13 @@ boot() {  # boot NAME SUITE [KERNEL ARGS...]: results in $R/NAME, the VM's files
 T1=$(date +%s); VMSECS=0
 boot main full
 V=$R/main/vm
+clock() {  # clock NAME DIR: commands at command_speed_hz, pixels at speed_hz
+  if out=$(python3 "$SRC/check_capture.py" clocks "$2/cap-$1.log" "$2/hz-$1.bin" "$CMD_HZ" "$PX_HZ" 2>&1)
+  then pass "$1: clocks: $out"; else fail "$1: clocks: $out"; fi
+}
+CMD_HZ=$(sed -n 's/^command_speed_hz *= *\([0-9]*\).*/\1/p' "$SRC/scanshade-kvm.toml")
+PX_HZ=$(sed -n 's/^speed_hz *= *\([0-9]*\).*/\1/p' "$SRC/scanshade-kvm.toml")
+for s in pattern sphere sigterm; do clock $s "$V"; done
 vmpass=$(grep -ac '^KVM-PASS' "$R/main/console.log" || true)
 [ "$vmpass" -ge 7 ] || fail "only $vmpass of 7 checks in the VM passed"
 
@@ -200,27 +209,10 @@ if [ "$ODD" != 0 ]; then
   V=$R/oddbuf/vm
   for s in pattern sphere; do
     same "$V/cap-$s.log" "$V/fw-$s.log" "$s, bufsiz $ODD: the kernel's capture equals the firmware's own --spi-log"
-    if out=$(python3 - "$V/cap-$s.log" "$R/host/$s.log" "$ODD" <<'PY'
-import sys
-def records(path):
-    b = open(path, 'rb').read(); i = 0; out = []
-    while i < len(b):
-        n = int.from_bytes(b[i + 1:i + 5], 'little'); out.append((b[i], b[i + 5:i + 5 + n])); i += 5 + n
-    return out
-def merged(recs):
-    out = []
-    for dc, data in recs:
-        if out and out[-1][0] == dc: out[-1][1].extend(data)
-        else: out.append([dc, bytearray(data)])
-    return out
-cap, ref, limit = records(sys.argv[1]), records(sys.argv[2]), int(sys.argv[3])
-longest = max(len(d) for _, d in cap)
-if longest > limit: sys.exit(f"a transfer of {longest} bytes, over bufsiz {limit}")
-if merged(cap) != merged(ref): sys.exit("the merged streams differ")
-print(f"{len(cap)} transfers (sim: {len(ref)}), longest {longest}")
-PY
-    ); then pass "$s, bufsiz $ODD: every transfer fits, same stream as --display sim once merged: $out"
+    if out=$(python3 "$SRC/check_capture.py" merged "$V/cap-$s.log" "$R/host/$s.log" "$ODD" 2>&1)
+    then pass "$s, bufsiz $ODD: every transfer fits, same stream as --display sim once merged: $out"
     else fail "$s, bufsiz $ODD: $out"; fi
+    clock $s "$V"
   done
 fi
 

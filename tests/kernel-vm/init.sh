@@ -32,7 +32,7 @@ else
 fi
 
 ms() { cut -d' ' -f1 /proc/uptime | tr -d .; }   # centiseconds, good enough
-save() { cat $CAP/log > /out/cap-$1.log; cat $CAP/levels > /out/lev-$1.bin; cat $CAP/stats > /out/stats-$1.txt; }
+save() { cat $CAP/log > /out/cap-$1.log; cat $CAP/levels > /out/lev-$1.bin; cat $CAP/clocks > /out/hz-$1.bin; cat $CAP/stats > /out/stats-$1.txt; }
 
 # 1, 2: a few frames of the test pattern and of bench-sphere, through spidev + libgpiod.
 for s in pattern sphere; do

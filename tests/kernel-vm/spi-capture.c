@@ -10,11 +10,13 @@
  * level is the one the line has *at that moment*, read from the GPIO chip
  * labelled `gpio_label` (a gpio-sim bank) at offset `dc_line`. A second buffer
  * gets one byte per transfer: bit 0 D/C, bit 1 RESET, bit 2 backlight (raw
- * line levels), so a test can see when the backlight was lit.
+ * line levels), so a test can see when the backlight was lit, and a third
+ * the clock each transfer asked for (speed_hz, u32 little-endian).
  *
  * debugfs (under /sys/kernel/debug/spi-capture/):
  *   log     the transfers, --spi-log format (read)
  *   levels  one byte per transfer (read)
+ *   clocks  one u32 LE per transfer: its speed_hz (read)
  *   stats   text: transfers, bytes, longest transfer, clocks, overflow, errors
  *   clear   write anything to empty both buffers and the counters
  * rx buffers, if any, are filled with 0xff (a panel's MISO idles high).
@@ -58,6 +60,7 @@ static struct spi_controller *ctlr;
 static struct dentry *dir;
 static DEFINE_MUTEX(cap_lock);
 static u8 *log_buf, *lev_buf;
+static __le32 *hz_buf;
 static size_t log_cap, lev_cap, log_len, lev_len;
 static u64 n_transfers, n_bytes;
 static u32 max_len, min_hz, max_hz;
@@ -136,6 +139,7 @@ static int cap_transfer_one(struct spi_controller *c, struct spi_device *spi,
 		else
 			memset(log_buf + log_len + 5, 0, t->len);
 		log_len += 5 + t->len;
+		hz_buf[lev_len] = cpu_to_le32(t->speed_hz);
 		lev_buf[lev_len++] = (dc > 0) | (rst > 0) << 1 | (bl > 0) << 2;
 	}
 	mutex_unlock(&cap_lock);
@@ -160,6 +164,16 @@ static ssize_t levels_read(struct file *f, char __user *u, size_t n, loff_t *pos
 
 	mutex_lock(&cap_lock);
 	r = simple_read_from_buffer(u, n, pos, lev_buf, lev_len);
+	mutex_unlock(&cap_lock);
+	return r;
+}
+
+static ssize_t clocks_read(struct file *f, char __user *u, size_t n, loff_t *pos)
+{
+	ssize_t r;
+
+	mutex_lock(&cap_lock);
+	r = simple_read_from_buffer(u, n, pos, hz_buf, lev_len * sizeof(*hz_buf));
 	mutex_unlock(&cap_lock);
 	return r;
 }
@@ -194,6 +208,9 @@ static const struct file_operations log_fops = {
 static const struct file_operations levels_fops = {
 	.owner = THIS_MODULE, .read = levels_read, .llseek = default_llseek,
 };
+static const struct file_operations clocks_fops = {
+	.owner = THIS_MODULE, .read = clocks_read, .llseek = default_llseek,
+};
 static const struct file_operations clear_fops = {
 	.owner = THIS_MODULE, .write = clear_write, .llseek = noop_llseek,
 };
@@ -203,6 +220,7 @@ static void cap_free(void)
 	debugfs_remove_recursive(dir);
 	vfree(log_buf);
 	vfree(lev_buf);
+	vfree(hz_buf);
 }
 
 static int __init cap_init(void)
@@ -216,13 +234,15 @@ static int __init cap_init(void)
 	lev_cap = log_cap / 8;
 	log_buf = vmalloc(log_cap);
 	lev_buf = vmalloc(lev_cap);
-	if (!log_buf || !lev_buf) {
+	hz_buf = vmalloc(lev_cap * sizeof(*hz_buf));
+	if (!log_buf || !lev_buf || !hz_buf) {
 		cap_free();
 		return -ENOMEM;
 	}
 	dir = debugfs_create_dir("spi-capture", NULL);
 	debugfs_create_file("log", 0444, dir, NULL, &log_fops);
 	debugfs_create_file("levels", 0444, dir, NULL, &levels_fops);
+	debugfs_create_file("clocks", 0444, dir, NULL, &clocks_fops);
 	debugfs_create_file("stats", 0444, dir, NULL, &stats_fops);
 	debugfs_create_file("clear", 0200, dir, NULL, &clear_fops);
 
