@@ -23,6 +23,19 @@ using namespace scanshade;
 
 namespace {
 
+// A scratch folder of this process alone: ctest runs test cases of one binary
+// in parallel, and other checkouts may run the same tests at the same time.
+std::string scratch_dir() {
+  static const std::string dir = [] {
+    const std::filesystem::path d = std::filesystem::path(testing::TempDir()) /
+                                    ("scanshade-fw-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+
 std::string firmware() {
   if (const char* e = std::getenv("SCANSHADE_FW")) return e;
   const fs::path self = fs::read_symlink("/proc/self/exe").parent_path();
@@ -38,7 +51,7 @@ struct result {
 };
 
 result run(const std::string& args) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = scratch_dir();
   const std::string o = dir + "/fw_out.txt", e = dir + "/fw_err.txt";
   result r;
   const int rc = std::system((firmware() + " " + args + " >" + o + " 2>" + e).c_str());
@@ -73,8 +86,8 @@ TEST(FirmwareRun, MissingSpidevExitsThreeWithTheFix) {
 }
 
 TEST(FirmwareRun, ConfigErrorsExitTwoAndWriteNothing) {
-  const std::string log = testing::TempDir() + "/fw_bad.log";
-  const std::string out = testing::TempDir() + "/fw_bad_frames";
+  const std::string log = scratch_dir() + "/fw_bad.log";
+  const std::string out = scratch_dir() + "/fw_bad_frames";
   fs::remove_all(out);
   fs::remove(log);
   const result r = run("--config " + data + "unknown_key.toml --display sim --frames 1 --spi-log " +
@@ -88,8 +101,8 @@ TEST(FirmwareRun, ConfigErrorsExitTwoAndWriteNothing) {
 }
 
 TEST(FirmwareRun, SpiLogReplaysToTheFrameShown) {
-  const std::string log = testing::TempDir() + "/fw_replay.log";
-  const std::string out = testing::TempDir() + "/fw_replay";
+  const std::string log = scratch_dir() + "/fw_replay.log";
+  const std::string out = scratch_dir() + "/fw_replay";
   fs::remove_all(out);
   for (int rot : {0, 90, 180, 270}) {
     SCOPED_TRACE(rot);
@@ -150,7 +163,7 @@ TEST(FirmwareRun, DirtyModeSendsFewerBytes) {
 }
 
 TEST(FirmwareRun, SigtermFinishesTheBandSleepsThePanelAndExitsZero) {
-  const std::string log = testing::TempDir() + "/fw_term.log";
+  const std::string log = scratch_dir() + "/fw_term.log";
   fs::remove(log);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);

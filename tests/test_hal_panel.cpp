@@ -2,6 +2,10 @@
 // flush byte streams, chunking, the SPI log format and the errno messages.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
@@ -17,6 +21,19 @@ using namespace scanshade;
 using hal::controller;
 
 namespace {
+
+// A scratch folder of this process alone: ctest runs test cases of one binary
+// in parallel, and other checkouts may run the same tests at the same time.
+std::string scratch_dir() {
+  static const std::string dir = [] {
+    const std::filesystem::path d = std::filesystem::path(testing::TempDir()) /
+                                    ("scanshade-hal-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
 
 hal::panel_config cfg(controller m, int w, int h, int ox, int oy, int rot,
                       hal::colour_order o = hal::colour_order::rgb) {
@@ -161,7 +178,7 @@ TEST(HalPanel, PixelsAreChunkedToTheTransferLimitOnPixelBoundaries) {
 }
 
 TEST(HalPanel, SpiLogRecordsEveryTransferAndIsAtomic) {
-  const std::string path = testing::TempDir() + "/hal_spi.log";
+  const std::string path = scratch_dir() + "/hal_spi.log";
   std::remove(path.c_str());
   test::recording_link link(4);
   std::uint8_t scratch[64];
