@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets (the "fuzz" preset: clang, ASan + UBSan) and
 # runs each for a bounded time over its corpus in fuzz/corpus/. New inputs go
 # to a scratch directory, so the repository's corpus is left alone, unless
-# FUZZ_MERGE=1: then whatever adds coverage is merged (minimised) back into
+# FUZZ_MERGE=1: then whatever adds edge coverage is merged (edges only, so
+# the corpus stays small) back into
 # fuzz/corpus/<target>/. Exits non-zero when a target crashes, reports a
 # sanitizer error, throws something other than input_error, or hangs.
 #
@@ -48,7 +49,7 @@ for t in $targets; do
   fi
   if [ "${FUZZ_MERGE:-0}" = 1 ]; then
     echo "== fuzz_$t: merging new coverage into $corpus"
-    "$bin" -merge=1 -max_len=8192 -timeout=10 "$corpus" "$new" 2>&1 | grep -E 'MERGE-OUTER: [0-9]+ new files' || true
+    "$bin" -merge=1 -use_counters=0 -max_len=8192 -timeout=10 "$corpus" "$new" 2>&1 | grep -E 'MERGE-OUTER: [0-9]+ new files' || true
   fi
 done
 exit $status
