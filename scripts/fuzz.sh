@@ -40,7 +40,7 @@ for t in $targets; do
   "$bin" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$artifacts" -dict="fuzz/$t.dict" \
     "$new" "$corpus" >"$work/$t.log" 2>&1 || rc=$?
-  grep -E '^#[0-9]+ +(INITED|DONE)|^stat::(number_of_executed_units|peak_rss_mb)' "$work/$t.log" || true
+  grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::(number_of_executed_units|peak_rss_mb)' "$work/$t.log" || true
   if [ "$rc" -ne 0 ]; then
     echo "fuzz_$t: FAILED (exit $rc; reproducer in $artifacts; log tail below)" >&2
     tail -n 60 "$work/$t.log" >&2
