@@ -239,7 +239,9 @@ TEST(SceneErrors, OutOfRange) {
   expect_scene_error("[camera]\nfov_y_deg = 171\n", 2, "fov_y_deg = 171 is outside 1..170");
   expect_scene_error("[camera]\nnear = 0\n", 2, "near = 0 must be > 0 and <= 1000000");
   expect_scene_error("[camera]\nnear = 1.0\nfar = 1.0\n", 3, "far = 1 must be greater than near = 1");
-  expect_scene_error("[ambient]\nintensity = [0.2, -0.1, 0.2]\n", 2, "intensity[1] = -0.1 must be >= 0");
+  expect_scene_error("[ambient]\nintensity = [0.2, -0.1, 0.2]\n", 2, "intensity[1] = -0.1 is outside 0..64");
+  expect_scene_error("[ambient]\nintensity = [0.2, 65, 0.2]\n", 2, "intensity[1] = 65 is outside 0..64");
+  expect_scene_error("[camera]\nnear = 1\nfar = 600\n", 3, "far = 600 must be > 0 and <= 512");
   expect_scene_error("[[material]]\nname = \"m\"\nka = 1.5\n", 3, "[[material]] \"m\": ka = 1.5 is outside 0..1");
   expect_scene_error("[[material]]\nname = \"m\"\ncolor = [0, 0, 300]\n", 3, "color[2] = 300 is outside 0..255");
   expect_scene_error("[[object]]\nprimitive = \"cube\"\ncrease_deg = 181\n", 3, "crease_deg = 181 is outside 0..180");

@@ -69,7 +69,11 @@ struct range {
   }
 };
 constexpr range any_world{-max_world, max_world};
-constexpr range non_negative{0.0, inf};
+// Light and ambient intensities: sums above 1 saturate, and the fixed-point
+// light terms (Q16, times 255) stay inside int32 up to 64.
+constexpr range light_intensity{0.0, 64.0};
+// The fixed-point core's eye-space range (core::max_world_extent).
+constexpr range far_plane{0.0, 512.0, true};
 constexpr range positive_world{0.0, max_world, true};
 constexpr range unit_interval{0.0, 1.0};
 
@@ -258,7 +262,7 @@ void read_camera(table_reader r, camera_desc& cam) {
   cam.fov_y_deg = r.number("fov_y_deg", {1.0, 170.0}, cam.fov_y_deg);
   cam.height_world = r.number("height_world", positive_world, cam.height_world);
   cam.near = r.number("near", positive_world, cam.near);
-  cam.far = r.number("far", positive_world, cam.far);
+  cam.far = r.number("far", far_plane, cam.far);
   cam.local_viewer = r.boolean("local_viewer", cam.local_viewer);
   r.finish();
 
@@ -278,7 +282,7 @@ void read_camera(table_reader r, camera_desc& cam) {
 }
 
 void read_ambient(table_reader r, glm::dvec3& ambient) {
-  ambient = r.vec3("intensity", non_negative, ambient);
+  ambient = r.vec3("intensity", light_intensity, ambient);
   r.finish();
 }
 
@@ -298,7 +302,7 @@ light_desc read_light(table_reader r) {
       r.fail(line_of(*r.get("attenuation")), "attenuation = [0, 0, 0] divides by zero; one of c0, c1, c2 must be > 0");
     }
   }
-  l.intensity = r.vec3("intensity", non_negative, l.intensity);
+  l.intensity = r.vec3("intensity", light_intensity, l.intensity);
   r.finish();
   return l;
 }
