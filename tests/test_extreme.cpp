@@ -298,16 +298,10 @@ TEST(Extreme, HugeScreenCoordinates32768CoverageExact) {
 // runs behind the eye with a row of vertices at w = 0. No crash, the bounds
 // hold, and the core's clip path ran.
 //
-// KNOWN FAILING (measured at d5db6b9; bound NOT weakened): guard-band.toml
-// Gouraud, max_abs_err 1.777 LSB (rmse 0.619, coverage exact) against the
-// bound of 1. Its faces are quads; at a clip vertex the core interpolates the
-// Gouraud intensity along the clipped edge (vertex.hpp clip_polygon), while
-// the reference (reference.cpp, clip vertex of a face with more than three
-// vertices) evaluates the illumination model there with the interpolated
-// normal. For triangles the reference interpolates too: the same plane cut
-// into triangles (guard-band-triangles.toml) measures 0.501 LSB. Core and
-// reference disagree about what Gouraud means at a clip vertex of a polygon;
-// one of them has to change.
+// At a clip vertex the Gouraud value is interpolated along the clipped edge
+// (vertex.hpp clip_polygon); the reference takes it from the triangle's
+// barycentric weights, or for a longer polygon the core's own clip-vertex
+// value, since an n-gon's vertex values are not a plane.
 TEST(Extreme, ObjectsBeyondGuardBandAndNearPlane) {
   for (const char* file : {"guard-band.toml", "guard-band-triangles.toml", "near-plane.toml"}) {
     const scene_desc loaded = load_scene((data_dir / file).string());
@@ -672,13 +666,7 @@ TEST(Extreme, CancellingNormals) {
 // one line on standard error, "error: FILE:LINE: ..." naming the file at
 // fault and the line, nothing on standard output, no output file.
 //
-// KNOWN FAILING (measured at d5db6b9): absurd-light-intensity.toml
-// (intensity = [1e300, 1.0, 1.0] on line 8) exits 2 with
-// "error: FILE: a light intensity above 64 is outside the fixed-point range":
-// no line. The loader accepts any intensity >= 0 and the limit of 64 is
-// checked in quantise.cpp, which throws input_error with line 0 (as do its
-// other range checks: ambient above 64, far plane, point lights and mesh
-// extent beyond 512 units, camera magnification).
+// (Intensity limits are checked by the loader, which knows the line.)
 TEST(Extreme, NonFiniteAndAbsurdInputRejected) {
   struct bad {
     const char* scene;

@@ -190,14 +190,8 @@ TEST(ReferenceValues, IlluminationModel) {
 // 1 LSB for flat and Gouraud and 2 for Phong, with exactly the same coverage.
 // (If a bound fails, it is a finding about the core, not a reason to widen it.)
 //
-// KNOWN FAILING against the core at commit 67d56b7 (measured; bounds NOT
-// weakened, to be fixed in the core): coverage is exact on every scene, but
-//   cube.toml  phong   frame 0: max_abs_err 130.8 LSB, frame 100000: 167.7
-//   cube.toml  gouraud frame 100000: 214.0
-//   trio.toml  gouraud frames 0 and 100000: 246.0 (right-hand sphere, quads)
-// all on thin, steep faces near silhouettes: the core's own image shows the
-// streaks there (render --error-map shows where). Every other scene/mode is
-// within 0.503 LSB.
+// (This test found the n-gon span bug fixed in d5db6b9: 246 LSB streaks on
+// thin quads near silhouettes.)
 TEST(ReferenceVsCore, ScenesWithinBounds) {
   const fs::path dir = fs::path(SCANSHADE_SOURCE_DIR) / "scenes";
   std::vector<fs::path> scenes;

@@ -318,10 +318,15 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
             n = unit_or_zero(b0 * fn[0] + b1 * fn[1] + b2 * fn[2]);
             c = b0 * fi[0] + b1 * fi[1] + b2 * fi[2];
           } else {
+            // on a longer polygon the Gouraud value at a clip vertex is the
+            // core's own: interpolated along the clipped edge in eye space (the
+            // vertex values of an n-gon are not a plane, so no weights give it)
             n = rec.mode == core::shading::flat
                     ? sign * ps.normal(face.normal)
                     : unit_or_zero(glm::dvec3(sv.n.x, sv.n.y, sv.n.z) / 1073741824.0) * sign;
-            c = model(n, p);
+            c = rec.mode == core::shading::gouraud
+                    ? glm::dvec3(sv.rgb[0], sv.rgb[1], sv.rgb[2]) / 65536.0
+                    : model(n, p);
           }
         }
         set(rv.a, 1, c);
