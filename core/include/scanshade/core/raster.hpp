@@ -511,6 +511,12 @@ inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_
 // is cut into triangles by ear clipping (the reference cuts it the same way).
 template <features F>
 inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const screen_vertex* sv) {
+  if (pr.count == 3) {
+    // a triangle is convex; repeated vertices leave it without area
+    const screen_vertex* t[3] = {&sv[pr.first_vertex], &sv[pr.first_vertex + 1], &sv[pr.first_vertex + 2]};
+    const std::int64_t a2 = detail::cross3(*t[0], *t[1], *t[2]);
+    return a2 == 0 ? 0 : raster_convex_any<F>(ctx, pr, t, 3, a2);
+  }
   const screen_vertex* v[max_polygon_vertices];
   std::uint32_t n = 0;
   for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
