@@ -441,8 +441,14 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
 
   std::uint64_t covered = 0, written = 0;
   const std::int64_t x_max = t.width - 1;
-  const bool fast565 = is_rgb565(F.format) && F.depth_test && F.span_bits >= 16 && K == 4 && s.rgb &&
-                       !(F.dither && ctx.sc->out.dither);
+  const bool no_dither = !(F.dither && ctx.sc->out.dither);
+  const bool fast565 = is_rgb565(F.format) && F.depth_test && F.span_bits >= 16 && K == 4 && s.rgb && no_dither;
+  // flat: one packed value for the whole polygon, only depth along the span
+  const bool flat565 = is_rgb565(F.format) && F.depth_test && K == 1 && pr.mode == shading::flat && no_dither;
+  const std::uint16_t flat_pixel = target_order<F>(pack_rgb565(
+      clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits))),
+      clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits))),
+      clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)))));
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
     if (left_upper && yc >= b.y) { left_upper = false; start_left(b, c, yc); }
@@ -470,6 +476,17 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
         written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), static_cast<std::int32_t>(z),
                                                static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
                                                static_cast<std::int32_t>(cb), steps);
+      } else if (flat565) {
+        constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
+        std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits) + zhalf;
+        if (x0 == x1) z = clamp_i64(z, 0, (std::int64_t{65535} << depth_span_bits) + zhalf);
+        auto zz = static_cast<std::int32_t>(z);
+        auto* px = static_cast<std::uint16_t*>(t.color) + r * t.stride;
+        std::uint16_t* zrow = t.depth + r * t.stride;
+        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zz += steps.dz) {
+          const auto z16 = static_cast<std::uint16_t>(zz >> depth_span_bits);
+          if (z16 < zrow[x]) { zrow[x] = z16; px[x] = flat_pixel; ++written; }
+        }
       } else {
         detail::shade_span<F>(ctx, pr, s, r, x0, x1, first, gx, steps);
       }
