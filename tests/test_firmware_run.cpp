@@ -196,5 +196,13 @@ TEST(FirmwareRun, SoakTwentyThousandFramesWithFlatMemory) {
   const double first = json_number(r.out, "rss_kb_first_frame");
   const double end = json_number(r.out, "rss_kb_end");
   EXPECT_GT(first, 0);
-  EXPECT_LT(end - first, 256) << r.out;  // kB: nothing grows per frame
+  // kB: nothing grows per frame. AddressSanitizer's allocator keeps its own
+  // caches (measured 1.6 MB over the run, with LeakSanitizer reporting nothing),
+  // so a sanitized build gets a bound that still catches 100 bytes a frame.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double max_growth_kb = 3072;
+#else
+  constexpr double max_growth_kb = 256;
+#endif
+  EXPECT_LT(end - first, max_growth_kb) << r.out;
 }

@@ -245,7 +245,7 @@ TEST(SceneErrors, OutOfRange) {
   expect_scene_error("[[material]]\nname = \"m\"\nka = 1.5\n", 3, "[[material]] \"m\": ka = 1.5 is outside 0..1");
   expect_scene_error("[[material]]\nname = \"m\"\ncolor = [0, 0, 300]\n", 3, "color[2] = 300 is outside 0..255");
   expect_scene_error("[[object]]\nprimitive = \"cube\"\ncrease_deg = 181\n", 3, "crease_deg = 181 is outside 0..180");
-  expect_scene_error("[[object]]\nprimitive = \"sphere\"\nsegments = 2\n", 3, "segments = 2 is outside 3..1024");
+  expect_scene_error("[[object]]\nprimitive = \"sphere\"\nsegments = 2\n", 3, "segments = 2 is outside 3..512");
   expect_scene_error("[[object]]\nprimitive = \"torus\"\nminor_radius = 2\n", 3,
                      "minor_radius = 2 must be less than major_radius = 1");
   expect_scene_error("[[object]]\nprimitive = \"cube\"\nscale = [1, 0, 1]\n", 3, "must not be zero");

@@ -149,22 +149,30 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     }
     std::vector<core::mesh_face> faces;
     std::vector<std::uint32_t> indices;
-    for (const auto& fc : md.faces) {
-      core::mesh_face mf{};
-      mf.first_index = static_cast<std::uint32_t>(indices.size());
-      mf.count = static_cast<std::uint32_t>(std::min<std::size_t>(fc.vertices.size(), core::max_polygon_vertices - core::clip_planes));
-      if (fc.vertices.size() > mf.count)
-        fail(od.source, "a face has " + std::to_string(fc.vertices.size()) + " vertices; the renderer takes at most " +
-                            std::to_string(mf.count));
+    // A convex face with more corners than the core takes (a cylinder cap)
+    // is cut by diagonals from its first corner into convex pieces; every
+    // piece keeps the face's normal, centroid and index (for flat shading and
+    // the reference).
+    constexpr std::size_t max_corners = core::max_polygon_vertices - core::clip_planes;
+    for (std::size_t fi = 0; fi < md.faces.size(); ++fi) {
+      const auto& fc = md.faces[fi];
       glm::dvec3 c(0.0);
-      for (std::uint32_t k = 0; k < mf.count; ++k) {
-        indices.push_back(fc.vertices[k]);
-        c += md.vertices[fc.vertices[k]].position;
+      for (const std::uint32_t v : fc.vertices) c += md.vertices[v].position;
+      c /= static_cast<double>(fc.vertices.size());
+      const std::size_t n = fc.vertices.size();
+      for (std::size_t a = 1; a + 1 < n;) {
+        const std::size_t b = std::min(n - 1, a + max_corners - 2);  // piece: corner 0 and corners a..b
+        core::mesh_face mf{};
+        mf.first_index = static_cast<std::uint32_t>(indices.size());
+        indices.push_back(fc.vertices[0]);
+        for (std::size_t k = a; k <= b; ++k) indices.push_back(fc.vertices[k]);
+        mf.count = static_cast<std::uint32_t>(indices.size() - mf.first_index);
+        mf.source_face = static_cast<std::uint32_t>(fi);
+        mf.normal = {to_q30(fc.normal.x), to_q30(fc.normal.y), to_q30(fc.normal.z)};
+        for (int i = 0; i < 3; ++i) mf.centroid[i] = to_q30(c[i] * inv);
+        faces.push_back(mf);
+        a = b;
       }
-      c /= static_cast<double>(mf.count);
-      mf.normal = {to_q30(fc.normal.x), to_q30(fc.normal.y), to_q30(fc.normal.z)};
-      for (int i = 0; i < 3; ++i) mf.centroid[i] = to_q30(c[i] * inv);
-      faces.push_back(mf);
     }
     mesh_vertices_.push_back(std::move(verts));
     mesh_faces_.push_back(std::move(faces));

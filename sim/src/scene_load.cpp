@@ -72,6 +72,8 @@ constexpr range any_world{-max_world, max_world};
 // Light and ambient intensities: sums above 1 saturate, and the fixed-point
 // light terms (Q16, times 255) stay inside int32 up to 64.
 constexpr range light_intensity{0.0, 64.0};
+// Faces in one scene (a bound on load time and memory for any input).
+constexpr std::size_t max_scene_faces = 1'000'000;
 // The fixed-point core's eye-space range (core::max_world_extent).
 constexpr range far_plane{0.0, 512.0, true};
 constexpr range positive_world{0.0, max_world, true};
@@ -351,8 +353,8 @@ polygon_soup read_primitive(table_reader& r, const std::string& kind, int kind_l
   if (kind == "sphere") {
     sphere_params p;
     p.radius = r.number("radius", positive_world, p.radius);
-    p.segments = r.integer("segments", 3, 1024, p.segments);
-    p.rings = r.integer("rings", 2, 1024, p.rings);
+    p.segments = r.integer("segments", 3, 512, p.segments);
+    p.rings = r.integer("rings", 2, 512, p.rings);
     return make_sphere(p);
   }
   if (kind == "cube") {
@@ -364,8 +366,8 @@ polygon_soup read_primitive(table_reader& r, const std::string& kind, int kind_l
     torus_params p;
     p.major_radius = r.number("major_radius", positive_world, p.major_radius);
     p.minor_radius = r.number("minor_radius", positive_world, p.minor_radius);
-    p.segments = r.integer("segments", 3, 1024, p.segments);
-    p.rings = r.integer("rings", 3, 1024, p.rings);
+    p.segments = r.integer("segments", 3, 512, p.segments);
+    p.rings = r.integer("rings", 3, 512, p.rings);
     if (p.minor_radius >= p.major_radius) {
       const toml::node* n = r.get("minor_radius");
       r.fail(n ? line_of(*n) : r.line(), "minor_radius = " + number_text(p.minor_radius) +
@@ -377,14 +379,14 @@ polygon_soup read_primitive(table_reader& r, const std::string& kind, int kind_l
     cylinder_params p;
     p.radius = r.number("radius", positive_world, p.radius);
     p.height = r.number("height", positive_world, p.height);
-    p.segments = r.integer("segments", 3, 1024, p.segments);
+    p.segments = r.integer("segments", 3, 512, p.segments);
     p.capped = r.boolean("capped", p.capped);
     return make_cylinder(p);
   }
   if (kind == "plane") {
     plane_params p;
     p.size = r.number("size", positive_world, p.size);
-    p.subdivisions = r.integer("subdivisions", 1, 1024, p.subdivisions);
+    p.subdivisions = r.integer("subdivisions", 1, 512, p.subdivisions);
     return make_plane(p);
   }
   r.fail(kind_line, "primitive = \"" + kind +
@@ -592,8 +594,15 @@ scene_desc load_scene(const std::string& path) {
     scene.materials.push_back(std::move(m));
   }
   index = 1;
+  std::size_t faces = 0;
   for (const toml::table* t : r.tables("object")) {
     scene.objects.push_back(read_object(*t, path, dir, index++, scene.materials));
+    faces += scene.objects.back().mesh.faces.size();
+    if (faces > max_scene_faces) {
+      throw input_error(path, line_of(*t), "[[object]] " + std::to_string(index - 1) + ": the scene now has " +
+                                               std::to_string(faces) + " faces; at most " +
+                                               std::to_string(max_scene_faces) + " in all");
+    }
   }
   index = 1;
   for (const toml::table* t : r.tables("polygon")) read_polygon(*t, path, index++, scene.materials, scene.polygons);

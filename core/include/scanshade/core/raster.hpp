@@ -133,12 +133,13 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
   std::uint64_t written = 0;
   const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
   // depth along the span, Q15
-  std::int32_t z = static_cast<std::int32_t>(shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits));
-  const std::int32_t dz = steps.dz;
+  // depth along the span in 64 bits: Q15 of 0..65535 nearly fills 31 bits, and
+  // the step after the last pixel (or a value just past far) must not overflow
+  std::int64_t z = shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits);
+  const std::int64_t dz = steps.dz;
   auto depth_pass = [&](int x) -> bool {
     if constexpr (F.depth_test) {
-      int z16 = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
-      z16 = z16 < 0 ? 0 : (z16 > 65535 ? 65535 : z16);
+      const auto z16 = static_cast<int>(clamp_i64((z + (1 << (depth_span_bits - 1))) >> depth_span_bits, 0, 65535));
       if (z16 >= zrow[x]) return false;  // nearer wins; ties keep what was drawn first
       zrow[x] = static_cast<std::uint16_t>(z16);
     }
@@ -179,7 +180,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
         if (in_range) {
           auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
           std::int32_t r = c[0] + half, g = c[1] + half, b = c[2] + half;
-          std::int32_t zz = z + (1 << (depth_span_bits - 1));
+          std::int64_t zz = z + (1 << (depth_span_bits - 1));
           for (int x = xa; x <= xb; ++x) {
             if constexpr (F.depth_test) {
               const auto z16 = static_cast<std::uint16_t>(zz >> depth_span_bits);
@@ -351,7 +352,7 @@ namespace detail {
 // 2^-16 LSB per pixel, far below the half LSB of headroom the rounding
 // offset leaves); a single-pixel span is clamped by the caller.
 template <features F>
-inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int32_t z, std::int32_t r,
+inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int64_t z, std::int32_t r,
                                       std::int32_t g, std::int32_t b, const span_steps& st) {
   constexpr int sb = F.span_bits;
   auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
@@ -473,14 +474,14 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
           constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf;
           z = clamp_i64(z, 0, zhi); cr = clamp_i64(cr, 0, chi); cg = clamp_i64(cg, 0, chi); cb = clamp_i64(cb, 0, chi);
         }
-        written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), static_cast<std::int32_t>(z),
+        written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z,
                                                static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
                                                static_cast<std::int32_t>(cb), steps);
       } else if (flat565) {
         constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
         std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits) + zhalf;
         if (x0 == x1) z = clamp_i64(z, 0, (std::int64_t{65535} << depth_span_bits) + zhalf);
-        auto zz = static_cast<std::int32_t>(z);
+        std::int64_t zz = z;
         auto* px = static_cast<std::uint16_t*>(t.color) + r * t.stride;
         std::uint16_t* zrow = t.depth + r * t.stride;
         for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zz += steps.dz) {

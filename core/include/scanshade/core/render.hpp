@@ -79,7 +79,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     rec.lit = true;
     rec.material = ob.material;
     rec.object = oi;
-    rec.face = fi;
+    rec.face = face.source_face;
     screen_vertex* out = em.reserve(any == 0 ? cn : max_polygon_vertices);
     if (out == nullptr) { ++em.stats->dropped; continue; }
 

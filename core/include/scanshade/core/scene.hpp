@@ -56,6 +56,7 @@ struct mesh_face {
   std::uint32_t count;        // vertices, >= 3
   vec3_q30 normal;            // unit face normal, object space
   std::int32_t centroid[3];   // Q30 like positions
+  std::uint32_t source_face;  // the face of the loaded mesh (a large face may be cut into pieces)
 };
 
 struct mesh {
