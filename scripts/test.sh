@@ -9,6 +9,8 @@ jobs=$(nproc)
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
 ctest --preset ci -j"$jobs"
+# The libgpiod v2 backend, which Debian 12 cannot build, against the 2.x header.
+bash scripts/check-gpiod-v2.sh
 if [ "${SCANSHADE_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --preset sanitize >/dev/null
   cmake --build --preset sanitize -j"$jobs"
