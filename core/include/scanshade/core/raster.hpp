@@ -123,6 +123,36 @@ constexpr std::int64_t cross3(const screen_vertex& a, const screen_vertex& b, co
   return (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{b.y} - a.y) * (std::int64_t{c.x} - a.x);
 }
 
+// The Gouraud inner loop for RGB565, no clamping (z, r, g, b carry their
+// rounding offsets): when a span has
+// two or more pixels its values stay inside 0..255 (they are convex
+// combinations of in-range values, off by at most the step rounding, 0.5 of
+// 2^-16 LSB per pixel, far below the half LSB of headroom the rounding
+// offset leaves); a single-pixel span is clamped by the caller.
+template <features F>
+inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int64_t z, std::int32_t r,
+                                      std::int32_t g, std::int32_t b, const span_steps& st) {
+  constexpr int sb = F.span_bits;
+  auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint64_t written = 0;
+  for (int x = xa; x <= xb; ++x) {
+    if constexpr (F.depth_test) {
+      const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+      if (z16 < zrow[x]) {
+        zrow[x] = z16;
+        px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
+        ++written;
+      }
+    } else {
+      px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
+      ++written;
+    }
+    z += st.dz; r += st.dc[0]; g += st.dc[1]; b += st.dc[2];
+  }
+  return written;
+}
+
 template <features F>
 inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
                        std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da,
@@ -132,7 +162,6 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
   const bool dither = ctx.sc->out.dither;
   std::uint64_t written = 0;
   const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
-  // depth along the span, Q15
   // depth along the span in 64 bits: Q15 of 0..65535 nearly fills 31 bits, and
   // the step after the last pixel (or a value just past far) must not overflow
   std::int64_t z = shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits);
@@ -178,24 +207,8 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
       }
       if constexpr (is_rgb565(F.format)) {
         if (in_range) {
-          auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
-          std::int32_t r = c[0] + half, g = c[1] + half, b = c[2] + half;
-          std::int64_t zz = z + (1 << (depth_span_bits - 1));
-          for (int x = xa; x <= xb; ++x) {
-            if constexpr (F.depth_test) {
-              const auto z16 = static_cast<std::uint16_t>(zz >> depth_span_bits);
-              if (z16 < zrow[x]) {
-                zrow[x] = z16;
-                px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
-                ++written;
-              }
-            } else {
-              px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
-              ++written;
-            }
-            zz += dz; r += dc[0]; g += dc[1]; b += dc[2];
-          }
-          ctx.stats->pixels_shaded += written;
+          ctx.stats->pixels_shaded += gouraud_span_565<F>(t, row, xa, xb, z + (1 << (depth_span_bits - 1)), c[0] + half,
+                                                          c[1] + half, c[2] + half, steps);
           return;
         }
       }
@@ -345,31 +358,6 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   return covered;
 }
 
-namespace detail {
-// The Gouraud inner loop for RGB565 with depth, no clamping: when a span has
-// two or more pixels its values stay inside 0..255 (they are convex
-// combinations of in-range values, off by at most the step rounding, 0.5 of
-// 2^-16 LSB per pixel, far below the half LSB of headroom the rounding
-// offset leaves); a single-pixel span is clamped by the caller.
-template <features F>
-inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int64_t z, std::int32_t r,
-                                      std::int32_t g, std::int32_t b, const span_steps& st) {
-  constexpr int sb = F.span_bits;
-  auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
-  std::uint16_t* zrow = t.depth + row * t.stride;
-  std::uint64_t written = 0;
-  for (int x = xa; x <= xb; ++x) {
-    const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
-    if (z16 < zrow[x]) {
-      zrow[x] = z16;
-      px[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, b >> sb));
-      ++written;
-    }
-    z += st.dz; r += st.dc[0]; g += st.dc[1]; b += st.dc[2];
-  }
-  return written;
-}
-}  // namespace detail
 
 // A triangle: the span step is the plane's gradient, set up once. The value
 // at each row's first covered pixel is stepped down the left edge with the
