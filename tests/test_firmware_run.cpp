@@ -206,3 +206,30 @@ TEST(FirmwareRun, SoakTwentyThousandFramesWithFlatMemory) {
 #endif
   EXPECT_LT(end - first, max_growth_kb) << r.out;
 }
+
+TEST(FirmwareRun, ReplayOfTheSpiLogShowsTheLastFrame) {
+  const std::string log = scratch_dir() + "/fw_replay_src.log";
+  const std::string out = scratch_dir() + "/fw_replay_src";
+  const std::string png = scratch_dir() + "/fw_replayed.png";
+  fs::remove_all(out);
+  fs::remove(png);
+  const result rec = run("--config " + data + "sim_st7735.toml --rotation 90 --frames 3 --frame 12 --spi-log " + log +
+                         " --out-dir " + out);
+  ASSERT_EQ(rec.status, 0) << rec.err;
+  // the replay decodes what was sent (the shutdown's DISPOFF/SLPIN included)
+  // and shows the picture from before the display went off
+  const result rep = run("--config " + data + "sim_st7735.toml --rotation 90 --replay " + log + " --out " + png + " --json");
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  EXPECT_EQ(json_number(rep.out, "protocol_faults"), 0) << rep.err;
+  EXPECT_EQ(read_all(png), read_all(out + "/frame-0002.png"));
+
+  // a log cut in the middle of a record is bad input, and nothing is written
+  const std::vector<std::uint8_t> whole = read_all(log);
+  const std::string cut = scratch_dir() + "/fw_replay_cut.log";
+  { std::ofstream(cut, std::ios::binary).write(reinterpret_cast<const char*>(whole.data()), 7); }
+  fs::remove(png);
+  const result bad = run("--display sim --replay " + cut + " --out " + png);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
+  EXPECT_FALSE(fs::exists(png));
+}

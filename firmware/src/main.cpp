@@ -186,6 +186,50 @@ struct run_options {
   std::string out_dir, spi_log;
 };
 
+// --replay: a recorded --spi-log (from the board, or any run) decoded on the
+// simulated panel configured like the real one, written as the PNG the glass
+// would show. The log holds no timing, so the replay waits the longest
+// datasheet delay (120 ms) before every command; faults are reported.
+int replay(const fw::fw_config& cfg, const std::string& log_path, const std::string& out_png, bool json) {
+  std::ifstream f(log_path, std::ios::binary);
+  if (!f) throw exit_with{exit_bad_input, log_path + ": cannot be read"};
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(f), {}};
+  std::vector<hal::spi_record> records;
+  if (!hal::parse_spi_log(bytes, records))
+    throw exit_with{exit_bad_input, log_path + ": not an SPI log (truncated or malformed record)"};
+  const hal::bus_clocks clocks{cfg.spi.command_hz ? cfg.spi.command_hz : cfg.spi.pixel_hz, cfg.spi.pixel_hz};
+  sim::panel_sim_config sc = sim::sim_config_for(cfg.panel, clocks);
+  sc.max_transfer = static_cast<std::size_t>(-1);
+  sim::panel_sim panel(sc);
+  (void)panel.set_backlight(true);
+  // The picture is taken before the stream turns the display off or puts it
+  // to sleep (a clean shutdown ends so), else at the end.
+  bool taken = false;
+  auto take = [&] {
+    if (taken || out_png.empty()) return;
+    taken = true;
+    try {
+      panel.write_png(out_png, cfg.panel.rotation);
+    } catch (const std::exception& e) {
+      throw exit_with{exit_bad_input, e.what()};
+    }
+  };
+  for (const hal::spi_record& r : records) {
+    if (r.level == hal::dc_level::command) {
+      if (!r.bytes.empty() && (r.bytes[0] == hal::dcs::dispoff || r.bytes[0] == hal::dcs::slpin)) take();
+      panel.delay_us(120000);
+    }
+    (void)panel.transfer(r.level, r.bytes,
+                         r.level == hal::dc_level::command ? hal::clock_class::command : hal::clock_class::pixel);
+  }
+  take();
+  for (const std::string& v : panel.violations()) std::fprintf(stderr, "replay: %s\n", v.c_str());
+  if (json)
+    std::printf("{\"records\": %zu, \"bytes\": %llu, \"protocol_faults\": %zu}\n", records.size(),
+                static_cast<unsigned long long>(panel.bytes()), panel.violations().size());
+  return 0;
+}
+
 int run(const fw::fw_config& cfg, const run_options& opt) {
   const hal::bus_clocks clocks{cfg.spi.command_hz ? cfg.spi.command_hz : cfg.spi.pixel_hz,
                                cfg.spi.pixel_hz};
@@ -353,6 +397,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--out-dir", opt.out_dir, "with --display sim: write DIR/frame-NNNN.png");
   app.add_option("--spi-log", opt.spi_log, "record every SPI transfer to FILE");
+  std::string replay_log, replay_out;
+  app.add_option("--replay", replay_log, "decode a recorded --spi-log on the simulated panel (no device is opened)");
+  app.add_option("--out", replay_out, "with --replay: the picture the glass would show, as PNG");
   app.add_flag("--json", opt.json, "print a JSON summary at exit");
   try {
     app.parse(argc, argv);
@@ -392,6 +439,8 @@ int main(int argc, char** argv) {
     if (overlap == "on") cfg.overlap = fw::overlap_mode::on;
     if (overlap == "off") cfg.overlap = fw::overlap_mode::off;
     fw::validate_config(cfg);
+    if (!replay_log.empty()) return replay(cfg, replay_log, replay_out, opt.json);
+    if (!replay_out.empty()) throw exit_with{exit_bad_input, "--out goes with --replay (frames: --display sim --out-dir DIR)"};
     if (!opt.out_dir.empty() && !cfg.simulate)
       throw exit_with{exit_bad_input, "--out-dir needs --display sim"};
 
