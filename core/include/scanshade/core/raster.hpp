@@ -54,8 +54,8 @@ struct edge_walk {
   std::int32_t y_end;
 };
 
-inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
-                       const attribute_set& s) {
+// The exact crossing only (coverage): two divisions.
+inline void edge_start_coverage(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc) {
   const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
   const std::int64_t dxs = std::int64_t{vb.x} - va.x;
   const std::int64_t ty = std::int64_t{yc} - va.y;    // >= 0
@@ -68,6 +68,18 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
   const std::int64_t step = dxs * subpixel_one;
   e.sq = div_floor(step, e.den);
   e.sr = step - e.sq * e.den;
+  e.y_end = vb.y;
+}
+
+// The crossing, and the crossing in Q32 pixels and the attributes stepped
+// down the edge (polygons with more than three vertices interpolate between
+// their two crossings).
+inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
+                       const attribute_set& s) {
+  edge_start_coverage(e, va, vb, yc);
+  const std::int64_t dy = std::int64_t{vb.y} - va.y;
+  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  const std::int64_t ty = std::int64_t{yc} - va.y;
   e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
   e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
   for (int k = 0; k < s.count; ++k) {
@@ -76,7 +88,6 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
     e.a[k] = a0 + mul_div_round(d, ty, dy);
     e.da[k] = mul_div_round(d, subpixel_one, dy);
   }
-  e.y_end = vb.y;
 }
 
 template <int K>
@@ -383,10 +394,12 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
   if (row0 > row1) return 0;
 
-  // plane gradients, per pixel in x and per pixel in y, in edge precision
+  // Plane gradients in edge precision: per pixel in x from the widest span
+  // (at the middle vertex's row: (A_b - A_ac) / (x_b - x_ac), with
+  // (x_b - x_ac) dy_ac = cross), then per pixel in y from the edge a-c.
   const std::int64_t dy_ac = std::int64_t{c.y} - a.y, dy_ab = std::int64_t{b.y} - a.y;
   const std::int64_t dx_ac = std::int64_t{c.x} - a.x;
-  const std::int64_t cross = detail::cross3(a, b, c);  // (x_b - x_ac) * dy_ac, 1/256 px^2
+  const std::int64_t cross = detail::cross3(a, b, c);  // 1/256 px^2
   const std::int64_t cabs = cross < 0 ? -cross : cross;
   std::int64_t gx[K], gy[K], av[K];
   for (int k = 0; k < K; ++k) {
@@ -396,7 +409,6 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
     const std::int64_t d_mid = d_ab - mul_div_round(d_ac, dy_ab, dy_ac);
     gx[k] = mul_div_round(d_mid, dy_ac * subpixel_one, cabs);
     if (cross < 0) gx[k] = -gx[k];
-    // d_ac = gx * dx_ac / 16 + gy * dy_ac / 16
     gy[k] = mul_div_round(d_ac - mul_shift_round(gx[k], dx_ac, subpixel_bits), subpixel_one, dy_ac);
   }
   const span_steps steps = inner_steps<F, K>(gx, s.rgb);
@@ -405,10 +417,9 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   const bool mid_right = cross > 0;
   (void)area2;
   edge_walk le{}, re{};
-  const attribute_set none{0, false, false, false};
   std::int64_t apix[K], step0[K], step1[K];
   auto start_left = [&](const screen_vertex& p, const screen_vertex& q, std::int32_t yc) {
-    edge_start(le, p, q, yc, none);
+    edge_start_coverage(le, p, q, yc);
     // value at the first pixel centre (16 q + 8, yc), from the plane through a
     const std::int64_t ox = 16 * le.q + sample_offset - a.x, oy = std::int64_t{yc} - a.y;
     for (int k = 0; k < K; ++k) {
@@ -424,9 +435,9 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   if (mid_right) start_left(a, c, yc0);
   else if (left_upper) start_left(a, b, yc0);
   else start_left(b, c, yc0);
-  if (!mid_right) edge_start(re, a, c, yc0, none);
-  else if (right_upper) edge_start(re, a, b, yc0, none);
-  else edge_start(re, b, c, yc0, none);
+  if (!mid_right) edge_start_coverage(re, a, c, yc0);
+  else if (right_upper) edge_start_coverage(re, a, b, yc0);
+  else edge_start_coverage(re, b, c, yc0);
 
   std::uint64_t covered = 0, written = 0;
   const std::int64_t x_max = t.width - 1;
@@ -441,7 +452,7 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
     if (left_upper && yc >= b.y) { left_upper = false; start_left(b, c, yc); }
-    if (right_upper && yc >= b.y) { right_upper = false; edge_start(re, b, c, yc, none); }
+    if (right_upper && yc >= b.y) { right_upper = false; edge_start_coverage(re, b, c, yc); }
     const std::int64_t il = le.q, ir = re.q - 1;
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;
