@@ -417,7 +417,7 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   const bool mid_right = cross > 0;
   (void)area2;
   edge_walk le{}, re{};
-  std::int64_t apix[K], step0[K], step1[K];
+  std::int64_t apix[K], step0[K];
   auto start_left = [&](const screen_vertex& p, const screen_vertex& q, std::int32_t yc) {
     edge_start_coverage(le, p, q, yc);
     // value at the first pixel centre (16 q + 8, yc), from the plane through a
@@ -425,7 +425,6 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
     for (int k = 0; k < K; ++k) {
       apix[k] = av[k] + mul_shift_round(ox, gx[k], subpixel_bits) + mul_shift_round(oy, gy[k], subpixel_bits);
       step0[k] = gy[k] + mul_shift_round(le.sq, gx[k], 0);
-      step1[k] = step0[k] + gx[k];
     }
   };
   const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
@@ -492,15 +491,17 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
       }
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
-    // step both edges; the left value follows its first pixel
-    le.q += le.sq;
+    // step both edges; the left value follows its first pixel. The carries
+    // are data (they alternate along a slanted edge), so no branches here.
     le.r += le.sr;
-    const bool carry = le.r >= le.den;
-    if (carry) { le.r -= le.den; ++le.q; }
-    for (int k = 0; k < K; ++k) apix[k] += carry ? step1[k] : step0[k];
-    re.q += re.sq;
+    const std::int64_t lc = le.r >= le.den ? 1 : 0;
+    le.r -= le.den & -lc;
+    le.q += le.sq + lc;
+    for (int k = 0; k < K; ++k) apix[k] += step0[k] + (gx[k] & -lc);
     re.r += re.sr;
-    if (re.r >= re.den) { re.r -= re.den; ++re.q; }
+    const std::int64_t rc = re.r >= re.den ? 1 : 0;
+    re.r -= re.den & -rc;
+    re.q += re.sq + rc;
   }
   ctx.stats->pixels_shaded += written;
   return covered;
