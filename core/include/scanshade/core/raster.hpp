@@ -35,7 +35,6 @@ inline constexpr int depth_span_bits = 15;  // depth along spans: Q15 in int32, 
 struct attribute_set {
   int count;          // 1 + ...
   bool rgb;           // [1..3] intensities (Q16)
-  bool normal;        // [1..3] normal (Q30)
   bool position;      // [4..6] eye position (Q24)
 };
 
@@ -270,10 +269,10 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
 }  // namespace detail
 
 constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc, const features& f) {
-  attribute_set s{1, false, false, false};
+  attribute_set s{1, false, false};
   if (pr.mode == shading::gouraud || (pr.mode == shading::phong && !pr.lit)) { s.rgb = true; s.count = 4; }
   else if (pr.mode == shading::phong) {
-    s.normal = true; s.count = 4;
+    s.count = 4;  // [1..3] normal (Q30)
     bool need_pos = false;
     if (f.local_viewer && sc.cam.local_viewer) need_pos = true;
     if (f.point)
@@ -314,7 +313,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   } left{top, top, forward_is_right ? -1 : 1, false, {}}, right{top, top, forward_is_right ? 1 : -1, false, {}};
   auto step_index = [n](std::uint32_t i, int dir) { return dir > 0 ? (i + 1) % n : (i + n - 1) % n; };
   // Positions the chain on the edge whose y-range holds yc; false when it ran out.
-  auto advance = [&](chain& ch, std::int32_t yc, bool with_attributes) -> bool {
+  auto advance = [&](chain& ch, std::int32_t yc) -> bool {
     bool moved = !ch.started;
     if (!ch.started) { ch.next = step_index(ch.cur, ch.dir); ch.started = true; }
     while (v[ch.next]->y <= yc) {
@@ -324,7 +323,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
       moved = true;
     }
     if (moved) {
-      edge_start(ch.e, *v[ch.cur], *v[ch.next], yc, with_attributes ? s : attribute_set{0, false, false, false});
+      edge_start(ch.e, *v[ch.cur], *v[ch.next], yc, s);
     }
     return true;
   };
@@ -335,7 +334,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   std::int64_t a_first[max_attributes] = {};
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
-    if (!advance(left, yc, true) || !advance(right, yc, true)) break;
+    if (!advance(left, yc) || !advance(right, yc)) break;
     const std::int64_t il = edge_first_pixel(left.e);
     const std::int64_t ir = edge_first_pixel(right.e) - 1;
     std::int64_t x0 = il < 0 ? 0 : il;
@@ -376,7 +375,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
 // value moves by dA/dy + sq dA/dx or that plus dA/dx. No multiply per row.
 template <features F, int K>
 inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                     const screen_vertex* const* v, std::int64_t area2) {
+                                     const screen_vertex* const* v) {
   const band_target& t = ctx.target;
   std::uint32_t top = 0, bottom = 0;
   for (std::uint32_t i = 1; i < 3; ++i) {
@@ -415,7 +414,6 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
 
   // the middle vertex is right of the edge a-c when (x_b - x_ac) > 0
   const bool mid_right = cross > 0;
-  (void)area2;
   edge_walk le{}, re{};
   std::int64_t apix[K], step0[K];
   auto start_left = [&](const screen_vertex& p, const screen_vertex& q, std::int32_t yc) {
@@ -512,11 +510,11 @@ inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_
                                        const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
   const attribute_set s = attributes_for(pr, *ctx.sc, F);
   if (n == 3) {
-    if (s.count == 1) return raster_triangle<F, 1>(ctx, pr, s, v, area2);
+    if (s.count == 1) return raster_triangle<F, 1>(ctx, pr, s, v);
     if constexpr (F.phong && (F.point || F.local_viewer)) {
-      if (s.count == 7) return raster_triangle<F, 7>(ctx, pr, s, v, area2);
+      if (s.count == 7) return raster_triangle<F, 7>(ctx, pr, s, v);
     }
-    return raster_triangle<F, 4>(ctx, pr, s, v, area2);
+    return raster_triangle<F, 4>(ctx, pr, s, v);
   }
   if (s.count == 1) return raster_convex<F, 1>(ctx, pr, s, v, n, area2);
   if constexpr (F.phong && (F.point || F.local_viewer)) {
