@@ -62,3 +62,5 @@ scanshade_add_test(test_extreme test_extreme.cpp LIBS scanshade_reference scansh
 target_compile_definitions(test_extreme PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
 add_dependencies(test_extreme scanshade-sim)
 scanshade_add_test(test_pixel test_pixel.cpp LIBS scanshade_render)
+# The RGB565 fast path (eight lanes and scalar) against the general path.
+scanshade_add_test(test_span565 test_span565.cpp LIBS scanshade_render scanshade_scene)

@@ -151,6 +151,7 @@ TEST(Fixed, Conversions) {
 struct wide_fns {
   std::int64_t (*mul_shift)(std::int64_t, std::int64_t, int);
   std::int64_t (*mul_div)(std::int64_t, std::int64_t, std::int64_t);
+  std::int64_t (*mul_shift_half_up)(std::int64_t, std::int64_t, int);
 };
 
 }  // namespace
@@ -162,13 +163,14 @@ namespace {
 
 std::int64_t native_mul_shift(std::int64_t a, std::int64_t b, int s) { return mul_shift_round(a, b, s); }
 std::int64_t native_mul_div(std::int64_t a, std::int64_t b, std::int64_t c) { return mul_div_round(a, b, c); }
+std::int64_t native_half_up(std::int64_t a, std::int64_t b, int s) { return mul_shift_half_up(a, b, s); }
 
 class Wide : public ::testing::TestWithParam<bool> {
  protected:
   wide_fns fns() const {
-    if (GetParam()) return {native_mul_shift, native_mul_div};
+    if (GetParam()) return {native_mul_shift, native_mul_div, native_half_up};
     const wide_fns_portable p = portable_wide();
-    return {p.mul_shift, p.mul_div};
+    return {p.mul_shift, p.mul_div, p.mul_shift_half_up};
   }
 };
 
@@ -233,6 +235,32 @@ TEST_P(Wide, MulDivRoundMatchesExact) {
     auto c = static_cast<std::int64_t>(rng() >> 1) >> (rng() % 63);
     if (c <= 0) c = 1;
     ASSERT_EQ(f.mul_div(a, b, c), test_ref::mul_div_exact(a, b, c)) << a << " * " << b << " / " << c;
+  }
+}
+
+TEST_P(Wide, MulShiftHalfUpHandCases) {
+  const wide_fns f = fns();
+  EXPECT_EQ(f.mul_shift_half_up(5, 1, 1), 3);    // 2.5 -> 3
+  EXPECT_EQ(f.mul_shift_half_up(-5, 1, 1), -2);  // -2.5 -> -2: half up, not away from zero
+  EXPECT_EQ(f.mul_shift_half_up(-7, 1, 2), -2);  // -1.75 -> -2
+  EXPECT_EQ(f.mul_shift_half_up(-1, 1, 1), 0);   // -0.5 -> 0
+  EXPECT_EQ(f.mul_shift_half_up(-1, 1, 2), 0);
+  EXPECT_EQ(f.mul_shift_half_up(0, -9, 3), 0);
+  EXPECT_EQ(f.mul_shift_half_up(std::int64_t{1} << 40, -(std::int64_t{1} << 40), 20), -(std::int64_t{1} << 60));
+}
+
+// every product whose result fits 62 bits, the range its callers prove
+TEST_P(Wide, MulShiftHalfUpMatchesExact) {
+  const wide_fns f = fns();
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 300000; ++i) {
+    const int ba = static_cast<int>(rng() % 64), bb = static_cast<int>(rng() % 64);
+    const auto a = static_cast<std::int64_t>(rng()) >> ba;
+    const auto b = static_cast<std::int64_t>(rng()) >> bb;
+    const int s = 1 + static_cast<int>(rng() % 126);
+    const test_ref::i128 q = (static_cast<test_ref::i128>(a) * b) >> s;
+    if (q > (std::int64_t{1} << 62) || q < -(std::int64_t{1} << 62)) continue;
+    ASSERT_EQ(f.mul_shift_half_up(a, b, s), test_ref::mul_shift_half_up_exact(a, b, s)) << a << " * " << b << " >> " << s;
   }
 }
 

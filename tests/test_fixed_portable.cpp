@@ -16,5 +16,6 @@ namespace portable {
 
 wide_fns_portable portable_wide() {
   return {[](std::int64_t a, std::int64_t b, int s) { return portable::scanshade::mul_shift_round(a, b, s); },
-          [](std::int64_t a, std::int64_t b, std::int64_t c) { return portable::scanshade::mul_div_round(a, b, c); }};
+          [](std::int64_t a, std::int64_t b, std::int64_t c) { return portable::scanshade::mul_div_round(a, b, c); },
+          [](std::int64_t a, std::int64_t b, int s) { return portable::scanshade::mul_shift_half_up(a, b, s); }};
 }

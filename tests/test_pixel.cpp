@@ -70,6 +70,15 @@ TEST(Pixel, Rgb565CodeIsTheNearestExpansion) {
   EXPECT_EQ(core::pack_rgb565(255, 0, 0), 0xf800);
 }
 
+// span_lanes.hpp packs with arithmetic instead of the tables
+TEST(Pixel, LaneCodesEqualTheTables) {
+  for (int v = 0; v < 256; ++v) {
+    EXPECT_EQ(core::lanes::code5(v) << 11, core::pack_rgb565(v, 0, 0)) << v;
+    EXPECT_EQ(core::lanes::code6(v) << 5, core::pack_rgb565(0, v, 0)) << v;
+    EXPECT_EQ(core::lanes::code5(v), core::pack_rgb565(0, 0, v)) << v;
+  }
+}
+
 TEST(Pixel, UnpackIsThePngExpansion) {
   std::uint8_t out[3];
   core::unpack_rgb565(0xf81f, out);

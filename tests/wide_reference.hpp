@@ -31,6 +31,15 @@ inline std::int64_t round_shift_exact(std::int64_t v, int s) { return saturate(r
 inline std::int64_t mul_shift_exact(std::int64_t a, std::int64_t b, int s) {
   return saturate(round_div128(static_cast<i128>(a) * b, static_cast<i128>(1) << s));
 }
+// floor(a * b / 2^s + 1/2), the result known to fit
+inline std::int64_t mul_shift_half_up_exact(std::int64_t a, std::int64_t b, int s) {
+  const i128 p = static_cast<i128>(a) * b, d = static_cast<i128>(1) << s;
+  i128 q = p / d;
+  i128 r = p - q * d;  // same sign as p
+  if (r < 0) { --q; r += d; }  // floor division: 0 <= r < d
+  if (2 * r >= d) ++q;
+  return static_cast<std::int64_t>(q);
+}
 inline std::int64_t mul_div_exact(std::int64_t a, std::int64_t b, std::int64_t c) {
   return saturate(round_div128(static_cast<i128>(a) * b, c));
 }
@@ -40,4 +49,5 @@ inline std::int64_t mul_div_exact(std::int64_t a, std::int64_t b, std::int64_t c
 struct wide_fns_portable {
   std::int64_t (*mul_shift)(std::int64_t, std::int64_t, int);
   std::int64_t (*mul_div)(std::int64_t, std::int64_t, std::int64_t);
+  std::int64_t (*mul_shift_half_up)(std::int64_t, std::int64_t, int);
 };

@@ -5,6 +5,16 @@
 
 #include <cstdint>
 
+// Pixels per block of the RGB565 span loops (span_lanes.hpp): eight where the
+// target has SIMD registers, else one (the scalar loops; Cortex-M0+).
+#if !defined(SCANSHADE_SPAN_LANES)
+#if defined(__SSE2__) || defined(__ARM_NEON) || defined(__aarch64__)
+#define SCANSHADE_SPAN_LANES 8
+#else
+#define SCANSHADE_SPAN_LANES 1
+#endif
+#endif
+
 namespace scanshade::core {
 
 // rgb565: 16-bit values in host order (R in bits 15..11); rgb565_be: the
@@ -32,6 +42,7 @@ struct features {
   // Numeric configuration (the error-against-run-time report varies these).
   int span_bits = 16;         // fraction bits of intensities stepped along spans (8..20)
   int renormalise_newton = 2; // Newton steps of the per-pixel 1/sqrt (0..2)
+  int span_lanes = SCANSHADE_SPAN_LANES;  // 1 or 8: the same values either way
 
   constexpr bool operator==(const features&) const = default;
 };

@@ -23,6 +23,7 @@
 #include "scanshade/core/illumination.hpp"
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/scene.hpp"
+#include "scanshade/core/span_lanes.hpp"
 #include "scanshade/core/wide.hpp"
 
 namespace scanshade::core {
@@ -369,10 +370,212 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
 }
 
 
-// A triangle: the span step is the plane's gradient, set up once. The value
-// at each row's first covered pixel is stepped down the left edge with the
-// edge's own error term: the first pixel moves by sq or sq + 1 columns, so the
-// value moves by dA/dy + sq dA/dx or that plus dA/dx. No multiply per row.
+namespace detail {
+
+// An edge's exact crossing, stepped row by row (the coverage part of edge_walk).
+struct edge_cover {
+  std::int64_t q, r, den, sq, sr;
+};
+
+inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc) {
+  edge_walk w;
+  edge_start_coverage(w, va, vb, yc);
+  e = {w.q, w.r, w.den, w.sq, w.sr};
+}
+
+// one row down: the first pixel moves by sq or sq + 1; the carry is data
+// (it alternates along a slanted edge), so no branch
+inline void cover_step(edge_cover& e) {
+  e.r += e.sr;
+  const std::int64_t c = e.r >= e.den ? 1 : 0;
+  e.r -= e.den & -c;
+  e.q += e.sq + c;
+}
+
+// One attribute's plane over the pixel grid (see raster_triangle).
+struct plane {
+  std::int64_t c, gx, gy;  // edge precision: 16 bits below the attribute's format
+};
+
+struct triangle_frame {
+  std::int64_t dx1, dy1, dx2, dy2, inv, sign;
+  std::int32_t ax, ay;
+};
+
+constexpr plane plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc, bool& ok) {
+  constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
+  constexpr std::int64_t grad_limit = std::int64_t{1} << 44;
+  const std::int64_t d1 = vb - va, d2 = vc - va;
+  plane p{};
+  p.gx = mul_shift_half_up(f.sign * (d1 * f.dy2 - d2 * f.dy1), f.inv, to_px);
+  p.gy = mul_shift_half_up(f.sign * (f.dx1 * d2 - f.dx2 * d1), f.inv, to_px);
+  ok = ok && p.gx < grad_limit && p.gx > -grad_limit && p.gy < grad_limit && p.gy > -grad_limit;
+  // pixel (px, py) samples (16 px + 8, 16 py + 8)
+  p.c = (va << edge_extra_bits) -
+        ((p.gx * (std::int64_t{f.ax} - sample_offset) + p.gy * (std::int64_t{f.ay} - sample_offset) + subpixel_one / 2) >>
+         subpixel_bits);
+  return p;
+}
+
+// A plane's value at a row's first pixel, in a span format with `down` fewer
+// bits, rounded, plus the span loop's own rounding offset.
+template <int Down>
+constexpr std::int32_t span_value(std::int64_t v, std::int32_t offset) {
+  return static_cast<std::int32_t>(((v + (std::int64_t{1} << (Down - 1))) >> Down) + offset);
+}
+
+}  // namespace detail
+
+// The hot case as its own lean loop: a Gouraud or flat triangle into RGB565
+// with the depth test, no dither. The same planes and exact edges as
+// raster_triangle, with every value a named scalar so that it stays in
+// registers. Returns false (nothing drawn) when the triangle is outside the
+// plane bounds; the general path then takes it.
+template <features F, bool Gouraud>
+inline bool raster_triangle_565(const raster_context& ctx, const polygon_record& pr, const screen_vertex* const* v,
+                                std::uint64_t& covered) {
+  const band_target& t = ctx.target;
+  std::uint32_t top = 0, bottom = 0;
+  for (std::uint32_t i = 1; i < 3; ++i) {
+    if (v[i]->y < v[top]->y) top = i;
+    if (v[i]->y >= v[bottom]->y) bottom = i;
+  }
+  covered = 0;
+  if (top == bottom) return true;
+  const screen_vertex& a = *v[top];
+  const screen_vertex& b = *v[3 - top - bottom];
+  const screen_vertex& c = *v[bottom];
+  std::int64_t row0 = (std::int64_t{a.y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
+  std::int64_t row1 = ((std::int64_t{c.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
+  if (row0 < t.y0) row0 = t.y0;
+  if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
+  if (row0 > row1) return true;
+
+  constexpr std::int32_t lim = std::int32_t{1} << 16;
+  auto small = [](std::int32_t q) { return q < lim && q > -lim; };
+  if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
+  detail::triangle_frame f{std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x,
+                           std::int64_t{c.y} - a.y, 0, 1, a.x, a.y};
+  const std::int64_t cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
+  if (cross == 0) return true;
+  f.sign = cross < 0 ? -1 : 1;
+  f.inv = (std::int64_t{1} << 62) / (cross < 0 ? -cross : cross);
+  bool ok = true;
+  const detail::plane pz = detail::plane_of(f, a.z, b.z, c.z, ok);
+  detail::plane pr_{}, pg{}, pb{};
+  if constexpr (Gouraud) {
+    pr_ = detail::plane_of(f, a.rgb[0], b.rgb[0], c.rgb[0], ok);
+    pg = detail::plane_of(f, a.rgb[1], b.rgb[1], c.rgb[1], ok);
+    pb = detail::plane_of(f, a.rgb[2], b.rgb[2], c.rgb[2], ok);
+  }
+  if (!ok) return false;
+
+  constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
+  constexpr int cdown = edge_extra_bits + intensity_bits - F.span_bits;
+  constexpr std::int32_t zhalf = std::int32_t{1} << (depth_span_bits - 1);
+  constexpr std::int32_t chalf = std::int32_t{1} << (F.span_bits - 1);
+  constexpr int sb = F.span_bits;
+  const auto dz = static_cast<std::int32_t>(shift_right_round(pz.gx, zdown));
+  const auto dr = static_cast<std::int32_t>(shift_right_round(pr_.gx, cdown));
+  const auto dg = static_cast<std::int32_t>(shift_right_round(pg.gx, cdown));
+  const auto db = static_cast<std::int32_t>(shift_right_round(pb.gx, cdown));
+  lanes::steps ls;
+  if constexpr (F.span_lanes > 1) lanes::set_steps(ls, dz, dr, dg, db);
+  constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
+  std::uint16_t flat_pixel = 0;
+  if constexpr (!Gouraud)
+    flat_pixel = target_order<F>(pack_rgb565(clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits))),
+                                             clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits))),
+                                             clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)))));
+
+  // left chain a-c when the middle vertex is right of it, else a-b then b-c
+  const bool mid_right = cross > 0;
+  const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
+  detail::edge_cover le{}, re{};
+  std::int32_t y_switch = yc0 < b.y ? b.y : INT32_MAX;  // the sample line where the short chain turns at b
+  if (mid_right) {
+    detail::cover_start(le, a, c, yc0);
+    if (yc0 < b.y) detail::cover_start(re, a, b, yc0); else detail::cover_start(re, b, c, yc0);
+  } else {
+    detail::cover_start(re, a, c, yc0);
+    if (yc0 < b.y) detail::cover_start(le, a, b, yc0); else detail::cover_start(le, b, c, yc0);
+  }
+
+  std::int64_t vz = pz.c + pz.gy * row0, vr = pr_.c + pr_.gy * row0, vg = pg.c + pg.gy * row0, vb = pb.c + pb.gy * row0;
+  const std::int64_t x_max = t.width - 1;
+  std::uint64_t cov = 0, written = 0;
+  auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * t.stride;
+  std::uint16_t* depth = t.depth + (row0 - t.y0) * t.stride;
+  for (std::int64_t row = row0; row <= row1; ++row, color += t.stride, depth += t.stride) {
+    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
+    if (yc >= y_switch) {
+      y_switch = INT32_MAX;
+      detail::cover_start(mid_right ? re : le, b, c, yc);
+    }
+    const std::int64_t x0 = le.q < 0 ? 0 : le.q;
+    const std::int64_t x1 = re.q - 1 > x_max ? x_max : re.q - 1;
+    if (x0 <= x1) {
+      cov += static_cast<std::uint64_t>(x1 - x0 + 1);
+      std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
+      if constexpr (F.span_lanes > 1) {
+        std::int32_t r = 0, g = 0, bl = 0;
+        if constexpr (Gouraud) {
+          r = detail::span_value<cdown>(vr + pr_.gx * x0, chalf);
+          g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
+          bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
+        }
+        written += lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0),
+                                                                   static_cast<int>(x1 - x0 + 1), z, r, g, bl, ls,
+                                                                   flat_pixel, t.width);
+      } else if constexpr (Gouraud) {
+        std::int32_t r = detail::span_value<cdown>(vr + pr_.gx * x0, chalf);
+        std::int32_t g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
+        std::int32_t bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
+        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x) {
+          const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+          if (z16 < depth[x]) {
+            depth[x] = z16;
+            color[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, bl >> sb));
+            ++written;
+          }
+          z += dz; r += dr; g += dg; bl += db;
+        }
+      } else {
+        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, z += dz) {
+          const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+          if (z16 < depth[x]) { depth[x] = z16; color[x] = flat_pixel; ++written; }
+        }
+      }
+    }
+    vz += pz.gy;
+    if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
+    detail::cover_step(le);
+    detail::cover_step(re);
+  }
+  ctx.stats->pixels_shaded += written;
+  covered = cov;
+  return true;
+}
+
+// A triangle: each attribute is a plane over the pixel grid, set up once with
+// one reciprocal of the triangle's area,
+//
+//   A(px, py) = c + gx px + gy py   (pixel centre (px, py), edge precision)
+//
+// so a row's first pixel is c + gy row + gx x0: exact to the plane's rounding
+// at every row however long the triangle (nothing accumulates down an edge),
+// and the span steps are gx. Coverage comes from the edges' exact crossings.
+//
+// Bounds for this path (else the triangle goes to raster_convex): vertex
+// coordinates below 2^16 (4096 px) in magnitude, so differences are below
+// 2^17 and the doubled area below 2^35; attributes below 2^35 (depth raw
+// 2^32, intensities Q16 2^24, normals Q30, positions Q24 below 2^33). Then
+// the numerators d1 dy2 - d2 dy1 stay below 2^53, and the gradients are
+// checked below 2^44 per pixel, so c (< 2^61), c + gy row and gx x0 (rows and
+// columns below 2^12) fit int64. inv = 2^62 / |area2| has at least 27
+// significant bits; a gradient's relative error 2^-27 over the triangle
+// moves a value by less than 2^-8 of its unit, and the values at covered
+// pixel centres, convex combinations of the vertex values, stay in range.
 template <features F, int K>
 inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
                                      const screen_vertex* const* v) {
@@ -387,55 +590,57 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   const screen_vertex& a = *v[top];
   const screen_vertex& b = *v[mid];
   const screen_vertex& c = *v[bottom];
-  std::int64_t row0 = div_ceil(std::int64_t{a.y} - sample_offset, subpixel_one);
-  std::int64_t row1 = div_ceil(std::int64_t{c.y} - sample_offset, subpixel_one) - 1;
+  // first and last rows whose sample line 16 row + 8 lies in [a.y, c.y): ceil((y - 8) / 16)
+  std::int64_t row0 = (std::int64_t{a.y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
+  std::int64_t row1 = ((std::int64_t{c.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
   if (row0 < t.y0) row0 = t.y0;
   if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
   if (row0 > row1) return 0;
 
-  // Plane gradients in edge precision: per pixel in x from the widest span
-  // (at the middle vertex's row: (A_b - A_ac) / (x_b - x_ac), with
-  // (x_b - x_ac) dy_ac = cross), then per pixel in y from the edge a-c.
-  const std::int64_t dy_ac = std::int64_t{c.y} - a.y, dy_ab = std::int64_t{b.y} - a.y;
-  const std::int64_t dx_ac = std::int64_t{c.x} - a.x;
-  const std::int64_t cross = detail::cross3(a, b, c);  // 1/256 px^2
-  const std::int64_t cabs = cross < 0 ? -cross : cross;
-  std::int64_t gx[K], gy[K], av[K];
-  for (int k = 0; k < K; ++k) {
-    av[k] = attribute(a, s, k) << edge_extra_bits;
-    const std::int64_t d_ac = (attribute(c, s, k) << edge_extra_bits) - av[k];
-    const std::int64_t d_ab = (attribute(b, s, k) << edge_extra_bits) - av[k];
-    const std::int64_t d_mid = d_ab - mul_div_round(d_ac, dy_ab, dy_ac);
-    gx[k] = mul_div_round(d_mid, dy_ac * subpixel_one, cabs);
-    if (cross < 0) gx[k] = -gx[k];
-    gy[k] = mul_div_round(d_ac - mul_shift_round(gx[k], dx_ac, subpixel_bits), subpixel_one, dy_ac);
+  constexpr std::int64_t coord_limit = std::int64_t{1} << 16;
+  auto small = [](std::int64_t q, std::int64_t lim) { return q < lim && q > -lim; };
+  const std::int64_t dx1 = std::int64_t{b.x} - a.x, dy1 = std::int64_t{b.y} - a.y;
+  const std::int64_t dx2 = std::int64_t{c.x} - a.x, dy2 = std::int64_t{c.y} - a.y;
+  const std::int64_t cross = dx1 * dy2 - dx2 * dy1;  // 1/256 px^2; > 0: the middle vertex is right of a-c
+  bool plane_ok = cross != 0 && small(a.x, coord_limit) && small(a.y, coord_limit) && small(b.x, coord_limit) &&
+                  small(b.y, coord_limit) && small(c.x, coord_limit) && small(c.y, coord_limit);
+  std::int64_t gx[K], gy[K], c0[K];
+  if (plane_ok) {
+    const std::int64_t cabs = cross < 0 ? -cross : cross;
+    const std::int64_t inv = (std::int64_t{1} << 62) / cabs;
+    const std::int64_t sign = cross < 0 ? -1 : 1;
+    constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;  // n / area2 per 1/16 px -> per px, 16 extra bits
+    constexpr std::int64_t grad_limit = std::int64_t{1} << 44;
+    for (int k = 0; k < K; ++k) {
+      const std::int64_t va = attribute(a, s, k);
+      const std::int64_t d1 = attribute(b, s, k) - va, d2 = attribute(c, s, k) - va;
+      gx[k] = mul_shift_half_up(sign * (d1 * dy2 - d2 * dy1), inv, to_px);
+      gy[k] = mul_shift_half_up(sign * (dx1 * d2 - dx2 * d1), inv, to_px);
+      plane_ok = plane_ok && small(gx[k], grad_limit) && small(gy[k], grad_limit);
+      // at pixel (px, py) the sample point is (16 px + 8, 16 py + 8)
+      c0[k] = (va << edge_extra_bits) -
+              ((gx[k] * (std::int64_t{a.x} - sample_offset) + gy[k] * (std::int64_t{a.y} - sample_offset) +
+                (subpixel_one / 2)) >> subpixel_bits);
+    }
   }
+  if (!plane_ok) return raster_convex<F, K>(ctx, pr, s, v, 3, detail::cross3(*v[0], *v[1], *v[2]));
   const span_steps steps = inner_steps<F, K>(gx, s.rgb);
 
-  // the middle vertex is right of the edge a-c when (x_b - x_ac) > 0
   const bool mid_right = cross > 0;
   edge_walk le{}, re{};
-  std::int64_t apix[K], step0[K];
-  auto start_left = [&](const screen_vertex& p, const screen_vertex& q, std::int32_t yc) {
-    edge_start_coverage(le, p, q, yc);
-    // value at the first pixel centre (16 q + 8, yc), from the plane through a
-    const std::int64_t ox = 16 * le.q + sample_offset - a.x, oy = std::int64_t{yc} - a.y;
-    for (int k = 0; k < K; ++k) {
-      apix[k] = av[k] + mul_shift_round(ox, gx[k], subpixel_bits) + mul_shift_round(oy, gy[k], subpixel_bits);
-      step0[k] = gy[k] + mul_shift_round(le.sq, gx[k], 0);
-    }
-  };
   const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
   // left chain: a-c when the middle vertex is on the right, else a-b then b-c
   bool left_upper = !mid_right && yc0 < b.y;
   bool right_upper = mid_right && yc0 < b.y;
-  if (mid_right) start_left(a, c, yc0);
-  else if (left_upper) start_left(a, b, yc0);
-  else start_left(b, c, yc0);
+  if (mid_right) edge_start_coverage(le, a, c, yc0);
+  else if (left_upper) edge_start_coverage(le, a, b, yc0);
+  else edge_start_coverage(le, b, c, yc0);
   if (!mid_right) edge_start_coverage(re, a, c, yc0);
   else if (right_upper) edge_start_coverage(re, a, b, yc0);
   else edge_start_coverage(re, b, c, yc0);
 
+  std::int64_t rowv[K];
+  for (int k = 0; k < K; ++k) rowv[k] = c0[k] + gy[k] * row0;
   std::uint64_t covered = 0, written = 0;
   const std::int64_t x_max = t.width - 1;
   const bool no_dither = !(F.dither && ctx.sc->out.dither);
@@ -446,38 +651,31 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
       clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits))),
       clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits))),
       clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)))));
+  constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
+  constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
-    if (left_upper && yc >= b.y) { left_upper = false; start_left(b, c, yc); }
+    if (left_upper && yc >= b.y) { left_upper = false; edge_start_coverage(le, b, c, yc); }
     if (right_upper && yc >= b.y) { right_upper = false; edge_start_coverage(re, b, c, yc); }
     const std::int64_t il = le.q, ir = re.q - 1;
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;
     if (x0 <= x1) {
       std::int64_t first[K];
-      for (int k = 0; k < K; ++k) first[k] = x0 == il ? apix[k] : apix[k] + mul_shift_round(x0 - il, gx[k], 0);
+      for (int k = 0; k < K; ++k) first[k] = rowv[k] + gx[k] * x0;
       const int r = static_cast<int>(row - t.y0);
       if (fast565) {
         constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
         constexpr std::int64_t half = std::int64_t{1} << (F.span_bits - 1);
-        constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
-        std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits) + zhalf;
-        std::int64_t cr = shift_right_round(first[1], down) + half;
-        std::int64_t cg = shift_right_round(first[2], down) + half;
-        std::int64_t cb = shift_right_round(first[3], down) + half;
-        if (x0 == x1) {  // one pixel: its value may come from an extreme gradient, so clamp it
-          constexpr std::int64_t chi = (std::int64_t{255} << F.span_bits) + half;
-          constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf;
-          z = clamp_i64(z, 0, zhi); cr = clamp_i64(cr, 0, chi); cg = clamp_i64(cg, 0, chi); cb = clamp_i64(cb, 0, chi);
-        }
+        const std::int64_t z = ((first[0] + (std::int64_t{1} << (zdown - 1))) >> zdown) + zhalf;
+        const std::int64_t cr = ((first[1] + (std::int64_t{1} << (down - 1))) >> down) + half;
+        const std::int64_t cg = ((first[2] + (std::int64_t{1} << (down - 1))) >> down) + half;
+        const std::int64_t cb = ((first[3] + (std::int64_t{1} << (down - 1))) >> down) + half;
         written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z,
                                                static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
                                                static_cast<std::int32_t>(cb), steps);
       } else if (flat565) {
-        constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
-        std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits) + zhalf;
-        if (x0 == x1) z = clamp_i64(z, 0, (std::int64_t{65535} << depth_span_bits) + zhalf);
-        std::int64_t zz = z;
+        std::int64_t zz = ((first[0] + (std::int64_t{1} << (zdown - 1))) >> zdown) + zhalf;
         auto* px = static_cast<std::uint16_t*>(t.color) + r * t.stride;
         std::uint16_t* zrow = t.depth + r * t.stride;
         for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zz += steps.dz) {
@@ -489,13 +687,13 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
       }
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
-    // step both edges; the left value follows its first pixel. The carries
-    // are data (they alternate along a slanted edge), so no branches here.
+    for (int k = 0; k < K; ++k) rowv[k] += gy[k];
+    // step both edges; the carries are data (they alternate along a slanted
+    // edge), so no branches here
     le.r += le.sr;
     const std::int64_t lc = le.r >= le.den ? 1 : 0;
     le.r -= le.den & -lc;
     le.q += le.sq + lc;
-    for (int k = 0; k < K; ++k) apix[k] += step0[k] + (gx[k] & -lc);
     re.r += re.sr;
     const std::int64_t rc = re.r >= re.den ? 1 : 0;
     re.r -= re.den & -rc;
@@ -510,6 +708,16 @@ inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_
                                        const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
   const attribute_set s = attributes_for(pr, *ctx.sc, F);
   if (n == 3) {
+    if constexpr (is_rgb565(F.format) && F.depth_test && F.span_bits >= 16) {
+      if (!(F.dither && ctx.sc->out.dither)) {
+        std::uint64_t covered = 0;
+        if (pr.mode == shading::gouraud && s.rgb && s.count == 4) {
+          if (raster_triangle_565<F, true>(ctx, pr, v, covered)) return covered;
+        } else if (pr.mode == shading::flat && s.count == 1) {
+          if (raster_triangle_565<F, false>(ctx, pr, v, covered)) return covered;
+        }
+      }
+    }
     if (s.count == 1) return raster_triangle<F, 1>(ctx, pr, s, v);
     if constexpr (F.phong && (F.point || F.local_viewer)) {
       if (s.count == 7) return raster_triangle<F, 7>(ctx, pr, s, v);

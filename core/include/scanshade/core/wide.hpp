@@ -46,6 +46,11 @@ constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_
   const auto r = static_cast<std::int64_t>(p);
   return neg ? -r : r;
 }
+// floor(a * b / 2^s + 1/2) (round half up), 1 <= s < 127, for set-up paths
+// where the caller has proved |a * b / 2^s| < 2^62: no saturation, no branch.
+constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) {
+  return static_cast<std::int64_t>((static_cast<int128_native>(a) * b + (static_cast<int128_native>(1) << (s - 1))) >> s);
+}
 #else
 namespace detail {
 struct u128 {
@@ -109,6 +114,19 @@ constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_
   p = detail::div_u64(detail::add_u64(p, static_cast<std::uint64_t>(c / 2)), static_cast<std::uint64_t>(c));
   return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
 }
+constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) {
+  // floor((P + h) / 2^s) for P >= 0; for P < 0, floor((h - |P|) / 2^s) = -((|P| + h - 1) >> s)
+  const bool neg = (a < 0) != (b < 0);
+  detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
+  const bool nonzero = (p.hi | p.lo) != 0;
+  p = detail::add_half(p, s - 1);
+  if (neg && nonzero) {  // subtract the one: h - 1 instead of h
+    p = p.lo == 0 ? detail::u128{p.hi - 1, ~std::uint64_t{0}} : detail::u128{p.hi, p.lo - 1};
+  }
+  const std::uint64_t m = detail::shr(p, s).lo;
+  return neg && nonzero ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
+}
 #endif
+
 
 }  // namespace scanshade

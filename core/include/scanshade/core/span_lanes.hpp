@@ -1,0 +1,125 @@
+// The RGB565 + depth span loops eight pixels at a time, for hosts with SIMD
+// registers (SSE2, NEON: features.span_lanes 8); targets without them
+// (Cortex-M0+) keep the scalar loops in raster.hpp (span_lanes 1). Written with the compiler's generic vector types, so
+// there is no intrinsic and no per-architecture code here.
+//
+// The values are the scalar loop's, exactly: lane i of a block starting at
+// pixel x holds v + (x - x0 + i) dv, which is what stepping v by dv pixel by
+// pixel gives (integers, no rounding), and each block steps every lane by
+// 8 dv. Pixels past the span's end are masked: the block reads them and
+// writes back what it read. A block never reads past the row's end (the
+// caller runs the scalar loop there).
+//
+// Packing uses the nearest 5- and 6-bit codes, (v 31 + 131) >> 8 and
+// (v 63 + 129) >> 8, which equal pixel.hpp's tables for every v in 0..255
+// (tests/test_pixel.cpp checks all 256).
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+
+namespace scanshade::core::lanes {
+
+inline constexpr int width = 8;
+
+typedef std::int32_t i32x8 __attribute__((vector_size(32)));
+typedef std::int16_t i16x8 __attribute__((vector_size(16)));
+typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
+
+// The nearest 5-bit and 6-bit codes of 8-bit values (0..255). The span
+// writes the same expressions on whole vectors. (No function here takes or
+// returns a 32-byte vector: without AVX that is an ABI GCC warns about.)
+constexpr int code5(int v) { return (v * 31 + 131) >> 8; }
+constexpr int code6(int v) { return (v * 63 + 129) >> 8; }
+
+// Per-triangle lane constants: lane i's offset i dv, and the block step 8 dv.
+struct steps {
+  i32x8 lz, lr, lg, lb;
+  std::int32_t bz, br, bg, bb;
+};
+
+inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t dg, std::int32_t db) {
+  const i32x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  s.lz = lane * dz;
+  s.lr = lane * dr;
+  s.lg = lane * dg;
+  s.lb = lane * db;
+  s.bz = width * dz;
+  s.br = width * dr;
+  s.bg = width * dg;
+  s.bb = width * db;
+}
+
+constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
+
+inline u16x8 load(const std::uint16_t* p) {
+  u16x8 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(std::uint16_t* p, u16x8 v) { std::memcpy(p, &v, sizeof v); }
+
+// Pixels [x, x + n) of a row, n >= 1, x + n <= row_end (the row's width). z, r, g, b
+// are the values at pixel x with the rounding offsets already added (the
+// scalar loop's conventions: z Q(Zb), colours Q(Sb)). Returns pixels written.
+// Swap is a compile-time byte swap of the packed value (the panel's order).
+template <int Sb, int Zb, bool Gouraud, bool Swap>
+inline std::uint32_t span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
+                          std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end) {
+  const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  i32x8 vz = z + st.lz;
+  i32x8 vr{}, vg{}, vb{};
+  if constexpr (Gouraud) { vr = r + st.lr; vg = g + st.lg; vb = b + st.lb; }
+  i16x8 count = {};
+  std::uint32_t tail = 0;
+  for (;;) {
+    if (x + width > row_end) {
+      // the row's last pixels one at a time (n < 8 here): no read past its end
+      for (int i = 0; i < n; ++i, ++x) {
+        const auto zz = static_cast<std::uint16_t>(vz[i] >> Zb);
+        if (zz < depth[x]) {
+          depth[x] = zz;
+          if constexpr (Gouraud) {
+            auto p = static_cast<std::uint16_t>((code5(vr[i] >> Sb) << 11) | (code6(vg[i] >> Sb) << 5) | code5(vb[i] >> Sb));
+            if constexpr (Swap) p = static_cast<std::uint16_t>((p << 8) | (p >> 8));
+            color[x] = p;
+          } else {
+            color[x] = flat_pixel;
+          }
+          ++tail;
+        }
+      }
+      break;
+    }
+    // eight depths as 16-bit lanes; nearer (smaller) wins; ties keep the old
+    const u16x8 z16 = __builtin_convertvector(vz >> Zb, u16x8);
+    const u16x8 old_z = load(depth + x);
+    const i16x8 in_span = lane < splat16(static_cast<std::int16_t>(n < width ? n : width));
+    const i16x8 pass = reinterpret_cast<i16x8>(z16 < old_z) & in_span;
+    const u16x8 m = reinterpret_cast<u16x8>(pass);
+    store(depth + x, (z16 & m) | (old_z & ~m));
+    u16x8 px;
+    if constexpr (Gouraud) {
+      const i32x8 r8 = vr >> Sb, g8 = vg >> Sb, b8 = vb >> Sb;
+      const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+      px = __builtin_convertvector(p32, u16x8);
+      if constexpr (Swap) px = (px << 8) | (px >> 8);
+    } else {
+      px = u16x8{flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel};
+    }
+    const u16x8 old_c = load(color + x);
+    store(color + x, (px & m) | (old_c & ~m));
+    count -= pass;  // pass lanes are -1
+    n -= width;
+    if (n <= 0) break;
+    x += width;
+    vz += st.bz;
+    if constexpr (Gouraud) { vr += st.br; vg += st.bg; vb += st.bb; }
+  }
+  std::uint32_t written = tail;
+  for (int k = 0; k < width; ++k) written += static_cast<std::uint32_t>(count[k]);
+  return written;
+}
+
+}  // namespace scanshade::core::lanes

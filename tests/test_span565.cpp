@@ -1,0 +1,136 @@
+// The RGB565 fast path (raster_triangle_565 and the eight-lane spans of
+// span_lanes.hpp) against the general path. Every example scene at several
+// frames, and fields of random overlapping screen triangles (spans clipped
+// at both screen edges, spans longer than a block, depth ties, pixels the
+// depth test rejects), are rendered three ways:
+//   - RGB565 with eight lanes per block,
+//   - RGB565 with the scalar loop (span_lanes 1, what a Cortex-M0+ runs),
+//   - the generic RGB888 path, packed to RGB565 afterwards.
+// All three must agree on every pixel and every depth value: the fast path
+// computes the same integers, so the bound is 0 differing pixels.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "scanshade/core/pixel.hpp"
+#include "scanshade/core/render.hpp"
+#include "scanshade/sim/quantise.hpp"
+#include "scanshade/sim/scene_desc.hpp"
+
+namespace core = scanshade::core;
+namespace sim = scanshade::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct frame_out {
+  std::vector<std::uint16_t> color;  // RGB565 (packed from RGB888 for that path)
+  std::vector<std::uint16_t> depth;
+  std::uint64_t pixels_shaded = 0;
+};
+
+template <core::features F>
+frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
+  const core::scene& sc = q.scene();
+  const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
+  std::vector<core::transformed_vertex> tv(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+  std::vector<core::screen_vertex> sv(q.total_face_vertices());
+  std::vector<core::polygon_record> pr(std::max<std::uint32_t>(1, q.total_polygons()));
+  std::vector<std::uint32_t> entries(pr.size()), starts(2);
+  core::frame_memory mem{tv.data(), static_cast<std::uint32_t>(tv.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
+                         pr.data(), static_cast<std::uint32_t>(pr.size()), entries.data(),
+                         static_cast<std::uint32_t>(entries.size()), starts.data(), 1};
+  core::frame_stats st{};
+  const core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
+  frame_out out;
+  out.depth.resize(n);
+  if constexpr (core::is_rgb565(F.format)) {
+    out.color.resize(n);
+    const core::band_target t{out.color.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
+    core::render_band<F>(sc, mem, geo, 0, t, st);
+  } else {
+    std::vector<std::uint8_t> rgb(3 * n);
+    const core::band_target t{rgb.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
+    core::render_band<F>(sc, mem, geo, 0, t, st);
+    out.color.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out.color[i] = core::pack_rgb565(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+  }
+  out.pixels_shaded = st.pixels_shaded;
+  return out;
+}
+
+constexpr core::features with_lanes(int lanes) {
+  core::features f;
+  f.format = core::pixel_format::rgb565;
+  f.span_lanes = lanes;
+  return f;
+}
+constexpr core::features lanes8 = with_lanes(8);
+constexpr core::features lanes1 = with_lanes(1);
+
+std::size_t differing(const std::vector<std::uint16_t>& a, const std::vector<std::uint16_t>& b) {
+  std::size_t d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i] ? 1 : 0;
+  return d;
+}
+
+void check_three_ways(const sim::scene_desc& d, std::uint64_t frame, const std::string& name) {
+  const sim::quantised_scene q(d);
+  const frame_out v8 = render<lanes8>(q, frame);
+  const frame_out v1 = render<lanes1>(q, frame);
+  const frame_out g = render<core::generic_rgb888>(q, frame);
+  ASSERT_GT(v1.pixels_shaded, 0u) << name;
+  EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
+  EXPECT_EQ(differing(v8.depth, v1.depth), 0u) << name << ": depth, eight lanes against the scalar loop";
+  EXPECT_EQ(v8.pixels_shaded, v1.pixels_shaded) << name;
+  EXPECT_EQ(differing(v1.color, g.color), 0u) << name << ": RGB565 fast path against RGB888 packed";
+  EXPECT_EQ(differing(v1.depth, g.depth), 0u) << name << ": depth, RGB565 fast path against RGB888";
+  EXPECT_EQ(v1.pixels_shaded, g.pixels_shaded) << name;
+}
+
+}  // namespace
+
+TEST(Span565, ExampleScenesMatchTheGeneralPath) {
+  const fs::path dir = fs::path(SCANSHADE_SOURCE_DIR) / "scenes";
+  int scenes = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    ++scenes;
+    for (const auto mode : {sim::shading_mode::flat, sim::shading_mode::gouraud}) {
+      sim::scene_desc d = sim::load_scene(e.path().string());
+      sim::override_shading(d, mode);
+      for (const std::uint64_t frame : {0ull, 45ull, 1000ull})
+        check_three_ways(d, frame, e.path().stem().string() + (mode == sim::shading_mode::flat ? " flat" : " gouraud") +
+                                       " frame " + std::to_string(frame));
+    }
+  }
+  EXPECT_GE(scenes, 5);
+}
+
+// Random Gouraud and flat triangles over a small screen, overlapping at
+// random depths, many of them crossing the left or right edge.
+TEST(Span565, RandomOverlappingTrianglesMatchTheGeneralPath) {
+  std::mt19937 rng(565);
+  std::uniform_real_distribution<double> xs(-20.0, 61.0), ys(-4.0, 36.0), zs(0.0, 1.0), cs(0.0, 255.0);
+  for (int field = 0; field < 40; ++field) {
+    sim::scene_desc d;
+    d.path = "random";
+    d.output.width = 41 + field % 7;  // widths that end mid-block and on a block
+    d.output.height = 32;
+    for (int i = 0; i < 60; ++i) {
+      sim::screen_polygon_desc p;
+      p.shading = i % 3 == 0 ? sim::shading_mode::flat : sim::shading_mode::gouraud;
+      const double z = i % 5 == 0 ? 0.5 : zs(rng);  // some equal depths: ties keep the first drawn
+      for (int k = 0; k < 3; ++k)
+        p.vertices.push_back({xs(rng), ys(rng), i % 5 == 0 ? z : zs(rng), {cs(rng), cs(rng), cs(rng)}, {0, 0, 1}});
+      p.flat_intensity = p.vertices[0].intensity;
+      d.polygons.push_back(p);
+    }
+    check_three_ways(d, 0, "random field " + std::to_string(field));
+  }
+}
