@@ -9,6 +9,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SCANSHADE_WERROR "Treat warnings as errors" OFF)
 option(SCANSHADE_HOST "Build the host side (simulator, HAL, firmware, tests)" ON)
 option(SCANSHADE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(SCANSHADE_HOST_AVX2 "Build for x86-64-v3 (AVX2) when the build machine has it" OFF)
+
+# The host binaries run where they are built: on an x86-64 machine with AVX2
+# the eight-lane spans (core/span_lanes.hpp) take one register instead of two.
+# Checked by running a probe, so a machine without AVX2 keeps the baseline.
+if(SCANSHADE_HOST_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  set(probe "${CMAKE_BINARY_DIR}/isa-probe/probe.cpp")
+  file(WRITE "${probe}" "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }\n")
+  try_run(isa_run isa_compile "${CMAKE_BINARY_DIR}/isa-probe" "${probe}")
+  if(isa_compile AND isa_run EQUAL 0)
+    add_compile_options(-march=x86-64-v3)
+    message(STATUS "scanshade: building for x86-64-v3 (this machine has AVX2)")
+  else()
+    message(STATUS "scanshade: this machine has no x86-64-v3; baseline x86-64")
+  endif()
+endif()
 
 add_library(scanshade_warnings INTERFACE)
 target_compile_options(scanshade_warnings INTERFACE

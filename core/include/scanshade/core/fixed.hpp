@@ -15,7 +15,9 @@ namespace scanshade {
 constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
   if (s <= 0) return v;
   const std::int64_t half = std::int64_t{1} << (s - 1);
-  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+  // without a branch (the sign of the value is data): for v < 0 the floor of
+  // v + half - 1 is the same as -round(-v)
+  return (v + half + (v >> 63)) >> s;
 }
 
 // Floor division and ceiling division for a positive divisor.
@@ -29,7 +31,9 @@ constexpr std::int64_t div_ceil(std::int64_t n, std::int64_t d) {
 }
 // Division rounded to nearest, ties away from zero, positive divisor.
 constexpr std::int64_t div_round(std::int64_t n, std::int64_t d) {
-  return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+  const std::int64_t m = n >> 63;  // 0 or -1: negate without a branch
+  const std::int64_t q = (((n ^ m) - m) + d / 2) / d;
+  return (q ^ m) - m;
 }
 
 template <class T>

@@ -312,7 +312,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
     bool started;
     edge_walk e;
   } left{top, top, forward_is_right ? -1 : 1, false, {}}, right{top, top, forward_is_right ? 1 : -1, false, {}};
-  auto step_index = [n](std::uint32_t i, int dir) { return dir > 0 ? (i + 1) % n : (i + n - 1) % n; };
+  auto step_index = [n](std::uint32_t i, int dir) { return dir > 0 ? (i + 1 == n ? 0 : i + 1) : (i == 0 ? n - 1 : i - 1); };
   // Positions the chain on the edge whose y-range holds yc; false when it ran out.
   auto advance = [&](chain& ch, std::int32_t yc) -> bool {
     bool moved = !ch.started;
@@ -377,15 +377,23 @@ struct edge_cover {
   std::int64_t q, r, den, sq, sr;
 };
 
-inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc) {
-  edge_walk w;
-  edge_start_coverage(w, va, vb, yc);
-  e = {w.q, w.r, w.den, w.sq, w.sr};
+[[gnu::always_inline]] inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
+                                               std::int32_t yc) {
+  const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
+  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  e.den = dy * subpixel_one;
+  // ceil(n / den) = floor((n + den - 1) / den), as edge_start_coverage
+  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
+  e.q = div_floor(n, e.den);
+  e.r = n - e.q * e.den;
+  const std::int64_t step = dxs * subpixel_one;
+  e.sq = div_floor(step, e.den);
+  e.sr = step - e.sq * e.den;
 }
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-inline void cover_step(edge_cover& e) {
+[[gnu::always_inline]] inline void cover_step(edge_cover& e) {
   e.r += e.sr;
   const std::int64_t c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
@@ -480,6 +488,7 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   const auto dg = static_cast<std::int32_t>(shift_right_round(pg.gx, cdown));
   const auto db = static_cast<std::int32_t>(shift_right_round(pb.gx, cdown));
   lanes::steps ls;
+  lanes::counter lane_count;
   if constexpr (F.span_lanes > 1) lanes::set_steps(ls, dz, dr, dg, db);
   constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
   std::uint16_t flat_pixel = 0;
@@ -524,9 +533,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
           g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
           bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
         }
-        written += lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0),
-                                                                   static_cast<int>(x1 - x0 + 1), z, r, g, bl, ls,
-                                                                   flat_pixel, t.width);
+        lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
+                                                        z, r, g, bl, ls, flat_pixel, t.width, lane_count);
       } else if constexpr (Gouraud) {
         std::int32_t r = detail::span_value<cdown>(vr + pr_.gx * x0, chalf);
         std::int32_t g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
@@ -552,6 +560,7 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     detail::cover_step(le);
     detail::cover_step(re);
   }
+  if constexpr (F.span_lanes > 1) written += lane_count.sum();
   ctx.stats->pixels_shaded += written;
   covered = cov;
   return true;
@@ -751,15 +760,16 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
   while (n > 1 && v[0]->x == v[n - 1]->x && v[0]->y == v[n - 1]->y) --n;
   if (n < 3) return 0;
   std::int64_t area2 = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const screen_vertex& p = *v[i];
-    const screen_vertex& q = *v[(i + 1) % n];
+  for (std::uint32_t i = 0, j = n - 1; i < n; j = i++) {
+    const screen_vertex& p = *v[j];
+    const screen_vertex& q = *v[i];
     area2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
   }
   if (area2 == 0) return 0;
   bool convex = true;
   for (std::uint32_t i = 0; i < n && convex; ++i) {
-    const std::int64_t c = detail::cross3(*v[i], *v[(i + 1) % n], *v[(i + 2) % n]);
+    const std::uint32_t i1 = i + 1 < n ? i + 1 : i + 1 - n, i2 = i + 2 < n ? i + 2 : i + 2 - n;
+    const std::int64_t c = detail::cross3(*v[i], *v[i1], *v[i2]);
     if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
   }
   if (convex) return raster_convex_any<F>(ctx, pr, v, n, area2);

@@ -222,11 +222,15 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
+  // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
+  // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
+  const std::uint64_t band_m = ((std::uint64_t{1} << 32) + geo.band_lines - 1) / geo.band_lines;
+  auto band_of = [band_m](std::int64_t row) { return static_cast<std::int64_t>((static_cast<std::uint64_t>(row) * band_m) >> 32); };
   auto band_range = [&](const polygon_record& r, std::int64_t& b0, std::int64_t& b1) {
     std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
     std::int64_t hi = r.row_max >= static_cast<std::int32_t>(height) ? height - 1 : r.row_max;
-    b0 = lo / geo.band_lines;
-    b1 = hi < lo ? b0 - 1 : hi / geo.band_lines;
+    b0 = band_of(lo);
+    b1 = hi < lo ? b0 - 1 : band_of(hi);
     if (b1 >= geo.band_count) b1 = geo.band_count - 1;
   };
   std::uint64_t total = 0;

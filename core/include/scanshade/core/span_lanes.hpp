@@ -36,7 +36,7 @@ constexpr int code6(int v) { return (v * 63 + 129) >> 8; }
 // Per-triangle lane constants: lane i's offset i dv, and the block step 8 dv.
 struct steps {
   i32x8 lz, lr, lg, lb;
-  std::int32_t bz, br, bg, bb;
+  i32x8 bz, br, bg, bb;
 };
 
 inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t dg, std::int32_t db) {
@@ -45,10 +45,10 @@ inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t d
   s.lr = lane * dr;
   s.lg = lane * dg;
   s.lb = lane * db;
-  s.bz = width * dz;
-  s.br = width * dr;
-  s.bg = width * dg;
-  s.bb = width * db;
+  s.bz = i32x8{} + width * dz;
+  s.br = i32x8{} + width * dr;
+  s.bg = i32x8{} + width * dg;
+  s.bb = i32x8{} + width * db;
 }
 
 constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
@@ -60,19 +60,41 @@ inline u16x8 load(const std::uint16_t* p) {
 }
 inline void store(std::uint16_t* p, u16x8 v) { std::memcpy(p, &v, sizeof v); }
 
+// Pixels written, counted per lane across many spans and summed now and
+// then (a lane counts at most one pixel per block, so 16 bits hold 32767
+// blocks).
+struct counter {
+  i16x8 lanes{};
+  std::int32_t blocks = 0;
+  std::uint64_t total = 0;
+  void flush() {
+    for (int k = 0; k < width; ++k) total += static_cast<std::uint16_t>(lanes[k]);
+    lanes = i16x8{};
+    blocks = 0;
+  }
+  std::uint64_t sum() {
+    flush();
+    return total;
+  }
+};
+
 // Pixels [x, x + n) of a row, n >= 1, x + n <= row_end (the row's width). z, r, g, b
 // are the values at pixel x with the rounding offsets already added (the
-// scalar loop's conventions: z Q(Zb), colours Q(Sb)). Returns pixels written.
-// Swap is a compile-time byte swap of the packed value (the panel's order).
+// scalar loop's conventions: z Q(Zb), colours Q(Sb)). Counts the pixels
+// written into `written`. Swap is a compile-time byte swap of the packed
+// value (the panel's order).
+//
+// Depth: a lane outside the span gets 0xffff, which never passes; the new
+// depth is min(z, old), and a lane passed where that differs from the old
+// value (nearer wins, ties keep what was drawn first).
 template <int Sb, int Zb, bool Gouraud, bool Swap>
-inline std::uint32_t span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
-                          std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end) {
+inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
+                 std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end, counter& written) {
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   i32x8 vz = z + st.lz;
   i32x8 vr{}, vg{}, vb{};
   if constexpr (Gouraud) { vr = r + st.lr; vg = g + st.lg; vb = b + st.lb; }
-  i16x8 count = {};
-  std::uint32_t tail = 0;
+  if (written.blocks > 32000 - 512) written.flush();  // a row has at most 512 blocks
   for (;;) {
     if (x + width > row_end) {
       // the row's last pixels one at a time (n < 8 here): no read past its end
@@ -87,18 +109,17 @@ inline std::uint32_t span(std::uint16_t* color, std::uint16_t* depth, int x, int
           } else {
             color[x] = flat_pixel;
           }
-          ++tail;
+          ++written.total;
         }
       }
-      break;
+      return;
     }
-    // eight depths as 16-bit lanes; nearer (smaller) wins; ties keep the old
-    const u16x8 z16 = __builtin_convertvector(vz >> Zb, u16x8);
+    const u16x8 outside = reinterpret_cast<u16x8>(lane >= splat16(static_cast<std::int16_t>(n)));
+    const u16x8 z16 = __builtin_convertvector(vz >> Zb, u16x8) | outside;
     const u16x8 old_z = load(depth + x);
-    const i16x8 in_span = lane < splat16(static_cast<std::int16_t>(n < width ? n : width));
-    const i16x8 pass = reinterpret_cast<i16x8>(z16 < old_z) & in_span;
-    const u16x8 m = reinterpret_cast<u16x8>(pass);
-    store(depth + x, (z16 & m) | (old_z & ~m));
+    const u16x8 new_z = z16 < old_z ? z16 : old_z;
+    store(depth + x, new_z);
+    const i16x8 keep = reinterpret_cast<i16x8>(new_z == old_z);
     u16x8 px;
     if constexpr (Gouraud) {
       const i32x8 r8 = vr >> Sb, g8 = vg >> Sb, b8 = vb >> Sb;
@@ -109,17 +130,15 @@ inline std::uint32_t span(std::uint16_t* color, std::uint16_t* depth, int x, int
       px = u16x8{flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel};
     }
     const u16x8 old_c = load(color + x);
-    store(color + x, (px & m) | (old_c & ~m));
-    count -= pass;  // pass lanes are -1
+    store(color + x, keep ? old_c : px);
+    written.lanes -= ~keep;  // passed lanes are -1
+    ++written.blocks;
     n -= width;
-    if (n <= 0) break;
+    if (n <= 0) return;
     x += width;
     vz += st.bz;
     if constexpr (Gouraud) { vr += st.br; vg += st.bg; vb += st.bb; }
   }
-  std::uint32_t written = tail;
-  for (int k = 0; k < width; ++k) written += static_cast<std::uint32_t>(count[k]);
-  return written;
 }
 
 }  // namespace scanshade::core::lanes

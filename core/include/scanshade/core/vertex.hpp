@@ -172,7 +172,7 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
     std::uint32_t m = 0;
     for (std::uint32_t i = 0; i < n; ++i) {
       const clip_vertex& c = in[i];
-      const clip_vertex& d = in[(i + 1) % n];
+      const clip_vertex& d = in[i + 1 < n ? i + 1 : 0];
       const std::int64_t dc = clip_distance(cam, c.p).d[pl];
       const std::int64_t dd = clip_distance(cam, d.p).d[pl];
       if (dc >= 0 && m < max_polygon_vertices) out[m++] = c;
@@ -201,10 +201,11 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
 // < 0 for a face that winds counter-clockwise as seen (a front face), > 0
 // for one that winds clockwise as seen.
 constexpr std::int64_t signed_area2(const screen_vertex* v, std::uint32_t n) {
+  if (n < 3) return 0;
   std::int64_t a = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const screen_vertex& p = v[i];
-    const screen_vertex& q = v[(i + 1) % n];
+  for (std::uint32_t i = 0, j = n - 1; i < n; j = i++) {  // edge (j, i): no division for the wrap
+    const screen_vertex& p = v[j];
+    const screen_vertex& q = v[i];
     a += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
   }
   return a;

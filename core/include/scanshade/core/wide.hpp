@@ -23,7 +23,7 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
     if (s <= 0) return q;
     if (s >= 63) return 0;  // |q| < 2^62 <= 2^(s-1): below one half
     const std::int64_t half = std::int64_t{1} << (s - 1);
-    return q >= 0 ? (q + half) >> s : -((-q + half) >> s);
+    return (q + half + (q >> 63)) >> s;  // ties away from zero, no branch on the sign
   }
   int128_native p = static_cast<int128_native>(a) * b;
   const bool neg = p < 0;
@@ -36,8 +36,11 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
 
 // round(a * b / c) for c > 0, ties away from zero, saturated.
 constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_t c) {
-  if (std::int64_t q = 0; detail::product_fits(a, b, q) && c < (std::int64_t{1} << 62))
-    return q >= 0 ? (q + c / 2) / c : -((-q + c / 2) / c);
+  if (std::int64_t q = 0; detail::product_fits(a, b, q) && c < (std::int64_t{1} << 62)) {
+    const std::int64_t m = q >> 63;  // 0 or -1: negate without a branch
+    const std::int64_t r = (((q ^ m) - m) + c / 2) / c;
+    return (r ^ m) - m;
+  }
   int128_native p = static_cast<int128_native>(a) * b;
   const bool neg = p < 0;
   if (neg) p = -p;
