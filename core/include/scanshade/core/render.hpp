@@ -86,6 +86,14 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     bool back = false;
     std::uint32_t n = 0;
     if (any == 0) {
+      std::int64_t a2 = 0;  // facing first, from the snapped positions: a culled face copies nothing
+      for (std::uint32_t k = 0, j = cn - 1; k < cn; j = k++) {
+        const transformed_vertex& p = mem.vertices[idx[j]];
+        const transformed_vertex& q = mem.vertices[idx[k]];
+        a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+      }
+      if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
+      back = a2 > 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
         const transformed_vertex& tv = mem.vertices[idx[k]];
         screen_vertex& s = out[k];
@@ -93,9 +101,6 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         s.source = idx[k];
       }
       n = cn;
-      const std::int64_t a2 = signed_area2(out, n);
-      if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
-      back = a2 > 0;
     } else {
       // facing from the eye-space plane, then clip, project, snap
       ++em.stats->clipped;

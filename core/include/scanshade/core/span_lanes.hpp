@@ -88,7 +88,7 @@ struct counter {
 // depth is min(z, old), and a lane passed where that differs from the old
 // value (nearer wins, ties keep what was drawn first).
 template <int Sb, int Zb, bool Gouraud, bool Swap>
-inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
+[[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
                  std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end, counter& written) {
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   i32x8 vz = z + st.lz;

@@ -136,9 +136,14 @@ constexpr void project_snap(const camera& cam, const std::int64_t p[3], std::int
   const std::int64_t w = -p[2];
   std::int64_t dx = 0, dy = 0, zz = 0;
   if (cam.perspective) {
-    dx = mul_div_round(p[0], cam.scale_q8, w << subpixel_bits);  // = 16 * scale * x / w
-    dy = mul_div_round(p[1], cam.scale_q8, w << subpixel_bits);
-    zz = cam.depth_k1 - div_round(cam.depth_k2, w);
+    // one division per vertex: 1/w as 2^62 / w (w >= near > 0, below 2^33, so
+    // at least 29 significant bits), then scale x / w, y / w and k2 / w by it;
+    // the quotients (below 2^19 and 2^33) are off by less than 2^-10 before
+    // rounding
+    const std::int64_t inv = (std::int64_t{1} << 62) / w;
+    dx = mul_shift_half_up(p[0] * cam.scale_q8, inv, 62 + subpixel_bits);  // = 16 * scale * x / w
+    dy = mul_shift_half_up(p[1] * cam.scale_q8, inv, 62 + subpixel_bits);
+    zz = cam.depth_k1 - mul_shift_half_up(cam.depth_k2, inv, 62);
   } else {
     dx = shift_right_round(p[0] * cam.scale_q8, position_bits + 8 - subpixel_bits);
     dy = shift_right_round(p[1] * cam.scale_q8, position_bits + 8 - subpixel_bits);
