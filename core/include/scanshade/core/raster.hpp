@@ -393,7 +393,7 @@ struct edge_cover {
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-[[gnu::always_inline]] inline void cover_step(edge_cover& e) {
+[[gnu::always_inline]] [[gnu::always_inline]] inline void cover_step(edge_cover& e) {
   e.r += e.sr;
   const std::int64_t c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
@@ -500,15 +500,13 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   // left chain a-c when the middle vertex is right of it, else a-b then b-c
   const bool mid_right = cross > 0;
   const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
-  detail::edge_cover le{}, re{};
+  // the long edge a-c and the short chain's current edge (a-b, then b-c),
+  // each a value of its own (no reference chosen at run time: they stay in
+  // registers)
+  detail::edge_cover lng{}, sht{};
   std::int32_t y_switch = yc0 < b.y ? b.y : INT32_MAX;  // the sample line where the short chain turns at b
-  if (mid_right) {
-    detail::cover_start(le, a, c, yc0);
-    if (yc0 < b.y) detail::cover_start(re, a, b, yc0); else detail::cover_start(re, b, c, yc0);
-  } else {
-    detail::cover_start(re, a, c, yc0);
-    if (yc0 < b.y) detail::cover_start(le, a, b, yc0); else detail::cover_start(le, b, c, yc0);
-  }
+  detail::cover_start(lng, a, c, yc0);
+  if (yc0 < b.y) detail::cover_start(sht, a, b, yc0); else detail::cover_start(sht, b, c, yc0);
 
   std::int64_t vz = pz.c + pz.gy * row0, vr = pr_.c + pr_.gy * row0, vg = pg.c + pg.gy * row0, vb = pb.c + pb.gy * row0;
   const std::int64_t x_max = t.width - 1;
@@ -519,10 +517,11 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
     if (yc >= y_switch) {
       y_switch = INT32_MAX;
-      detail::cover_start(mid_right ? re : le, b, c, yc);
+      detail::cover_start(sht, b, c, yc);
     }
-    const std::int64_t x0 = le.q < 0 ? 0 : le.q;
-    const std::int64_t x1 = re.q - 1 > x_max ? x_max : re.q - 1;
+    const std::int64_t lq = mid_right ? lng.q : sht.q, rq = mid_right ? sht.q : lng.q;
+    const std::int64_t x0 = lq < 0 ? 0 : lq;
+    const std::int64_t x1 = rq - 1 > x_max ? x_max : rq - 1;
     if (x0 <= x1) {
       cov += static_cast<std::uint64_t>(x1 - x0 + 1);
       std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
@@ -557,8 +556,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     }
     vz += pz.gy;
     if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
-    detail::cover_step(le);
-    detail::cover_step(re);
+    detail::cover_step(lng);
+    detail::cover_step(sht);
   }
   if constexpr (F.span_lanes > 1) written += lane_count.sum();
   ctx.stats->pixels_shaded += written;
