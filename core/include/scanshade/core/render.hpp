@@ -65,6 +65,43 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     const mesh_face& face = me.faces[fi];
     const std::uint32_t* idx = me.indices + face.first_index;
     const std::uint32_t cn = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+    if constexpr (F.gouraud) {
+      // The common case first, in few instructions: a Gouraud triangle inside
+      // every clip plane. Culled here when it faces away; emitted here when it
+      // faces the eye; anything else takes the general path below.
+      if (cn == 3 && mode == shading::gouraud && idx[0] < nv && idx[1] < nv && idx[2] < nv) {
+        transformed_vertex& v0 = mem.vertices[idx[0]];
+        transformed_vertex& v1 = mem.vertices[idx[1]];
+        transformed_vertex& v2 = mem.vertices[idx[2]];
+        if ((v0.outside | v1.outside | v2.outside) == 0) {
+          const std::int64_t a2 = (std::int64_t{v1.x} - v0.x) * (std::int64_t{v2.y} - v0.y) -
+                                  (std::int64_t{v1.y} - v0.y) * (std::int64_t{v2.x} - v0.x);
+          if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
+          if (a2 < 0) {
+            screen_vertex* out = em.reserve(3);
+            if (out == nullptr) { ++em.stats->dropped; continue; }
+            transformed_vertex* tv[3] = {&v0, &v1, &v2};
+            for (int k = 0; k < 3; ++k) {
+              transformed_vertex& t = *tv[k];
+              if (!t.lit) { t.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p); t.lit = 1; }
+              screen_vertex& sv = out[k];
+              sv.x = t.x; sv.y = t.y; sv.z = t.z;
+              sv.rgb[0] = t.rgb.c[0]; sv.rgb[1] = t.rgb.c[1]; sv.rgb[2] = t.rgb.c[2];
+              sv.source = idx[k];
+            }
+            polygon_record rec{};
+            rec.mode = mode;
+            rec.lit = true;
+            rec.material = ob.material;
+            rec.object = oi;
+            rec.face = face.source_face;
+            rec.back_face = false;
+            em.commit(rec, 3);
+            continue;
+          }
+        }
+      }
+    }
     std::uint8_t any = 0, all = 0xff;
     bool in_range = true;
     for (std::uint32_t k = 0; k < cn; ++k) {
