@@ -61,15 +61,18 @@ inline u16x8 load(const std::uint16_t* p) {
 inline void store(std::uint16_t* p, u16x8 v) { std::memcpy(p, &v, sizeof v); }
 
 // Pixels written, counted per lane across many spans and summed now and
-// then (a lane counts at most one pixel per block, so 16 bits hold 32767
-// blocks).
+// then: each block adds -1 to the lanes that kept their old value (lanes
+// outside the span included), so the pixels written are 8 per block plus the
+// lane sum. 16-bit lanes hold 32767 blocks.
 struct counter {
-  i16x8 lanes{};
+  i16x8 kept{};
   std::int32_t blocks = 0;
   std::uint64_t total = 0;
   void flush() {
-    for (int k = 0; k < width; ++k) total += static_cast<std::uint16_t>(lanes[k]);
-    lanes = i16x8{};
+    std::int64_t k = 0;
+    for (int i = 0; i < width; ++i) k += kept[i];
+    total += static_cast<std::uint64_t>(std::int64_t{width} * blocks + k);
+    kept = i16x8{};
     blocks = 0;
   }
   std::uint64_t sum() {
@@ -131,7 +134,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
     }
     const u16x8 old_c = load(color + x);
     store(color + x, keep ? old_c : px);
-    written.lanes -= ~keep;  // passed lanes are -1
+    written.kept += keep;  // kept lanes are -1
     ++written.blocks;
     n -= width;
     if (n <= 0) return;
