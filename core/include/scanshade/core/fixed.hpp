@@ -22,12 +22,12 @@ constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
 
 // Floor division and ceiling division for a positive divisor.
 constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
-  const std::int64_t q = n / d;
-  return (n % d != 0 && n < 0) ? q - 1 : q;
+  const std::int64_t q = n / d, r = n - q * d;
+  return q - (r < 0 ? 1 : 0);  // truncation went up for a negative remainder; no branch
 }
 constexpr std::int64_t div_ceil(std::int64_t n, std::int64_t d) {
-  const std::int64_t q = n / d;
-  return (n % d != 0 && n > 0) ? q + 1 : q;
+  const std::int64_t q = n / d, r = n - q * d;
+  return q + (r > 0 ? 1 : 0);
 }
 // Division rounded to nearest, ties away from zero, positive divisor.
 constexpr std::int64_t div_round(std::int64_t n, std::int64_t d) {
