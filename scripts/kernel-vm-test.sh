@@ -147,7 +147,7 @@ boot() {  # boot NAME SUITE [KERNEL ARGS...]: results in $R/NAME, the VM's files
   mkdir -p "$d/vm"; : >"$d/out.tgz"
   step "booting $KVER under qemu ($ACCEL), suite $suite $*"
   t=$(date +%s)
-  timeout "$TIMEOUT" qemu-system-x86_64 -machine pc -accel $ACCEL -m 768 -smp 2 -display none \
+  timeout "$TIMEOUT" qemu-system-x86_64 -machine pc -accel $ACCEL -cpu max -m 768 -smp 2 -display none \
     -no-reboot -monitor none -serial "file:$d/console.log" -serial "file:$d/out.tgz" \
     -kernel "$K/img/boot/vmlinuz-$KVER" -initrd "$W/initramfs.cpio.gz" \
     -append "console=ttyS0 panic=-1 loglevel=4 frames=$FRAMES suite=$suite $*" </dev/null || true

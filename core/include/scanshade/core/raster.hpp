@@ -8,9 +8,11 @@
 // Interpolants (depth; intensities for Gouraud; normals, and positions where
 // point lights or a local viewer need them, for Phong) are stepped down the
 // edges (A' = A + dA per scan line) and along each span (per pixel), with a
-// sub-pixel pre-step to the first row's and the first pixel's centre. Along
-// a triangle's spans the step is the plane's constant gradient (set up once);
-// along a polygon with more vertices it is (A_r - A_l) / (x_r - x_l), one
+// sub-pixel pre-step to the first row's and the first pixel's centre. A
+// triangle's attributes are planes set up once: the row value is stepped by
+// the plane's dA/dy per scan line, the pre-step to the span's first pixel is
+// one multiply per row, and along the span the step is dA/dx. Along a
+// polygon with more vertices the span step is (A_r - A_l) / (x_r - x_l), one
 // reciprocal per span:
 //
 //   I_p = (x_5 - x_p)/(x_5 - x_4) I_4 + (x_p - x_4)/(x_5 - x_4) I_5
