@@ -61,6 +61,15 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     tv.lit = 0;
   }
   em.stats->polygons += me.face_count;
+  auto face_record = [&](const mesh_face& face) {
+    polygon_record rec{};
+    rec.mode = mode;
+    rec.lit = true;
+    rec.material = ob.material;
+    rec.object = oi;
+    rec.face = face.source_face;
+    return rec;
+  };
   for (std::uint32_t fi = 0; fi < me.face_count; ++fi) {
     const mesh_face& face = me.faces[fi];
     const std::uint32_t* idx = me.indices + face.first_index;
@@ -89,14 +98,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
               sv.rgb[0] = t.rgb.c[0]; sv.rgb[1] = t.rgb.c[1]; sv.rgb[2] = t.rgb.c[2];
               sv.source = idx[k];
             }
-            polygon_record rec{};
-            rec.mode = mode;
-            rec.lit = true;
-            rec.material = ob.material;
-            rec.object = oi;
-            rec.face = face.source_face;
-            rec.back_face = false;
-            em.commit(rec, 3);
+            em.commit(face_record(face), 3);
             continue;
           }
         }
@@ -111,12 +113,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     }
     if (!in_range || all != 0) continue;
 
-    polygon_record rec{};
-    rec.mode = mode;
-    rec.lit = true;
-    rec.material = ob.material;
-    rec.object = oi;
-    rec.face = face.source_face;
+    polygon_record rec = face_record(face);
     screen_vertex* out = em.reserve(any == 0 ? cn : max_polygon_vertices);
     if (out == nullptr) { ++em.stats->dropped; continue; }
 
