@@ -408,18 +408,29 @@ struct plane {
 };
 
 struct triangle_frame {
-  std::int64_t dx1, dy1, dx2, dy2, inv, sign;
+  std::int64_t dx1, dy1, dx2, dy2, inv, sign, cabs;
   std::int32_t ax, ay;
 };
 
+// A gradient is n 2^20 / area2 per pixel (16 extra bits, 16 subpixels): below
+// 2^44 exactly when |n| < 2^24 |area2|. Checked on n, before any product that
+// a larger gradient would overflow.
+constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
+  const std::int64_t lim = cabs << 24;  // cabs < 2^35
+  return n < lim && n > -lim;
+}
+
 constexpr plane plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc, bool& ok) {
   constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
-  constexpr std::int64_t grad_limit = std::int64_t{1} << 44;
   const std::int64_t d1 = vb - va, d2 = vc - va;
+  const std::int64_t nx = f.sign * (d1 * f.dy2 - d2 * f.dy1), ny = f.sign * (f.dx1 * d2 - f.dx2 * d1);  // < 2^53
   plane p{};
-  p.gx = mul_shift_half_up(f.sign * (d1 * f.dy2 - d2 * f.dy1), f.inv, to_px);
-  p.gy = mul_shift_half_up(f.sign * (f.dx1 * d2 - f.dx2 * d1), f.inv, to_px);
-  ok = ok && p.gx < grad_limit && p.gx > -grad_limit && p.gy < grad_limit && p.gy > -grad_limit;
+  if (!(gradient_fits(nx, f.cabs) && gradient_fits(ny, f.cabs))) {
+    ok = false;
+    return p;
+  }
+  p.gx = mul_shift_half_up(nx, f.inv, to_px);
+  p.gy = mul_shift_half_up(ny, f.inv, to_px);
   // pixel (px, py) samples (16 px + 8, 16 py + 8)
   p.c = (va << edge_extra_bits) -
         ((p.gx * (std::int64_t{f.ax} - sample_offset) + p.gy * (std::int64_t{f.ay} - sample_offset) + subpixel_one / 2) >>
@@ -465,11 +476,12 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
   if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
   detail::triangle_frame f{std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x,
-                           std::int64_t{c.y} - a.y, 0, 1, a.x, a.y};
+                           std::int64_t{c.y} - a.y, 0, 1, 0, a.x, a.y};
   const std::int64_t cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
   if (cross == 0) return true;
   f.sign = cross < 0 ? -1 : 1;
-  f.inv = (std::int64_t{1} << 62) / (cross < 0 ? -cross : cross);
+  f.cabs = cross < 0 ? -cross : cross;
+  f.inv = (std::int64_t{1} << 62) / f.cabs;
   bool ok = true;
   const detail::plane pz = detail::plane_of(f, a.z, b.z, c.z, ok);
   detail::plane pr_{}, pg{}, pb{};
@@ -537,21 +549,28 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         z, r, g, bl, ls, flat_pixel, t.width, lane_count);
       } else if constexpr (Gouraud) {
-        std::int32_t r = detail::span_value<cdown>(vr + pr_.gx * x0, chalf);
-        std::int32_t g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
-        std::int32_t bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
+        // unsigned: the step after the last pixel may leave the range (it wraps, unread)
+        auto zu = static_cast<std::uint32_t>(z);
+        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + pr_.gx * x0, chalf));
+        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + pg.gx * x0, chalf));
+        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + pb.gx * x0, chalf));
         for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x) {
-          const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+          const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
           if (z16 < depth[x]) {
             depth[x] = z16;
-            color[x] = target_order<F>(pack_rgb565(r >> sb, g >> sb, bl >> sb));
+            color[x] = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
+                                                   static_cast<int>(bl >> sb)));
             ++written;
           }
-          z += dz; r += dr; g += dg; bl += db;
+          zu += static_cast<std::uint32_t>(dz);
+          r += static_cast<std::uint32_t>(dr);
+          g += static_cast<std::uint32_t>(dg);
+          bl += static_cast<std::uint32_t>(db);
         }
       } else {
-        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, z += dz) {
-          const auto z16 = static_cast<std::uint16_t>(z >> depth_span_bits);
+        auto zu = static_cast<std::uint32_t>(z);
+        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zu += static_cast<std::uint32_t>(dz)) {
+          const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
           if (z16 < depth[x]) { depth[x] = z16; color[x] = flat_pixel; ++written; }
         }
       }
@@ -620,13 +639,14 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
     const std::int64_t inv = (std::int64_t{1} << 62) / cabs;
     const std::int64_t sign = cross < 0 ? -1 : 1;
     constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;  // n / area2 per 1/16 px -> per px, 16 extra bits
-    constexpr std::int64_t grad_limit = std::int64_t{1} << 44;
-    for (int k = 0; k < K; ++k) {
+    for (int k = 0; k < K && plane_ok; ++k) {
       const std::int64_t va = attribute(a, s, k);
       const std::int64_t d1 = attribute(b, s, k) - va, d2 = attribute(c, s, k) - va;
-      gx[k] = mul_shift_half_up(sign * (d1 * dy2 - d2 * dy1), inv, to_px);
-      gy[k] = mul_shift_half_up(sign * (dx1 * d2 - dx2 * d1), inv, to_px);
-      plane_ok = plane_ok && small(gx[k], grad_limit) && small(gy[k], grad_limit);
+      const std::int64_t nx = sign * (d1 * dy2 - d2 * dy1), ny = sign * (dx1 * d2 - dx2 * d1);  // < 2^53
+      plane_ok = detail::gradient_fits(nx, cabs) && detail::gradient_fits(ny, cabs);
+      if (!plane_ok) break;
+      gx[k] = mul_shift_half_up(nx, inv, to_px);
+      gy[k] = mul_shift_half_up(ny, inv, to_px);
       // at pixel (px, py) the sample point is (16 px + 8, 16 py + 8)
       c0[k] = (va << edge_extra_bits) -
               ((gx[k] * (std::int64_t{a.x} - sample_offset) + gy[k] * (std::int64_t{a.y} - sample_offset) +

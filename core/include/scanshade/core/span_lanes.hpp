@@ -23,7 +23,10 @@ namespace scanshade::core::lanes {
 
 inline constexpr int width = 8;
 
-typedef std::int32_t i32x8 __attribute__((vector_size(32)));
+// 32-bit lanes are unsigned: a lane past the span's end may step out of
+// range, and unsigned arithmetic wraps where signed would be undefined; the
+// lanes inside the span hold values in 0..2^31, where the two agree.
+typedef std::uint32_t u32x8 __attribute__((vector_size(32)));
 typedef std::int16_t i16x8 __attribute__((vector_size(16)));
 typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
 
@@ -35,20 +38,22 @@ constexpr int code6(int v) { return (v * 63 + 129) >> 8; }
 
 // Per-triangle lane constants: lane i's offset i dv, and the block step 8 dv.
 struct steps {
-  i32x8 lz, lr, lg, lb;
-  i32x8 bz, br, bg, bb;
+  u32x8 lz, lr, lg, lb;
+  u32x8 bz, br, bg, bb;
 };
 
 inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t dg, std::int32_t db) {
-  const i32x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  s.lz = lane * dz;
-  s.lr = lane * dr;
-  s.lg = lane * dg;
-  s.lb = lane * db;
-  s.bz = i32x8{} + width * dz;
-  s.br = i32x8{} + width * dr;
-  s.bg = i32x8{} + width * dg;
-  s.bb = i32x8{} + width * db;
+  const u32x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const auto z = static_cast<std::uint32_t>(dz), r = static_cast<std::uint32_t>(dr);
+  const auto g = static_cast<std::uint32_t>(dg), b = static_cast<std::uint32_t>(db);
+  s.lz = lane * z;
+  s.lr = lane * r;
+  s.lg = lane * g;
+  s.lb = lane * b;
+  s.bz = u32x8{} + width * z;
+  s.br = u32x8{} + width * r;
+  s.bg = u32x8{} + width * g;
+  s.bb = u32x8{} + width * b;
 }
 
 constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
@@ -94,9 +99,13 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
 [[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
                  std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end, counter& written) {
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  i32x8 vz = z + st.lz;
-  i32x8 vr{}, vg{}, vb{};
-  if constexpr (Gouraud) { vr = r + st.lr; vg = g + st.lg; vb = b + st.lb; }
+  u32x8 vz = static_cast<std::uint32_t>(z) + st.lz;
+  u32x8 vr{}, vg{}, vb{};
+  if constexpr (Gouraud) {
+    vr = static_cast<std::uint32_t>(r) + st.lr;
+    vg = static_cast<std::uint32_t>(g) + st.lg;
+    vb = static_cast<std::uint32_t>(b) + st.lb;
+  }
   if (written.blocks > 32000 - 512) written.flush();  // a row has at most 512 blocks
   for (;;) {
     if (x + width > row_end) {
@@ -106,7 +115,8 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
         if (zz < depth[x]) {
           depth[x] = zz;
           if constexpr (Gouraud) {
-            auto p = static_cast<std::uint16_t>((code5(vr[i] >> Sb) << 11) | (code6(vg[i] >> Sb) << 5) | code5(vb[i] >> Sb));
+            auto p = static_cast<std::uint16_t>((code5(static_cast<int>(vr[i] >> Sb)) << 11) |
+                                                (code6(static_cast<int>(vg[i] >> Sb)) << 5) | code5(static_cast<int>(vb[i] >> Sb)));
             if constexpr (Swap) p = static_cast<std::uint16_t>((p << 8) | (p >> 8));
             color[x] = p;
           } else {
@@ -125,8 +135,8 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
     const i16x8 keep = reinterpret_cast<i16x8>(new_z == old_z);
     u16x8 px;
     if constexpr (Gouraud) {
-      const i32x8 r8 = vr >> Sb, g8 = vg >> Sb, b8 = vb >> Sb;
-      const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+      const u32x8 r8 = vr >> Sb, g8 = vg >> Sb, b8 = vb >> Sb;
+      const u32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
       px = __builtin_convertvector(p32, u16x8);
       if constexpr (Swap) px = (px << 8) | (px >> 8);
     } else {
