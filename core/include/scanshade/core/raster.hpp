@@ -695,15 +695,17 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
       for (int k = 0; k < K; ++k) first[k] = rowv[k] + gx[k] * x0;
       const int r = static_cast<int>(row - t.y0);
       if (fast565) {
-        constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
-        constexpr std::int64_t half = std::int64_t{1} << (F.span_bits - 1);
-        const std::int64_t z = ((first[0] + (std::int64_t{1} << (zdown - 1))) >> zdown) + zhalf;
-        const std::int64_t cr = ((first[1] + (std::int64_t{1} << (down - 1))) >> down) + half;
-        const std::int64_t cg = ((first[2] + (std::int64_t{1} << (down - 1))) >> down) + half;
-        const std::int64_t cb = ((first[3] + (std::int64_t{1} << (down - 1))) >> down) + half;
-        written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z,
-                                               static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
-                                               static_cast<std::int32_t>(cb), steps);
+        if constexpr (K == 4) {  // fast565 holds only then; the other instantiations have no first[1..3]
+          constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
+          constexpr std::int64_t half = std::int64_t{1} << (F.span_bits - 1);
+          const std::int64_t z = ((first[0] + (std::int64_t{1} << (zdown - 1))) >> zdown) + zhalf;
+          const std::int64_t cr = ((first[1] + (std::int64_t{1} << (down - 1))) >> down) + half;
+          const std::int64_t cg = ((first[2] + (std::int64_t{1} << (down - 1))) >> down) + half;
+          const std::int64_t cb = ((first[3] + (std::int64_t{1} << (down - 1))) >> down) + half;
+          written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z,
+                                                 static_cast<std::int32_t>(cr), static_cast<std::int32_t>(cg),
+                                                 static_cast<std::int32_t>(cb), steps);
+        }
       } else if (flat565) {
         std::int64_t zz = ((first[0] + (std::int64_t{1} << (zdown - 1))) >> zdown) + zhalf;
         auto* px = static_cast<std::uint16_t*>(t.color) + r * t.stride;
