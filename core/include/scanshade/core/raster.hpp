@@ -56,20 +56,38 @@ struct edge_walk {
   std::int32_t y_end;
 };
 
-// The exact crossing only (coverage): two divisions.
-inline void edge_start_coverage(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc) {
+namespace detail {
+// An edge's exact crossing, stepped row by row (the coverage part of edge_walk).
+struct edge_cover {
+  std::int64_t q, r, den, sq, sr;
+};
+
+[[gnu::always_inline]] inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
+                                               std::int32_t yc) {
   const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
   const std::int64_t dxs = std::int64_t{vb.x} - va.x;
-  const std::int64_t ty = std::int64_t{yc} - va.y;    // >= 0
   e.den = dy * subpixel_one;
-  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + ty * dxs;
   // ceil(n / den) = floor((n + den - 1) / den): tracked as a floor so that
   // each row adds sq or sq + 1 to the first pixel
-  e.q = div_floor(n + e.den - 1, e.den);
-  e.r = n + e.den - 1 - e.q * e.den;
+  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
+  e.q = div_floor(n, e.den);
+  e.r = n - e.q * e.den;
   const std::int64_t step = dxs * subpixel_one;
   e.sq = div_floor(step, e.den);
   e.sr = step - e.sq * e.den;
+}
+
+}  // namespace detail
+
+// The exact crossing only (coverage): two divisions.
+inline void edge_start_coverage(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc) {
+  detail::edge_cover c{};
+  detail::cover_start(c, va, vb, yc);
+  e.q = c.q;
+  e.r = c.r;
+  e.den = c.den;
+  e.sq = c.sq;
+  e.sr = c.sr;
   e.y_end = vb.y;
 }
 
@@ -374,28 +392,9 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
 
 namespace detail {
 
-// An edge's exact crossing, stepped row by row (the coverage part of edge_walk).
-struct edge_cover {
-  std::int64_t q, r, den, sq, sr;
-};
-
-[[gnu::always_inline]] inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
-                                               std::int32_t yc) {
-  const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
-  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
-  e.den = dy * subpixel_one;
-  // ceil(n / den) = floor((n + den - 1) / den), as edge_start_coverage
-  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
-  e.q = div_floor(n, e.den);
-  e.r = n - e.q * e.den;
-  const std::int64_t step = dxs * subpixel_one;
-  e.sq = div_floor(step, e.den);
-  e.sr = step - e.sq * e.den;
-}
-
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-[[gnu::always_inline]] [[gnu::always_inline]] inline void cover_step(edge_cover& e) {
+[[gnu::always_inline]] inline void cover_step(edge_cover& e) {
   e.r += e.sr;
   const std::int64_t c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
@@ -408,9 +407,26 @@ struct plane {
 };
 
 struct triangle_frame {
-  std::int64_t dx1, dy1, dx2, dy2, inv, sign, cabs;
+  std::int64_t dx1, dy1, dx2, dy2, cross, inv, sign, cabs;
   std::int32_t ax, ay;
 };
+
+// The frame of triangle (a, b, c) for plane_of; false when a vertex is 2^16
+// (4096 px) or more from the origin, outside the bounds the planes are proved
+// for. cross (twice the signed area, 1/256 px^2; > 0: b is right of a-c) may
+// be 0, and then nothing else is set.
+constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
+  constexpr std::int32_t lim = std::int32_t{1} << 16;
+  auto small = [](std::int32_t q) { return q < lim && q > -lim; };
+  if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
+  f = {std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x, std::int64_t{c.y} - a.y, 0, 0, 1, 0, a.x, a.y};
+  f.cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
+  if (f.cross == 0) return true;
+  f.sign = f.cross < 0 ? -1 : 1;
+  f.cabs = f.cross < 0 ? -f.cross : f.cross;
+  f.inv = (std::int64_t{1} << 62) / f.cabs;
+  return true;
+}
 
 // A gradient is n 2^20 / area2 per pixel (16 extra bits, 16 subpixels): below
 // 2^44 exactly when |n| < 2^24 |area2|. Checked on n, before any product that
@@ -472,16 +488,10 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
   if (row0 > row1) return true;
 
-  constexpr std::int32_t lim = std::int32_t{1} << 16;
-  auto small = [](std::int32_t q) { return q < lim && q > -lim; };
-  if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
-  detail::triangle_frame f{std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x,
-                           std::int64_t{c.y} - a.y, 0, 1, 0, a.x, a.y};
-  const std::int64_t cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
+  detail::triangle_frame f{};
+  if (!detail::frame_of(a, b, c, f)) return false;
+  const std::int64_t cross = f.cross;
   if (cross == 0) return true;
-  f.sign = cross < 0 ? -1 : 1;
-  f.cabs = cross < 0 ? -cross : cross;
-  f.inv = (std::int64_t{1} << 62) / f.cabs;
   bool ok = true;
   const detail::plane pz = detail::plane_of(f, a.z, b.z, c.z, ok);
   detail::plane pr_{}, pg{}, pb{};
@@ -626,48 +636,32 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
   if (row0 > row1) return 0;
 
-  constexpr std::int64_t coord_limit = std::int64_t{1} << 16;
-  auto small = [](std::int64_t q, std::int64_t lim) { return q < lim && q > -lim; };
-  const std::int64_t dx1 = std::int64_t{b.x} - a.x, dy1 = std::int64_t{b.y} - a.y;
-  const std::int64_t dx2 = std::int64_t{c.x} - a.x, dy2 = std::int64_t{c.y} - a.y;
-  const std::int64_t cross = dx1 * dy2 - dx2 * dy1;  // 1/256 px^2; > 0: the middle vertex is right of a-c
-  bool plane_ok = cross != 0 && small(a.x, coord_limit) && small(a.y, coord_limit) && small(b.x, coord_limit) &&
-                  small(b.y, coord_limit) && small(c.x, coord_limit) && small(c.y, coord_limit);
-  std::int64_t gx[K], gy[K], c0[K];
-  if (plane_ok) {
-    const std::int64_t cabs = cross < 0 ? -cross : cross;
-    const std::int64_t inv = (std::int64_t{1} << 62) / cabs;
-    const std::int64_t sign = cross < 0 ? -1 : 1;
-    constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;  // n / area2 per 1/16 px -> per px, 16 extra bits
-    for (int k = 0; k < K && plane_ok; ++k) {
-      const std::int64_t va = attribute(a, s, k);
-      const std::int64_t d1 = attribute(b, s, k) - va, d2 = attribute(c, s, k) - va;
-      const std::int64_t nx = sign * (d1 * dy2 - d2 * dy1), ny = sign * (dx1 * d2 - dx2 * d1);  // < 2^53
-      plane_ok = detail::gradient_fits(nx, cabs) && detail::gradient_fits(ny, cabs);
-      if (!plane_ok) break;
-      gx[k] = mul_shift_half_up(nx, inv, to_px);
-      gy[k] = mul_shift_half_up(ny, inv, to_px);
-      // at pixel (px, py) the sample point is (16 px + 8, 16 py + 8)
-      c0[k] = (va << edge_extra_bits) -
-              ((gx[k] * (std::int64_t{a.x} - sample_offset) + gy[k] * (std::int64_t{a.y} - sample_offset) +
-                (subpixel_one / 2)) >> subpixel_bits);
-    }
+  detail::triangle_frame f{};
+  bool plane_ok = detail::frame_of(a, b, c, f) && f.cross != 0;
+  const std::int64_t cross = f.cross;
+  // shade_span reads the slots its attribute set names, up to max_attributes
+  std::int64_t gx[max_attributes] = {}, gy[K], c0[K];
+  for (int k = 0; k < K && plane_ok; ++k) {
+    const detail::plane p = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), plane_ok);
+    gx[k] = p.gx;
+    gy[k] = p.gy;
+    c0[k] = p.c;
   }
   if (!plane_ok) return raster_convex<F, K>(ctx, pr, s, v, 3, detail::cross3(*v[0], *v[1], *v[2]));
   const span_steps steps = inner_steps<F, K>(gx, s.rgb);
 
   const bool mid_right = cross > 0;
-  edge_walk le{}, re{};
+  detail::edge_cover le{}, re{};
   const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
   // left chain: a-c when the middle vertex is on the right, else a-b then b-c
   bool left_upper = !mid_right && yc0 < b.y;
   bool right_upper = mid_right && yc0 < b.y;
-  if (mid_right) edge_start_coverage(le, a, c, yc0);
-  else if (left_upper) edge_start_coverage(le, a, b, yc0);
-  else edge_start_coverage(le, b, c, yc0);
-  if (!mid_right) edge_start_coverage(re, a, c, yc0);
-  else if (right_upper) edge_start_coverage(re, a, b, yc0);
-  else edge_start_coverage(re, b, c, yc0);
+  if (mid_right) detail::cover_start(le, a, c, yc0);
+  else if (left_upper) detail::cover_start(le, a, b, yc0);
+  else detail::cover_start(le, b, c, yc0);
+  if (!mid_right) detail::cover_start(re, a, c, yc0);
+  else if (right_upper) detail::cover_start(re, a, b, yc0);
+  else detail::cover_start(re, b, c, yc0);
 
   std::int64_t rowv[K];
   for (int k = 0; k < K; ++k) rowv[k] = c0[k] + gy[k] * row0;
@@ -685,13 +679,13 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
   for (std::int64_t row = row0; row <= row1; ++row) {
     const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
-    if (left_upper && yc >= b.y) { left_upper = false; edge_start_coverage(le, b, c, yc); }
-    if (right_upper && yc >= b.y) { right_upper = false; edge_start_coverage(re, b, c, yc); }
+    if (left_upper && yc >= b.y) { left_upper = false; detail::cover_start(le, b, c, yc); }
+    if (right_upper && yc >= b.y) { right_upper = false; detail::cover_start(re, b, c, yc); }
     const std::int64_t il = le.q, ir = re.q - 1;
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;
     if (x0 <= x1) {
-      std::int64_t first[K];
+      std::int64_t first[max_attributes] = {};
       for (int k = 0; k < K; ++k) first[k] = rowv[k] + gx[k] * x0;
       const int r = static_cast<int>(row - t.y0);
       if (fast565) {
@@ -722,14 +716,8 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
     for (int k = 0; k < K; ++k) rowv[k] += gy[k];
     // step both edges; the carries are data (they alternate along a slanted
     // edge), so no branches here
-    le.r += le.sr;
-    const std::int64_t lc = le.r >= le.den ? 1 : 0;
-    le.r -= le.den & -lc;
-    le.q += le.sq + lc;
-    re.r += re.sr;
-    const std::int64_t rc = re.r >= re.den ? 1 : 0;
-    re.r -= re.den & -rc;
-    re.q += re.sq + rc;
+    detail::cover_step(le);
+    detail::cover_step(re);
   }
   ctx.stats->pixels_shaded += written;
   return covered;
