@@ -521,29 +521,27 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
                                              clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits))),
                                              clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)))));
 
-  // left chain a-c when the middle vertex is right of it, else a-b then b-c
-  const bool mid_right = cross > 0;
-  const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
-  // the long edge a-c and the short chain's current edge (a-b, then b-c),
-  // each a value of its own (no reference chosen at run time: they stay in
-  // registers)
+  // The long edge a-c and the short chain's current edge (a-b above the
+  // middle vertex, b-c from it down), each a value of its own so that they
+  // stay in registers. Rows above b and rows from b down are two loops, and
+  // which side the long edge is on (left when b is right of a-c) is a
+  // template parameter: the row loop chooses nothing at run time.
+  const std::int32_t width = t.width;
+  const std::ptrdiff_t stride = t.stride;
+  const std::int64_t x_max = width - 1;
+  auto sample_line = [](std::int64_t row) { return static_cast<std::int32_t>(row * subpixel_one + sample_offset); };
+  // the last row whose sample line is above b
+  const std::int64_t row_b = ((std::int64_t{b.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
   detail::edge_cover lng{}, sht{};
-  std::int32_t y_switch = yc0 < b.y ? b.y : INT32_MAX;  // the sample line where the short chain turns at b
-  detail::cover_start(lng, a, c, yc0);
-  if (yc0 < b.y) detail::cover_start(sht, a, b, yc0); else detail::cover_start(sht, b, c, yc0);
+  detail::cover_start(lng, a, c, sample_line(row0));
+  if (row0 <= row_b) detail::cover_start(sht, a, b, sample_line(row0));
+  else detail::cover_start(sht, b, c, sample_line(row0));
 
   std::int64_t vz = pz.c + pz.gy * row0, vr = pr_.c + pr_.gy * row0, vg = pg.c + pg.gy * row0, vb = pb.c + pb.gy * row0;
-  const std::int64_t x_max = t.width - 1;
   std::uint64_t cov = 0, written = 0;
-  auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * t.stride;
-  std::uint16_t* depth = t.depth + (row0 - t.y0) * t.stride;
-  for (std::int64_t row = row0; row <= row1; ++row, color += t.stride, depth += t.stride) {
-    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
-    if (yc >= y_switch) {
-      y_switch = INT32_MAX;
-      detail::cover_start(sht, b, c, yc);
-    }
-    const std::int64_t lq = mid_right ? lng.q : sht.q, rq = mid_right ? sht.q : lng.q;
+  auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
+  std::uint16_t* depth = t.depth + (row0 - t.y0) * stride;
+  auto one_row = [&](std::int64_t lq, std::int64_t rq) __attribute__((always_inline)) {
     const std::int64_t x0 = lq < 0 ? 0 : lq;
     const std::int64_t x1 = rq - 1 > x_max ? x_max : rq - 1;
     if (x0 <= x1) {
@@ -557,7 +555,7 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
           bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
         }
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
-                                                        z, r, g, bl, ls, flat_pixel, t.width, lane_count);
+                                                        z, r, g, bl, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
         auto zu = static_cast<std::uint32_t>(z);
@@ -585,11 +583,25 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
         }
       }
     }
+    color += stride;
+    depth += stride;
     vz += pz.gy;
     if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
     detail::cover_step(lng);
     detail::cover_step(sht);
-  }
+  };
+  auto walk = [&]<bool LongLeft>() __attribute__((always_inline)) {
+    std::int64_t row = row0;
+    for (const std::int64_t upper_end = row_b < row1 ? row_b : row1; row <= upper_end; ++row) {
+      if constexpr (LongLeft) one_row(lng.q, sht.q); else one_row(sht.q, lng.q);
+    }
+    if (row > row1) return;
+    if (row != row0) detail::cover_start(sht, b, c, sample_line(row));
+    for (; row <= row1; ++row) {
+      if constexpr (LongLeft) one_row(lng.q, sht.q); else one_row(sht.q, lng.q);
+    }
+  };
+  if (cross > 0) walk.template operator()<true>(); else walk.template operator()<false>();
   if constexpr (F.span_lanes > 1) written += lane_count.sum();
   ctx.stats->pixels_shaded += written;
   covered = cov;
