@@ -394,11 +394,12 @@ namespace detail {
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-[[gnu::always_inline]] inline void cover_step(edge_cover& e) {
+[[gnu::always_inline]] inline std::int64_t cover_step(edge_cover& e) {
   e.r += e.sr;
   const std::int64_t c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
   e.q += e.sq + c;
+  return c;  // 1 when the first pixel moved by sq + 1
 }
 
 // One attribute's plane over the pixel grid (see raster_triangle).
@@ -513,7 +514,30 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   const auto db = static_cast<std::int32_t>(shift_right_round(pb.gx, cdown));
   lanes::steps ls;
   lanes::counter lane_count;
-  if constexpr (F.span_lanes > 1) lanes::set_steps(ls, dz, dr, dg, db);
+  // 8 lanes: the planes at the left crossing, stepped down the left edge
+  // exactly. The crossing moves by sq or sq + 1 pixels a row, so the planes
+  // there move by gy + gx sq, plus gx on a carry: the same integers as
+  // c + gy row + gx x0 (modulo 2^64, and the values used are in range).
+  // A row whose crossing is left of pixel 0 starts at the row's value at 0.
+  lanes::span_start lss{};
+  lanes::u64x4 lv_row{}, lv_gy{}, lv_gx{}, lv_left{}, lv_step{};
+  auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
+  if constexpr (F.span_lanes > 1) {
+    lanes::set_steps(ls, dz, dr, dg, db);
+    lv_row = lanes::u64x4{u(pz.c + pz.gy * row0), u(pr_.c + pr_.gy * row0), u(pg.c + pg.gy * row0), u(pb.c + pb.gy * row0)};
+    lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)};
+    lv_gx = lanes::u64x4{u(pz.gx), u(pr_.gx), u(pg.gx), u(pb.gx)};
+    const std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
+    const std::uint64_t cbias = (std::uint64_t{1} << (cdown - 1)) + (std::uint64_t{chalf} << cdown);
+    lss.bias = lanes::u64x4{zbias, cbias, cbias, cbias};
+    lss.down = lanes::u64x4{zdown, cdown, cdown, cdown};
+  }
+  auto left_from = [&](const detail::edge_cover& e) __attribute__((always_inline)) {
+    if constexpr (F.span_lanes > 1) {
+      lv_left = lv_row + lv_gx * u(e.q);
+      lv_step = lv_gy + lv_gx * u(e.sq);
+    }
+  };
   constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
   std::uint16_t flat_pixel = 0;
   if constexpr (!Gouraud)
@@ -541,22 +565,18 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   std::uint64_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
   std::uint16_t* depth = t.depth + (row0 - t.y0) * stride;
-  auto one_row = [&](std::int64_t lq, std::int64_t rq) __attribute__((always_inline)) {
+  auto one_row = [&](detail::edge_cover& le, detail::edge_cover& re) __attribute__((always_inline)) {
+    const std::int64_t lq = le.q, rq = re.q;
     const std::int64_t x0 = lq < 0 ? 0 : lq;
     const std::int64_t x1 = rq - 1 > x_max ? x_max : rq - 1;
     if (x0 <= x1) {
       cov += static_cast<std::uint64_t>(x1 - x0 + 1);
-      std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
       if constexpr (F.span_lanes > 1) {
-        std::int32_t r = 0, g = 0, bl = 0;
-        if constexpr (Gouraud) {
-          r = detail::span_value<cdown>(vr + pr_.gx * x0, chalf);
-          g = detail::span_value<cdown>(vg + pg.gx * x0, chalf);
-          bl = detail::span_value<cdown>(vb + pb.gx * x0, chalf);
-        }
+        const lanes::u64x4 v = lq < 0 ? lv_row : lv_left;
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
-                                                        z, r, g, bl, ls, flat_pixel, width, lane_count);
+                                                        v, lss, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
+        const std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
         auto zu = static_cast<std::uint32_t>(z);
         auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + pr_.gx * x0, chalf));
@@ -576,7 +596,7 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
           bl += static_cast<std::uint32_t>(db);
         }
       } else {
-        auto zu = static_cast<std::uint32_t>(z);
+        auto zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + pz.gx * x0, zhalf));
         for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zu += static_cast<std::uint32_t>(dz)) {
           const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
           if (z16 < depth[x]) { depth[x] = z16; color[x] = flat_pixel; ++written; }
@@ -585,20 +605,29 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     }
     color += stride;
     depth += stride;
-    vz += pz.gy;
-    if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
-    detail::cover_step(lng);
-    detail::cover_step(sht);
+    const std::int64_t carry = detail::cover_step(le);
+    detail::cover_step(re);
+    if constexpr (F.span_lanes > 1) {
+      lv_row += lv_gy;
+      lv_left += lv_step + (lv_gx & (lanes::u64x4{} - static_cast<std::uint64_t>(carry)));
+    } else {
+      vz += pz.gy;
+      if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
+    }
   };
   auto walk = [&]<bool LongLeft>() __attribute__((always_inline)) {
     std::int64_t row = row0;
+    left_from(LongLeft ? lng : sht);
     for (const std::int64_t upper_end = row_b < row1 ? row_b : row1; row <= upper_end; ++row) {
-      if constexpr (LongLeft) one_row(lng.q, sht.q); else one_row(sht.q, lng.q);
+      if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
     }
     if (row > row1) return;
-    if (row != row0) detail::cover_start(sht, b, c, sample_line(row));
+    if (row != row0) {
+      detail::cover_start(sht, b, c, sample_line(row));
+      if constexpr (!LongLeft) left_from(sht);
+    }
     for (; row <= row1; ++row) {
-      if constexpr (LongLeft) one_row(lng.q, sht.q); else one_row(sht.q, lng.q);
+      if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
     }
   };
   if (cross > 0) walk.template operator()<true>(); else walk.template operator()<false>();

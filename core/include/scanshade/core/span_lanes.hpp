@@ -86,25 +86,38 @@ struct counter {
   }
 };
 
-// Pixels [x, x + n) of a row, n >= 1, x + n <= row_end (the row's width). z, r, g, b
-// are the values at pixel x with the rounding offsets already added (the
-// scalar loop's conventions: z Q(Zb), colours Q(Sb)). Counts the pixels
-// written into `written`. Swap is a compile-time byte swap of the packed
-// value (the panel's order).
+// The four planes of a triangle (z, r, g, b: the lanes of one vector) in
+// edge precision. The span's first values are (v + bias) >> down, v the
+// planes at the span's first pixel and bias the rounding half plus the span
+// loop's offset (shifted up by down): raster.hpp's span_value exactly. At
+// covered pixel centres v is at least -2^-8 of a unit (the plane bounds in
+// raster.hpp), so v + bias is not negative and the logical shift equals the
+// arithmetic one.
+typedef std::uint64_t u64x4 __attribute__((vector_size(32)));
+struct span_start {
+  u64x4 bias, down;
+};
+
+// Pixels [x, x + n) of a row, n >= 1, x + n <= row_end (the row's width);
+// v: the planes at pixel x. Counts the pixels written into `written`. Swap is
+// a compile-time byte swap of the packed value (the panel's order).
 //
 // Depth: a lane outside the span gets 0xffff, which never passes; the new
 // depth is min(z, old), and a lane passed where that differs from the old
 // value (nearer wins, ties keep what was drawn first).
 template <int Sb, int Zb, bool Gouraud, bool Swap>
-[[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, std::int32_t z, std::int32_t r,
-                 std::int32_t g, std::int32_t b, const steps& st, std::uint16_t flat_pixel, int row_end, counter& written) {
+[[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, const u64x4& v,
+                                        const span_start& ss, const steps& st, std::uint16_t flat_pixel, int row_end,
+                                        counter& written) {
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  u32x8 vz = static_cast<std::uint32_t>(z) + st.lz;
+  // lane k of the 64-bit vector is elements 2k (low half) and 2k + 1 of the 32-bit view
+  const auto v32 = reinterpret_cast<u32x8>((v + ss.bias) >> ss.down);
+  u32x8 vz = __builtin_shufflevector(v32, v32, 0, 0, 0, 0, 0, 0, 0, 0) + st.lz;
   u32x8 vr{}, vg{}, vb{};
   if constexpr (Gouraud) {
-    vr = static_cast<std::uint32_t>(r) + st.lr;
-    vg = static_cast<std::uint32_t>(g) + st.lg;
-    vb = static_cast<std::uint32_t>(b) + st.lb;
+    vr = __builtin_shufflevector(v32, v32, 2, 2, 2, 2, 2, 2, 2, 2) + st.lr;
+    vg = __builtin_shufflevector(v32, v32, 4, 4, 4, 4, 4, 4, 4, 4) + st.lg;
+    vb = __builtin_shufflevector(v32, v32, 6, 6, 6, 6, 6, 6, 6, 6) + st.lb;
   }
   if (written.blocks > 32000 - 512) written.flush();  // a row has at most 512 blocks
   for (;;) {
