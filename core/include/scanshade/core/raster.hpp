@@ -520,7 +520,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   // c + gy row + gx x0 (modulo 2^64, and the values used are in range).
   // A row whose crossing is left of pixel 0 starts at the row's value at 0.
   lanes::span_start lss{};
-  lanes::u64x4 lv_row{}, lv_gy{}, lv_gx{}, lv_left{}, lv_step{};
+  lanes::u64x4 lv_row{}, lv_gy{}, lv_gx{}, lv_left{};
+  lanes::u64x4 lv_step[2] = {};  // without and with the carry: indexed, so kept in memory, not in registers
   auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
   if constexpr (F.span_lanes > 1) {
     lanes::set_steps(ls, dz, dr, dg, db);
@@ -535,10 +536,11 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   auto left_from = [&](const detail::edge_cover& e) __attribute__((always_inline)) {
     if constexpr (F.span_lanes > 1) {
       lv_left = lv_row + lv_gx * u(e.q);
-      lv_step = lv_gy + lv_gx * u(e.sq);
+      lv_step[0] = lv_gy + lv_gx * u(e.sq);
+      lv_step[1] = lv_step[0] + lv_gx;
     }
   };
-  constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
+  [[maybe_unused]] constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
   std::uint16_t flat_pixel = 0;
   if constexpr (!Gouraud)
     flat_pixel = target_order<F>(pack_rgb565(clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits))),
@@ -572,9 +574,9 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     if (x0 <= x1) {
       cov += static_cast<std::uint64_t>(x1 - x0 + 1);
       if constexpr (F.span_lanes > 1) {
-        const lanes::u64x4 v = lq < 0 ? lv_row : lv_left;
+        const lanes::u64x4 at_x0 = lq < 0 ? lv_row : lv_left;
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
-                                                        v, lss, ls, flat_pixel, width, lane_count);
+                                                        at_x0, lss, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
         const std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
@@ -609,7 +611,7 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     detail::cover_step(re);
     if constexpr (F.span_lanes > 1) {
       lv_row += lv_gy;
-      lv_left += lv_step + (lv_gx & (lanes::u64x4{} - static_cast<std::uint64_t>(carry)));
+      lv_left += lv_step[carry];
     } else {
       vz += pz.gy;
       if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
