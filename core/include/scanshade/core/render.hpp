@@ -30,12 +30,17 @@ struct emitter {
       return nullptr;
     return mem->screen_vertices + geo->screen_vertex_count;
   }
-  void commit(polygon_record r, std::uint32_t n) {
+  // The record the next commit keeps, filled in place (valid once reserve
+  // has succeeded): a record built elsewhere and copied in costs more than
+  // the rest of a small triangle's emission.
+  polygon_record& slot() { return mem->polygons[geo->polygon_count]; }
+  [[gnu::always_inline]] void commit(std::uint32_t n) {
+    polygon_record& r = slot();
     r.first_vertex = geo->screen_vertex_count;
     r.count = n;
     polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
     r.drawn = false;
-    mem->polygons[geo->polygon_count++] = r;
+    ++geo->polygon_count;
     geo->screen_vertex_count += n;
     ++stats->polygons_emitted;
   }
@@ -61,14 +66,13 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     tv.lit = 0;
   }
   em.stats->polygons += me.face_count;
-  auto face_record = [&](const mesh_face& face) {
-    polygon_record rec{};
+  auto face_record = [&](polygon_record& rec, const mesh_face& face) {
+    rec = polygon_record{};
     rec.mode = mode;
     rec.lit = true;
     rec.material = ob.material;
     rec.object = oi;
     rec.face = face.source_face;
-    return rec;
   };
   for (std::uint32_t fi = 0; fi < me.face_count; ++fi) {
     const mesh_face& face = me.faces[fi];
@@ -98,7 +102,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
               sv.rgb[0] = t.rgb.c[0]; sv.rgb[1] = t.rgb.c[1]; sv.rgb[2] = t.rgb.c[2];
               sv.source = idx[k];
             }
-            em.commit(face_record(face), 3);
+            face_record(em.slot(), face);
+            em.commit(3);
             continue;
           }
         }
@@ -113,9 +118,10 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     }
     if (!in_range || all != 0) continue;
 
-    polygon_record rec = face_record(face);
     screen_vertex* out = em.reserve(any == 0 ? cn : max_polygon_vertices);
     if (out == nullptr) { ++em.stats->dropped; continue; }
+    polygon_record& rec = em.slot();
+    face_record(rec, face);
 
     bool back = false;
     std::uint32_t n = 0;
@@ -204,7 +210,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         }
       }
     }
-    em.commit(rec, n);
+    em.commit(n);
   }
 }
 
@@ -217,7 +223,8 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
     const std::uint32_t n = sp.count < max_polygon_vertices ? sp.count : max_polygon_vertices;
     screen_vertex* out = em.reserve(n);
     if (out == nullptr) { ++em.stats->dropped; continue; }
-    polygon_record rec{};
+    polygon_record& rec = em.slot();
+    rec = polygon_record{};
     rec.mode = sp.mode;
     rec.lit = sp.lit;
     rec.material = sp.material;
@@ -239,7 +246,7 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
       if (sp.lit) rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], sp.flat_normal, origin);
       else for (int j = 0; j < 3; ++j) rec.flat.c[j] = sp.flat_rgb[j];
     }
-    em.commit(rec, n);
+    em.commit(n);
   }
 }
 
