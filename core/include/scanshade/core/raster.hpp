@@ -416,7 +416,7 @@ struct triangle_frame {
 // (4096 px) or more from the origin, outside the bounds the planes are proved
 // for. cross (twice the signed area, 1/256 px^2; > 0: b is right of a-c) may
 // be 0, and then nothing else is set.
-constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
+[[gnu::always_inline]] constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
   constexpr std::int32_t lim = std::int32_t{1} << 16;
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
   if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
@@ -437,7 +437,7 @@ constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
   return n < lim && n > -lim;
 }
 
-constexpr plane plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc, bool& ok) {
+[[gnu::always_inline]] constexpr plane plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc, bool& ok) {
   constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
   const std::int64_t d1 = vb - va, d2 = vc - va;
   const std::int64_t nx = f.sign * (d1 * f.dy2 - d2 * f.dy1), ny = f.sign * (f.dx1 * d2 - f.dx2 * d1);  // < 2^53
