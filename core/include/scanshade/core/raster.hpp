@@ -801,6 +801,13 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
   if (pr.count == 3) {
     // a triangle is convex; repeated vertices leave it without area
     const screen_vertex* t[3] = {&sv[pr.first_vertex], &sv[pr.first_vertex + 1], &sv[pr.first_vertex + 2]};
+    if constexpr (is_rgb565(F.format) && F.depth_test && F.span_bits >= 16) {
+      // the hot case straight to its loop (which takes zero area itself)
+      if (pr.mode == shading::gouraud && !(F.dither && ctx.sc->out.dither)) {
+        std::uint64_t covered = 0;
+        if (raster_triangle_565<F, true>(ctx, pr, t, covered)) return covered;
+      }
+    }
     const std::int64_t a2 = detail::cross3(*t[0], *t[1], *t[2]);
     return a2 == 0 ? 0 : raster_convex_any<F>(ctx, pr, t, 3, a2);
   }

@@ -279,6 +279,19 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     b1 = hi < lo ? b0 - 1 : band_of(hi);
     if (b1 >= geo.band_count) b1 = geo.band_count - 1;
   };
+  if (geo.band_count == 1 && geo.polygon_count <= mem.bin_entry_capacity) {
+    // one band: the polygons that reach the frame's rows, in order
+    std::uint32_t k = 0;
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+      const polygon_record& r = mem.polygons[i];
+      const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
+      const std::int64_t hi = r.row_max >= static_cast<std::int32_t>(height) ? height - 1 : r.row_max;
+      if (lo <= hi) mem.bin_entries[k++] = i;
+    }
+    starts[0] = 0;
+    starts[1] = k;
+    return geo;
+  }
   std::uint64_t total = 0;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     std::int64_t b0, b1;
