@@ -15,6 +15,7 @@
 // (tests/test_pixel.cpp checks all 256).
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -29,6 +30,7 @@ inline constexpr int width = 8;
 typedef std::uint32_t u32x8 __attribute__((vector_size(32)));
 typedef std::int16_t i16x8 __attribute__((vector_size(16)));
 typedef std::uint16_t u16x8 __attribute__((vector_size(16)));
+typedef std::uint16_t u16x16 __attribute__((vector_size(32)));
 
 // The nearest 5-bit and 6-bit codes of 8-bit values (0..255). The span
 // writes the same expressions on whole vectors. (No function here takes or
@@ -109,6 +111,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
 [[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, const u64x4& v,
                                         const span_start& ss, const steps& st, std::uint16_t flat_pixel, int row_end,
                                         counter& written) {
+  static_assert(Sb >= 16 && Sb <= 24, "8-bit values below 2^(Sb + 8) <= 2^32");
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   // lane k of the 64-bit vector is elements 2k (low half) and 2k + 1 of the 32-bit view
   const auto v32 = reinterpret_cast<u32x8>((v + ss.bias) >> ss.down);
@@ -148,9 +151,15 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
     const i16x8 keep = reinterpret_cast<i16x8>(new_z == old_z);
     u16x8 px;
     if constexpr (Gouraud) {
-      const u32x8 r8 = vr >> Sb, g8 = vg >> Sb, b8 = vb >> Sb;
-      const u32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
-      px = __builtin_convertvector(p32, u16x8);
+      // v >> Sb (below 256) is the upper 16-bit half of v >> (Sb - 16): the
+      // codes are computed on 16-bit halves (the lower ones are ignored) and
+      // the upper halves taken out once
+      const auto r8 = reinterpret_cast<u16x16>(vr >> (Sb - 16));
+      const auto g8 = reinterpret_cast<u16x16>(vg >> (Sb - 16));
+      const auto b8 = reinterpret_cast<u16x16>(vb >> (Sb - 16));
+      const u16x16 p16 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+      if constexpr (std::endian::native == std::endian::little) px = __builtin_shufflevector(p16, p16, 1, 3, 5, 7, 9, 11, 13, 15);
+      else px = __builtin_shufflevector(p16, p16, 0, 2, 4, 6, 8, 10, 12, 14);
       if constexpr (Swap) px = (px << 8) | (px >> 8);
     } else {
       px = u16x8{flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel};
