@@ -518,14 +518,14 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   // exactly. The crossing moves by sq or sq + 1 pixels a row, so the planes
   // there move by gy + gx sq, plus gx on a carry: the same integers as
   // c + gy row + gx x0 (modulo 2^64, and the values used are in range).
-  // A row whose crossing is left of pixel 0 starts at the row's value at 0.
+  // A row whose crossing is left of pixel 0 starts at pixel 0, gx (0 - q)
+  // further (rare: the loop keeps only the value at the crossing).
   lanes::span_start lss{};
-  lanes::u64x4 lv_row{}, lv_gy{}, lv_gx{}, lv_left{};
+  lanes::u64x4 lv_gy{}, lv_gx{}, lv_left{};
   lanes::u64x4 lv_step[2] = {};  // without and with the carry: indexed, so kept in memory, not in registers
   auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
   if constexpr (F.span_lanes > 1) {
     lanes::set_steps(ls, dz, dr, dg, db);
-    lv_row = lanes::u64x4{u(pz.c + pz.gy * row0), u(pr_.c + pr_.gy * row0), u(pg.c + pg.gy * row0), u(pb.c + pb.gy * row0)};
     lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)};
     lv_gx = lanes::u64x4{u(pz.gx), u(pr_.gx), u(pg.gx), u(pb.gx)};
     const std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
@@ -533,9 +533,10 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     lss.bias = lanes::u64x4{zbias, cbias, cbias, cbias};
     lss.down = lanes::u64x4{zdown, cdown, cdown, cdown};
   }
-  auto left_from = [&](const detail::edge_cover& e) __attribute__((always_inline)) {
+  auto left_from = [&](const detail::edge_cover& e, std::int64_t row) __attribute__((always_inline)) {
     if constexpr (F.span_lanes > 1) {
-      lv_left = lv_row + lv_gx * u(e.q);
+      const lanes::u64x4 c = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
+      lv_left = c + lv_gy * u(row) + lv_gx * u(e.q);
       lv_step[0] = lv_gy + lv_gx * u(e.sq);
       lv_step[1] = lv_step[0] + lv_gx;
     }
@@ -574,7 +575,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     if (x0 <= x1) {
       cov += static_cast<std::uint64_t>(x1 - x0 + 1);
       if constexpr (F.span_lanes > 1) {
-        const lanes::u64x4 at_x0 = lq < 0 ? lv_row : lv_left;
+        lanes::u64x4 at_x0 = lv_left;
+        if (lq < 0) at_x0 -= lv_gx * u(lq);
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         at_x0, lss, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
@@ -610,7 +612,6 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
     const std::int64_t carry = detail::cover_step(le);
     detail::cover_step(re);
     if constexpr (F.span_lanes > 1) {
-      lv_row += lv_gy;
       lv_left += lv_step[carry];
     } else {
       vz += pz.gy;
@@ -619,14 +620,14 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   };
   auto walk = [&]<bool LongLeft>() __attribute__((always_inline)) {
     std::int64_t row = row0;
-    left_from(LongLeft ? lng : sht);
+    left_from(LongLeft ? lng : sht, row0);
     for (const std::int64_t upper_end = row_b < row1 ? row_b : row1; row <= upper_end; ++row) {
       if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
     }
     if (row > row1) return;
     if (row != row0) {
       detail::cover_start(sht, b, c, sample_line(row));
-      if constexpr (!LongLeft) left_from(sht);
+      if constexpr (!LongLeft) left_from(sht, row);
     }
     for (; row <= row1; ++row) {
       if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
