@@ -535,8 +535,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   }
   auto left_from = [&](const detail::edge_cover& e, std::int64_t row) __attribute__((always_inline)) {
     if constexpr (F.span_lanes > 1) {
-      const lanes::u64x4 c = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
-      lv_left = c + lv_gy * u(row) + lv_gx * u(e.q);
+      const lanes::u64x4 at0 = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
+      lv_left = at0 + lv_gy * u(row) + lv_gx * u(e.q);
       lv_step[0] = lv_gy + lv_gx * u(e.sq);
       lv_step[1] = lv_step[0] + lv_gx;
     }
