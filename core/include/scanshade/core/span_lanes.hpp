@@ -42,6 +42,7 @@ constexpr int code6(int v) { return (v * 63 + 129) >> 8; }
 struct steps {
   u32x8 lz, lr, lg, lb;
   u32x8 bz, br, bg, bb;
+  u16x16 round5, round6;  // the codes' rounding terms: operands in memory, not registers held across rows
 };
 
 inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t dg, std::int32_t db) {
@@ -56,6 +57,16 @@ inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t d
   s.br = u32x8{} + width * r;
   s.bg = u32x8{} + width * g;
   s.bb = u32x8{} + width * b;
+  s.round5 = u16x16{} + 131;
+  s.round6 = u16x16{} + 129;
+}
+
+// The upper 16-bit half of each 32-bit lane (a shuffle, no saturation and
+// no mask register).
+[[gnu::always_inline]] inline u16x8 upper_halves(u32x8 v) {
+  const auto h = reinterpret_cast<u16x16>(v);
+  if constexpr (std::endian::native == std::endian::little) return __builtin_shufflevector(h, h, 1, 3, 5, 7, 9, 11, 13, 15);
+  else return __builtin_shufflevector(h, h, 0, 2, 4, 6, 8, 10, 12, 14);
 }
 
 constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
@@ -112,6 +123,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
                                         const span_start& ss, const steps& st, std::uint16_t flat_pixel, int row_end,
                                         counter& written) {
   static_assert(Sb >= 16 && Sb <= 24, "8-bit values below 2^(Sb + 8) <= 2^32");
+  static_assert(Zb <= 16, "16-bit depth below 2^(Zb + 16) <= 2^32");
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   // lane k of the 64-bit vector is elements 2k (low half) and 2k + 1 of the 32-bit view
   const auto v32 = reinterpret_cast<u32x8>((v + ss.bias) >> ss.down);
@@ -144,7 +156,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
       return;
     }
     const u16x8 outside = reinterpret_cast<u16x8>(lane >= splat16(static_cast<std::int16_t>(n)));
-    const u16x8 z16 = __builtin_convertvector(vz >> Zb, u16x8) | outside;
+    const u16x8 z16 = upper_halves(vz << (16 - Zb)) | outside;  // vz >> Zb: in-span lanes are below 2^(16 + Zb)
     const u16x8 old_z = load(depth + x);
     const u16x8 new_z = z16 < old_z ? z16 : old_z;
     store(depth + x, new_z);
@@ -157,9 +169,8 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
       const auto r8 = reinterpret_cast<u16x16>(vr >> (Sb - 16));
       const auto g8 = reinterpret_cast<u16x16>(vg >> (Sb - 16));
       const auto b8 = reinterpret_cast<u16x16>(vb >> (Sb - 16));
-      const u16x16 p16 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
-      if constexpr (std::endian::native == std::endian::little) px = __builtin_shufflevector(p16, p16, 1, 3, 5, 7, 9, 11, 13, 15);
-      else px = __builtin_shufflevector(p16, p16, 0, 2, 4, 6, 8, 10, 12, 14);
+      const u16x16 p16 = (((r8 * 31 + st.round5) >> 8) << 11) | (((g8 * 63 + st.round6) >> 8) << 5) | ((b8 * 31 + st.round5) >> 8);
+      px = upper_halves(reinterpret_cast<u32x8>(p16));
       if constexpr (Swap) px = (px << 8) | (px >> 8);
     } else {
       px = u16x8{flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel, flat_pixel};
