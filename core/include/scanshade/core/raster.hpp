@@ -26,6 +26,7 @@
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/scene.hpp"
 #include "scanshade/core/span_lanes.hpp"
+#include "scanshade/core/vertex.hpp"
 #include "scanshade/core/wide.hpp"
 
 namespace scanshade::core {
@@ -148,11 +149,6 @@ constexpr span_steps inner_steps(const std::int64_t* g, bool rgb) {
 }
 
 namespace detail {
-
-// Twice the signed area of triangle (a, b, c).
-constexpr std::int64_t cross3(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c) {
-  return (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{b.y} - a.y) * (std::int64_t{c.x} - a.x);
-}
 
 // The Gouraud inner loop for RGB565, no clamping (z, r, g, b carry their
 // rounding offsets): when a span has
@@ -354,7 +350,7 @@ inline std::uint64_t raster_convex(const raster_context& ctx, const polygon_reco
   std::int64_t span_grad[max_attributes] = {};
   std::int64_t a_first[max_attributes] = {};
   for (std::int64_t row = row0; row <= row1; ++row) {
-    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
+    const auto yc = sample_line(row);
     if (!advance(left, yc) || !advance(right, yc)) break;
     const std::int64_t il = edge_first_pixel(left.e);
     const std::int64_t ir = edge_first_pixel(right.e) - 1;
@@ -455,6 +451,29 @@ constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
   return p;
 }
 
+// A triangle sorted by y (a top, b middle, c bottom) and the band's rows
+// whose sample lines lie in [a.y, c.y); false when there are none.
+struct triangle_rows {
+  const screen_vertex *a, *b, *c;
+  std::int64_t row0, row1;
+};
+[[gnu::always_inline]] constexpr bool rows_of(const screen_vertex* const* v, const band_target& t, triangle_rows& r) {
+  std::uint32_t top = 0, bottom = 0;
+  for (std::uint32_t i = 1; i < 3; ++i) {
+    if (v[i]->y < v[top]->y) top = i;
+    if (v[i]->y >= v[bottom]->y) bottom = i;
+  }
+  if (top == bottom) return false;
+  r.a = v[top];
+  r.b = v[3 - top - bottom];
+  r.c = v[bottom];
+  r.row0 = first_row_from(r.a->y);
+  r.row1 = first_row_from(r.c->y) - 1;
+  if (r.row0 < t.y0) r.row0 = t.y0;
+  if (r.row1 > t.y0 + t.lines - 1) r.row1 = t.y0 + t.lines - 1;
+  return r.row0 <= r.row1;
+}
+
 // A plane's value at a row's first pixel, in a span format with `down` fewer
 // bits, rounded, plus the span loop's own rounding offset.
 template <int Down>
@@ -473,21 +492,13 @@ template <features F, bool Gouraud>
 inline bool raster_triangle_565(const raster_context& ctx, const polygon_record& pr, const screen_vertex* const* v,
                                 std::uint64_t& covered) {
   const band_target& t = ctx.target;
-  std::uint32_t top = 0, bottom = 0;
-  for (std::uint32_t i = 1; i < 3; ++i) {
-    if (v[i]->y < v[top]->y) top = i;
-    if (v[i]->y >= v[bottom]->y) bottom = i;
-  }
   covered = 0;
-  if (top == bottom) return true;
-  const screen_vertex& a = *v[top];
-  const screen_vertex& b = *v[3 - top - bottom];
-  const screen_vertex& c = *v[bottom];
-  std::int64_t row0 = (std::int64_t{a.y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
-  std::int64_t row1 = ((std::int64_t{c.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
-  if (row0 < t.y0) row0 = t.y0;
-  if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
-  if (row0 > row1) return true;
+  detail::triangle_rows tr{};
+  if (!detail::rows_of(v, t, tr)) return true;
+  const screen_vertex& a = *tr.a;
+  const screen_vertex& b = *tr.b;
+  const screen_vertex& c = *tr.c;
+  const std::int64_t row0 = tr.row0, row1 = tr.row1;
 
   detail::triangle_frame f{};
   if (!detail::frame_of(a, b, c, f)) return false;
@@ -556,9 +567,8 @@ inline bool raster_triangle_565(const raster_context& ctx, const polygon_record&
   const std::int32_t width = t.width;
   const std::ptrdiff_t stride = t.stride;
   const std::int64_t x_max = width - 1;
-  auto sample_line = [](std::int64_t row) { return static_cast<std::int32_t>(row * subpixel_one + sample_offset); };
   // the last row whose sample line is above b
-  const std::int64_t row_b = ((std::int64_t{b.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
+  const std::int64_t row_b = first_row_from(b.y) - 1;
   detail::edge_cover lng{}, sht{};
   detail::cover_start(lng, a, c, sample_line(row0));
   if (row0 <= row_b) detail::cover_start(sht, a, b, sample_line(row0));
@@ -663,22 +673,12 @@ template <features F, int K>
 inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
                                      const screen_vertex* const* v) {
   const band_target& t = ctx.target;
-  std::uint32_t top = 0, bottom = 0;
-  for (std::uint32_t i = 1; i < 3; ++i) {
-    if (v[i]->y < v[top]->y) top = i;
-    if (v[i]->y >= v[bottom]->y) bottom = i;
-  }
-  if (top == bottom) return 0;
-  const std::uint32_t mid = 3 - top - bottom;
-  const screen_vertex& a = *v[top];
-  const screen_vertex& b = *v[mid];
-  const screen_vertex& c = *v[bottom];
-  // first and last rows whose sample line 16 row + 8 lies in [a.y, c.y): ceil((y - 8) / 16)
-  std::int64_t row0 = (std::int64_t{a.y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
-  std::int64_t row1 = ((std::int64_t{c.y} - sample_offset + subpixel_one - 1) >> subpixel_bits) - 1;
-  if (row0 < t.y0) row0 = t.y0;
-  if (row1 > t.y0 + t.lines - 1) row1 = t.y0 + t.lines - 1;
-  if (row0 > row1) return 0;
+  detail::triangle_rows tr{};
+  if (!detail::rows_of(v, t, tr)) return 0;
+  const screen_vertex& a = *tr.a;
+  const screen_vertex& b = *tr.b;
+  const screen_vertex& c = *tr.c;
+  const std::int64_t row0 = tr.row0, row1 = tr.row1;
 
   detail::triangle_frame f{};
   bool plane_ok = detail::frame_of(a, b, c, f) && f.cross != 0;
@@ -691,12 +691,12 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
     gy[k] = p.gy;
     c0[k] = p.c;
   }
-  if (!plane_ok) return raster_convex<F, K>(ctx, pr, s, v, 3, detail::cross3(*v[0], *v[1], *v[2]));
+  if (!plane_ok) return raster_convex<F, K>(ctx, pr, s, v, 3, cross3(*v[0], *v[1], *v[2]));
   const span_steps steps = inner_steps<F, K>(gx, s.rgb);
 
   const bool mid_right = cross > 0;
   detail::edge_cover le{}, re{};
-  const auto yc0 = static_cast<std::int32_t>(row0 * subpixel_one + sample_offset);
+  const auto yc0 = sample_line(row0);
   // left chain: a-c when the middle vertex is on the right, else a-b then b-c
   bool left_upper = !mid_right && yc0 < b.y;
   bool right_upper = mid_right && yc0 < b.y;
@@ -722,7 +722,7 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
   constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
   for (std::int64_t row = row0; row <= row1; ++row) {
-    const auto yc = static_cast<std::int32_t>(row * subpixel_one + sample_offset);
+    const auto yc = sample_line(row);
     if (left_upper && yc >= b.y) { left_upper = false; detail::cover_start(le, b, c, yc); }
     if (right_upper && yc >= b.y) { right_upper = false; detail::cover_start(re, b, c, yc); }
     const std::int64_t il = le.q, ir = re.q - 1;
@@ -767,21 +767,27 @@ inline std::uint64_t raster_triangle(const raster_context& ctx, const polygon_re
   return covered;
 }
 
+// The lean RGB565 loop for a triangle whose target and mode it serves (a
+// Gouraud or flat polygon interpolates exactly the intensities, or only the
+// depth, that it steps); false when it did not draw the triangle.
 template <features F>
-inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_record& pr,
-                                       const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
+inline bool raster_triangle_lean(const raster_context& ctx, const polygon_record& pr, const screen_vertex* const* v,
+                                 std::uint64_t& covered) {
+  if constexpr (is_rgb565(F.format) && F.depth_test && F.span_bits >= 16) {
+    if (!(F.dither && ctx.sc->out.dither)) {
+      if (pr.mode == shading::gouraud) return raster_triangle_565<F, true>(ctx, pr, v, covered);
+      if (pr.mode == shading::flat) return raster_triangle_565<F, false>(ctx, pr, v, covered);
+    }
+  }
+  return false;
+}
+
+// A convex polygon on the general paths, by what it interpolates.
+template <features F>
+inline std::uint64_t raster_convex_general(const raster_context& ctx, const polygon_record& pr,
+                                           const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
   const attribute_set s = attributes_for(pr, *ctx.sc, F);
   if (n == 3) {
-    if constexpr (is_rgb565(F.format) && F.depth_test && F.span_bits >= 16) {
-      if (!(F.dither && ctx.sc->out.dither)) {
-        std::uint64_t covered = 0;
-        if (pr.mode == shading::gouraud && s.rgb && s.count == 4) {
-          if (raster_triangle_565<F, true>(ctx, pr, v, covered)) return covered;
-        } else if (pr.mode == shading::flat && s.count == 1) {
-          if (raster_triangle_565<F, false>(ctx, pr, v, covered)) return covered;
-        }
-      }
-    }
     if (s.count == 1) return raster_triangle<F, 1>(ctx, pr, s, v);
     if constexpr (F.phong && (F.point || F.local_viewer)) {
       if (s.count == 7) return raster_triangle<F, 7>(ctx, pr, s, v);
@@ -795,6 +801,13 @@ inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_
   return raster_convex<F, 4>(ctx, pr, s, v, n, area2);
 }
 
+template <features F>
+inline std::uint64_t raster_convex_any(const raster_context& ctx, const polygon_record& pr,
+                                       const screen_vertex* const* v, std::uint32_t n, std::int64_t area2) {
+  if (std::uint64_t covered = 0; n == 3 && raster_triangle_lean<F>(ctx, pr, v, covered)) return covered;
+  return raster_convex_general<F>(ctx, pr, v, n, area2);
+}
+
 // Any simple polygon: convex ones directly; one that snapping made concave
 // is cut into triangles by ear clipping (the reference cuts it the same way).
 template <features F>
@@ -802,15 +815,9 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
   if (pr.count == 3) {
     // a triangle is convex; repeated vertices leave it without area
     const screen_vertex* t[3] = {&sv[pr.first_vertex], &sv[pr.first_vertex + 1], &sv[pr.first_vertex + 2]};
-    if constexpr (is_rgb565(F.format) && F.depth_test && F.span_bits >= 16) {
-      // the hot case straight to its loop (which takes zero area itself)
-      if (pr.mode == shading::gouraud && !(F.dither && ctx.sc->out.dither)) {
-        std::uint64_t covered = 0;
-        if (raster_triangle_565<F, true>(ctx, pr, t, covered)) return covered;
-      }
-    }
-    const std::int64_t a2 = detail::cross3(*t[0], *t[1], *t[2]);
-    return a2 == 0 ? 0 : raster_convex_any<F>(ctx, pr, t, 3, a2);
+    if (std::uint64_t covered = 0; raster_triangle_lean<F>(ctx, pr, t, covered)) return covered;  // takes zero area itself
+    const std::int64_t a2 = cross3(*t[0], *t[1], *t[2]);
+    return a2 == 0 ? 0 : raster_convex_general<F>(ctx, pr, t, 3, a2);
   }
   const screen_vertex* v[max_polygon_vertices];
   std::uint32_t n = 0;
@@ -831,7 +838,7 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
   bool convex = true;
   for (std::uint32_t i = 0; i < n && convex; ++i) {
     const std::uint32_t i1 = i + 1 < n ? i + 1 : i + 1 - n, i2 = i + 2 < n ? i + 2 : i + 2 - n;
-    const std::int64_t c = detail::cross3(*v[i], *v[i1], *v[i2]);
+    const std::int64_t c = cross3(*v[i], *v[i1], *v[i2]);
     if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
   }
   if (convex) return raster_convex_any<F>(ctx, pr, v, n, area2);
@@ -842,13 +849,13 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
       const screen_vertex* a = v[(i + n - 1) % n];
       const screen_vertex* b = v[i];
       const screen_vertex* c = v[(i + 1) % n];
-      const std::int64_t cr = detail::cross3(*a, *b, *c);
+      const std::int64_t cr = cross3(*a, *b, *c);
       if ((area2 > 0) ? cr <= 0 : cr >= 0) continue;
       bool empty = true;
       for (std::uint32_t j = 0; j < n && empty; ++j) {
         const screen_vertex* p = v[j];
         if (p == a || p == b || p == c) continue;
-        const std::int64_t c1 = detail::cross3(*a, *b, *p), c2 = detail::cross3(*b, *c, *p), c3 = detail::cross3(*c, *a, *p);
+        const std::int64_t c1 = cross3(*a, *b, *p), c2 = cross3(*b, *c, *p), c3 = cross3(*c, *a, *p);
         if (area2 > 0 ? (c1 >= 0 && c2 >= 0 && c3 >= 0) : (c1 <= 0 && c2 <= 0 && c3 <= 0)) empty = false;
       }
       if (!empty) continue;
@@ -860,7 +867,7 @@ inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_rec
     }
     if (!cut) return covered;  // not simple: stop rather than draw twice
   }
-  const std::int64_t cr = detail::cross3(*v[0], *v[1], *v[2]);
+  const std::int64_t cr = cross3(*v[0], *v[1], *v[2]);
   if (cr != 0) covered += raster_convex_any<F>(ctx, pr, v, 3, cr);
   return covered;
 }

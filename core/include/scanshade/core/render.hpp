@@ -87,8 +87,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         transformed_vertex& v1 = mem.vertices[idx[1]];
         transformed_vertex& v2 = mem.vertices[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
-          const std::int64_t a2 = (std::int64_t{v1.x} - v0.x) * (std::int64_t{v2.y} - v0.y) -
-                                  (std::int64_t{v1.y} - v0.y) * (std::int64_t{v2.x} - v0.x);
+          const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
           if (a2 < 0) {
             screen_vertex* out = em.reserve(3);
@@ -283,10 +282,9 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
     for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-      const polygon_record& r = mem.polygons[i];
-      const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
-      const std::int64_t hi = r.row_max >= static_cast<std::int32_t>(height) ? height - 1 : r.row_max;
-      if (lo <= hi) mem.bin_entries[k++] = i;
+      std::int64_t b0, b1;
+      band_range(mem.polygons[i], b0, b1);
+      if (b0 <= b1) mem.bin_entries[k++] = i;
     }
     starts[0] = 0;
     starts[1] = k;

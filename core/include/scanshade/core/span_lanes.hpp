@@ -17,7 +17,6 @@
 
 #include <bit>
 #include <cstdint>
-#include <cstring>
 
 
 namespace scanshade::core::lanes {
@@ -73,10 +72,10 @@ constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; 
 
 inline u16x8 load(const std::uint16_t* p) {
   u16x8 v;
-  std::memcpy(&v, p, sizeof v);
+  __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(std::uint16_t* p, u16x8 v) { std::memcpy(p, &v, sizeof v); }
+inline void store(std::uint16_t* p, u16x8 v) { __builtin_memcpy(p, &v, sizeof v); }
 
 // Pixels written, counted per lane across many spans and summed now and
 // then: each block adds -1 to the lanes that kept their old value (lanes

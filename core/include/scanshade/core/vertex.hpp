@@ -202,6 +202,13 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
   return n;
 }
 
+// Twice the signed area of triangle (a, b, c) of snapped vertices (any type
+// with x and y in 1/16 px), same sign convention as signed_area2.
+template <class V>
+constexpr std::int64_t cross3(const V& a, const V& b, const V& c) {
+  return (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{b.y} - a.y) * (std::int64_t{c.x} - a.x);
+}
+
 // Twice the signed area of a snapped polygon in y-down screen coordinates:
 // < 0 for a face that winds counter-clockwise as seen (a front face), > 0
 // for one that winds clockwise as seen.
@@ -216,12 +223,19 @@ constexpr std::int64_t signed_area2(const screen_vertex* v, std::uint32_t n) {
   return a;
 }
 
+// The sample line of pixel row j, 16 j + 8 (1/16 px), and the first row
+// whose sample line is at or below y: ceil((y - 8) / 16).
+constexpr std::int32_t sample_line(std::int64_t row) { return static_cast<std::int32_t>(row * subpixel_one + sample_offset); }
+constexpr std::int64_t first_row_from(std::int32_t y) {
+  return (std::int64_t{y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
+}
+
 // Rows whose sample points y_min <= 16 j + 8 < y_max may be covered.
 [[gnu::always_inline]] constexpr void polygon_rows(const screen_vertex* v, std::uint32_t n, std::int32_t& row_min, std::int32_t& row_max) {
   std::int32_t lo = v[0].y, hi = v[0].y;
   for (std::uint32_t i = 1; i < n; ++i) { lo = v[i].y < lo ? v[i].y : lo; hi = v[i].y > hi ? v[i].y : hi; }
-  row_min = static_cast<std::int32_t>(div_ceil(std::int64_t{lo} - sample_offset, subpixel_one));
-  row_max = static_cast<std::int32_t>(div_ceil(std::int64_t{hi} - sample_offset, subpixel_one)) - 1;
+  row_min = static_cast<std::int32_t>(first_row_from(lo));
+  row_max = static_cast<std::int32_t>(first_row_from(hi)) - 1;
 }
 
 }  // namespace scanshade::core

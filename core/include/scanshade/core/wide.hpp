@@ -1,6 +1,8 @@
 // 64 x 64 -> 128-bit products for set-up and per-span work (never per pixel).
 // Hosts with __int128 use it; others (Cortex-M0+) use a portable schoolbook
-// product. Results are rounded to nearest and saturated to int64.
+// product. Results are rounded to nearest and saturated to int64. The file
+// includes nothing of the core (tests compile it a second time inside a
+// namespace, without __int128), so it keeps its own rounding lines.
 #pragma once
 
 #include <cstdint>
