@@ -272,7 +272,22 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
     const bool lit = is_object || rec.lit;
     const material_desc& mat = lit ? sd.materials[rec.material] : unlit_material;
     const std::vector<eye_light>& lts = is_object ? lights : polygon_lights;
-    const double sign = rec.back_face ? -1.0 : 1.0;
+    // Facing, decided here rather than read from the record: a face seen from
+    // behind winds clockwise on the y-down screen (twice its signed area > 0),
+    // unless the object's scale mirrors it (negative determinant), which
+    // reverses every winding. Its normals are turned towards the viewer.
+    bool back = false;
+    if (is_object) {
+      std::int64_t a2 = 0;
+      for (std::uint32_t k = 0, j = rec.count - 1; k < rec.count; j = k++) {
+        const core::screen_vertex& p = geo.vertices[rec.first_vertex + j];
+        const core::screen_vertex& q = geo.vertices[rec.first_vertex + k];
+        a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+      }
+      const glm::dvec3& sc = sd.objects[rec.object].scale;
+      back = (a2 > 0) != (sc.x * sc.y * sc.z < 0.0);
+    }
+    const double sign = back ? -1.0 : 1.0;
     auto model = [&](const glm::dvec3& n, const glm::dvec3& p) {
       return illuminate_double(mat, sd.ambient, lts, local && is_object, n, p);
     };

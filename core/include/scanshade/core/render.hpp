@@ -54,6 +54,11 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const object_pose pose = pose_at_frame(sc, ob, frame);
   const std::uint32_t nv = me.vertex_count <= mem.vertex_capacity ? me.vertex_count : mem.vertex_capacity;
   const shading mode = ob.mode;
+  // A negative determinant (an odd number of negative scale components)
+  // mirrors the mesh: its front faces then wind clockwise as seen, so the
+  // snapped winding is read the other way round. (Normals need nothing: the
+  // inverse transpose keeps them pointing out of the mirrored surface.)
+  const bool mirrored = ((ob.scale[0] < 0) != (ob.scale[1] < 0)) != (ob.scale[2] < 0);
   for (std::uint32_t i = 0; i < nv; ++i) {
     transformed_vertex& tv = mem.vertices[i];
     transform_position(pose, me.vertices[i].position, tv.p);
@@ -87,7 +92,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         transformed_vertex& v1 = mem.vertices[idx[1]];
         transformed_vertex& v2 = mem.vertices[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
-          const std::int64_t a2 = cross3(v0, v1, v2);
+          const std::int64_t c2 = cross3(v0, v1, v2);
+          const std::int64_t a2 = mirrored ? -c2 : c2;
           if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
           if (a2 < 0) {
             screen_vertex* out = em.reserve(3);
@@ -131,6 +137,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         const transformed_vertex& q = mem.vertices[idx[k]];
         a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
       }
+      if (mirrored) a2 = -a2;
       if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
       back = a2 > 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
@@ -178,7 +185,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         s.source = cv[k].source;
       }
       const std::int64_t a2 = signed_area2(out, n);
-      if (a2 == 0 || (a2 > 0) != back) continue;
+      if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
     rec.back_face = back;
 
