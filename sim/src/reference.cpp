@@ -266,28 +266,35 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
   const std::uint32_t n_objects = static_cast<std::uint32_t>(sd.objects.size());
   const material_desc unlit_material{};
 
-  for (std::uint32_t pi = 0; pi < geo.polygon_count; ++pi) {
-    const core::polygon_record& rec = geo.polygons[pi];
+  // Facing, decided here rather than read from the record: a face seen from
+  // behind winds clockwise on the y-down screen (twice its signed area > 0),
+  // unless the object's scale mirrors it (negative determinant), which
+  // reverses every winding. Screen polygons have no back.
+  auto seen_from_behind = [&](const core::polygon_record& rec) {
+    if (rec.object >= n_objects) return false;
+    std::int64_t a2 = 0;
+    for (std::uint32_t k = 0, j = rec.count - 1; k < rec.count; j = k++) {
+      const core::screen_vertex& p = geo.vertices[rec.first_vertex + j];
+      const core::screen_vertex& q = geo.vertices[rec.first_vertex + k];
+      a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+    }
+    const glm::dvec3& sc = sd.objects[rec.object].scale;
+    return (a2 > 0) != (sc.x * sc.y * sc.z < 0.0);
+  };
+  // Draw order, the tie rule (docs/scene-format.md): front faces first, then
+  // back faces, each in record order; a tie keeps what was drawn first.
+  std::vector<std::uint32_t> order, backs;
+  for (std::uint32_t pi = 0; pi < geo.polygon_count; ++pi) (seen_from_behind(geo.polygons[pi]) ? backs : order).push_back(pi);
+  order.insert(order.end(), backs.begin(), backs.end());
+
+  for (std::size_t oi = 0; oi < order.size(); ++oi) {
+    const core::polygon_record& rec = geo.polygons[order[oi]];
     const bool is_object = rec.object < n_objects;
     const bool lit = is_object || rec.lit;
     const material_desc& mat = lit ? sd.materials[rec.material] : unlit_material;
     const std::vector<eye_light>& lts = is_object ? lights : polygon_lights;
-    // Facing, decided here rather than read from the record: a face seen from
-    // behind winds clockwise on the y-down screen (twice its signed area > 0),
-    // unless the object's scale mirrors it (negative determinant), which
-    // reverses every winding. Its normals are turned towards the viewer.
-    bool back = false;
-    if (is_object) {
-      std::int64_t a2 = 0;
-      for (std::uint32_t k = 0, j = rec.count - 1; k < rec.count; j = k++) {
-        const core::screen_vertex& p = geo.vertices[rec.first_vertex + j];
-        const core::screen_vertex& q = geo.vertices[rec.first_vertex + k];
-        a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
-      }
-      const glm::dvec3& sc = sd.objects[rec.object].scale;
-      back = (a2 > 0) != (sc.x * sc.y * sc.z < 0.0);
-    }
-    const double sign = back ? -1.0 : 1.0;
+    // the normals of a face seen from behind are turned towards the viewer
+    const double sign = oi < order.size() - backs.size() ? 1.0 : -1.0;
     auto model = [&](const glm::dvec3& n, const glm::dvec3& p) {
       return illuminate_double(mat, sd.ambient, lts, local && is_object, n, p);
     };

@@ -80,6 +80,7 @@ struct frame_geometry {
   std::uint32_t screen_vertex_count = 0;
   std::uint32_t band_lines = 0;
   std::uint32_t band_count = 0;
+  std::uint32_t back_faces = 0;  // polygons with back_face set: binned after the others
 };
 
 }  // namespace scanshade::core

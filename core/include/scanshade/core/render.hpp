@@ -188,6 +188,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
     rec.back_face = back;
+    if (back) ++em.geo->back_faces;
 
     if (mode == shading::flat) {
       vec3_q30 fn = mat_apply(pose.normal, face.normal);
@@ -285,14 +286,21 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     b1 = hi < lo ? b0 - 1 : band_of(hi);
     if (b1 >= geo.band_count) b1 = geo.band_count - 1;
   };
+  // Draw order, the tie rule of the depth test: front faces before back
+  // faces, each in emission order (objects in scene order, faces in mesh
+  // order, then screen polygons). A tie keeps what was drawn first, so a
+  // front face wins it against a back face.
+  const bool two_passes = geo.back_faces > 0;
   if (geo.band_count == 1 && geo.polygon_count <= mem.bin_entry_capacity) {
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
-    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-      std::int64_t b0, b1;
-      band_range(mem.polygons[i], b0, b1);
-      if (b0 <= b1) mem.bin_entries[k++] = i;
-    }
+    for (int pass = 0; pass < (two_passes ? 2 : 1); ++pass)
+      for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+        if (two_passes && mem.polygons[i].back_face != (pass == 1)) continue;
+        std::int64_t b0, b1;
+        band_range(mem.polygons[i], b0, b1);
+        if (b0 <= b1) mem.bin_entries[k++] = i;
+      }
     starts[0] = 0;
     starts[1] = k;
     return geo;
@@ -311,11 +319,13 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     return geo;
   }
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
-  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    std::int64_t b0, b1;
-    band_range(mem.polygons[i], b0, b1);
-    for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
-  }
+  for (int pass = 0; pass < (two_passes ? 2 : 1); ++pass)
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+      if (two_passes && mem.polygons[i].back_face != (pass == 1)) continue;
+      std::int64_t b0, b1;
+      band_range(mem.polygons[i], b0, b1);
+      for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
+    }
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
   starts[0] = 0;
   return geo;

@@ -2,7 +2,7 @@
 //
 // Both references read the core's snapped screen geometry of the same frame
 // (frame_renderer::last_geometry(): the polygon records with their 1/16 px
-// vertices, raw depths, sources and back-face flags) so that coverage can be
+// vertices, raw depths and sources) so that coverage can be
 // compared exactly, and compute every value directly in double precision
 // from the scene_desc: no incremental stepping, no fixed point.
 //
@@ -11,9 +11,13 @@
 //   inside, or on a left or top edge of, the polygon; int64 edge functions on
 //   the snapped vertices. A polygon that snapping made concave is cut into
 //   triangles by the same ear clipping the core uses.
+// - Facing: decided from the snapped winding and the sign of the object's
+//   scale determinant (docs/scene-format.md, Conventions), not read from
+//   the record's back-face flag.
 // - Depth: the raw depth interpolated the classic way, rounded to the 16-bit
-//   buffer like the core's; nearer wins, ties keep the first drawn, polygons
-//   in record order.
+//   buffer like the core's; nearer wins, ties keep the first drawn, and the
+//   draw order is the core's: front faces first, then back faces, each in
+//   record order.
 // - same_model: the shading model of each polygon evaluated exactly. Flat:
 //   the illumination model at the face centroid with the face normal.
 //   Gouraud: the model per vertex, interpolated the classic way (values at the
