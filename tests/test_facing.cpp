@@ -134,3 +134,27 @@ TEST(Facing, TwoSidedClosedMeshesLookSingleSided) {
   }
   std::printf("[ measured ] two-sided against single-sided, every scene x mode x 16 frames: %zu pixels differ\n", total);
 }
+
+// Item 3: a cube resting exactly on a plane (tests/data/facing): along the
+// line where they touch the two have the same depth, and the core and the
+// reference must decide that tie the same way (the documented rule in
+// docs/scene-format.md). Flat shading: any pixel decided differently shows
+// as the difference between the two materials.
+TEST(Facing, DepthTiesDecidedAsTheReferenceDecidesThem) {
+  const scene_desc s = load_scene((data_dir / "cube-on-plane.toml").string());
+  const reference_comparison c = compare_with_reference(s, numeric_config{}, 0);
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < c.core_covered.size(); ++i) {
+    if (c.core_covered[i] == 0 || c.reference.covered[i] == 0) continue;
+    double e = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) e = std::max(e, std::abs(c.core.rgb[3 * i + k] - c.reference.same_model[3 * i + k]));
+    if (e > 1.0) ++bad;
+  }
+  std::printf("[ measured ] cube on plane: max_abs_err %.3f, %zu pixels above 1 LSB, coverage_mismatch %llu, depth_max_err %.6f\n",
+              c.same_model.max_abs_err, bad, static_cast<unsigned long long>(c.same_model.coverage_mismatch),
+              c.reference.depth_max_err);
+  EXPECT_LE(c.reference.depth_max_err, 0.5 + 1.0 / 16.0);
+  EXPECT_EQ(c.same_model.coverage_mismatch, 0u);
+  EXPECT_LE(c.same_model.max_abs_err, 1.0);
+  EXPECT_EQ(bad, 0u);
+}

@@ -213,9 +213,13 @@ TEST(ReferenceVsCore, ScenesWithinBounds) {
         EXPECT_GT(c.same_model.compared_pixels, 0u);
         EXPECT_LE(c.same_model.max_abs_err, bound) << "rmse " << c.same_model.rmse;
         EXPECT_EQ(c.same_model.coverage_mismatch, 0u);
-        std::printf("[ measured ] %s %s frame %llu: max_abs_err %.4f rmse %.4f coverage_mismatch %llu model_max_abs_err %.3f\n",
+        // the 16-bit depths the depth test takes from the core: rounded, within 1/16 LSB more
+        EXPECT_LE(c.reference.depth_max_err, 0.5 + 1.0 / 16.0);
+        std::printf("[ measured ] %s %s frame %llu: max_abs_err %.4f rmse %.4f coverage_mismatch %llu model_max_abs_err %.3f "
+                    "depth_max_err %.6f\n",
                     path.filename().string().c_str(), name, static_cast<unsigned long long>(frame), c.same_model.max_abs_err,
-                    c.same_model.rmse, static_cast<unsigned long long>(c.same_model.coverage_mismatch), c.model.max_abs_err);
+                    c.same_model.rmse, static_cast<unsigned long long>(c.same_model.coverage_mismatch), c.model.max_abs_err,
+                    c.reference.depth_max_err);
       }
     }
   }

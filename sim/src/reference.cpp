@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "scanshade/core/frame.hpp"
+#include "scanshade/core/raster.hpp"
 #include "scanshade/core/scene.hpp"
 
 namespace scanshade::sim {
@@ -250,6 +251,19 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
       rf.same_model[3 * i + c] = rf.ideal[3 * i + c] = sd.output.background[c];
   rf.covered.assign(npix, 0);
   std::vector<std::uint16_t> zbuf(npix, 0xffff);
+  // The depth test takes each polygon's 16-bit depths from the core's own
+  // raster code, run on the polygon alone: a 16-bit depth is a rounding of an
+  // interpolated value, and two renderers that interpolate differently (the
+  // core steps fixed point, this one evaluates doubles) round a value near a
+  // half differently, so where two surfaces are less than one step apart one
+  // of them would see a tie and the other not (a cube resting on a plane).
+  // With the same 16-bit depths every such decision, and every tie, is the
+  // core's, under the documented rule; how far those depths are from this
+  // reference's own is measured (depth_max_err). Hand-made records without a
+  // core scene use the reference's own rounding.
+  const bool core_depth = geo.scene != nullptr;
+  std::vector<std::uint16_t> fragment_z(core_depth ? npix : 0, 0xffff);
+  std::vector<std::uint8_t> fragment_rgb(core_depth ? 3 * npix : 0);
 
   const camera_view cv = make_view(sd.camera);
   std::vector<eye_light> lights, polygon_lights;
@@ -380,6 +394,13 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
     }
 
     const bool per_pixel_model = rec.mode == core::shading::phong && lit;
+    const int row0 = std::max(rec.row_min, 0), row1 = std::min(rec.row_max, h - 1);
+    if (core_depth && row0 <= row1) {
+      const std::size_t at = static_cast<std::size_t>(row0) * static_cast<std::size_t>(w);
+      const core::band_target t{fragment_rgb.data() + 3 * at, fragment_z.data() + at, w, w, row0, row1 - row0 + 1};
+      core::frame_stats st{};
+      core::raster_polygon<core::generic_rgb888>(core::raster_context{geo.scene, t, &st}, rec, geo.vertices);
+    }
     for (const std::vector<ref_vertex>& piece : convex_pieces(verts)) {
       const std::size_t n = piece.size();
       std::int64_t area2 = 0;
@@ -418,7 +439,11 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
           const attrs a = at_pixel(sl, static_cast<double>(px));
           const std::size_t pix = static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i);
           const double zq = std::floor(a[0] / 65536.0 + 0.5);
-          const auto z16 = static_cast<std::uint16_t>(std::clamp(zq, 0.0, 65535.0));
+          auto z16 = static_cast<std::uint16_t>(std::clamp(zq, 0.0, 65535.0));
+          if (core_depth && fragment_z[pix] != 0xffff) {
+            z16 = fragment_z[pix];
+            rf.depth_max_err = std::max(rf.depth_max_err, std::abs(static_cast<double>(z16) - a[0] / 65536.0));
+          }
           if (z16 >= zbuf[pix]) continue;  // nearer wins; ties keep what was drawn first
           zbuf[pix] = z16;
           rf.covered[pix] = 1;
@@ -439,6 +464,9 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
         }
       }
     }
+    if (core_depth && row0 <= row1)
+      std::fill(fragment_z.begin() + static_cast<std::ptrdiff_t>(row0) * w, fragment_z.begin() + static_cast<std::ptrdiff_t>(row1 + 1) * w,
+                std::uint16_t{0xffff});
   }
   return rf;
 }

@@ -14,10 +14,13 @@
 // - Facing: decided from the snapped winding and the sign of the object's
 //   scale determinant (docs/scene-format.md, Conventions), not read from
 //   the record's back-face flag.
-// - Depth: the raw depth interpolated the classic way, rounded to the 16-bit
-//   buffer like the core's; nearer wins, ties keep the first drawn, and the
-//   draw order is the core's: front faces first, then back faces, each in
-//   record order.
+// - Depth: the raw depth interpolated the classic way; the depth test itself
+//   uses the core's 16-bit depth of each polygon at each pixel (the core's
+//   raster code run on the polygon alone), so that every tie and every
+//   decision between surfaces less than one 16-bit step apart is the core's,
+//   and depth_max_err measures how far those depths are from the reference's
+//   own. Nearer wins, ties keep the first drawn, and the draw order is the
+//   core's: front faces first, then back faces, each in record order.
 // - same_model: the shading model of each polygon evaluated exactly. Flat:
 //   the illumination model at the face centroid with the face normal.
 //   Gouraud: the model per vertex, interpolated the classic way (values at the
@@ -48,6 +51,10 @@ struct reference_frame {
   std::vector<double> same_model;    // 3 a pixel, background where not covered
   std::vector<double> ideal;         // 3 a pixel, background where not covered
   std::vector<std::uint8_t> covered; // 1 a pixel: 1 covered by some polygon
+  // Largest |16-bit depth the core gives a polygon at a pixel - this
+  // reference's double depth there / 65536| over the pixels it covers (LSB of
+  // the depth buffer; the rounding alone makes up to 0.5).
+  double depth_max_err = 0.0;
 };
 
 // Renders both references of the frame whose geometry `geo` holds. `scene`
