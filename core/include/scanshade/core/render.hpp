@@ -59,6 +59,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   // snapped winding is read the other way round. (Normals need nothing: the
   // inverse transpose keeps them pointing out of the mirrored surface.)
   const bool mirrored = ((ob.scale[0] < 0) != (ob.scale[1] < 0)) != (ob.scale[2] < 0);
+  const bool fast_gouraud = mode == shading::gouraud && !mirrored;
   for (std::uint32_t i = 0; i < nv; ++i) {
     transformed_vertex& tv = mem.vertices[i];
     transform_position(pose, me.vertices[i].position, tv.p);
@@ -85,15 +86,15 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     const std::uint32_t cn = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
     if constexpr (F.gouraud) {
       // The common case first, in few instructions: a Gouraud triangle inside
-      // every clip plane. Culled here when it faces away; emitted here when it
-      // faces the eye; anything else takes the general path below.
-      if (cn == 3 && mode == shading::gouraud && idx[0] < nv && idx[1] < nv && idx[2] < nv) {
+      // every clip plane of an object that is not mirrored. Culled here when
+      // it faces away; emitted here when it faces the eye; anything else
+      // takes the general path below.
+      if (cn == 3 && fast_gouraud && idx[0] < nv && idx[1] < nv && idx[2] < nv) {
         transformed_vertex& v0 = mem.vertices[idx[0]];
         transformed_vertex& v1 = mem.vertices[idx[1]];
         transformed_vertex& v2 = mem.vertices[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
-          const std::int64_t c2 = cross3(v0, v1, v2);
-          const std::int64_t a2 = mirrored ? -c2 : c2;
+          const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
           if (a2 < 0) {
             screen_vertex* out = em.reserve(3);
@@ -290,17 +291,25 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // faces, each in emission order (objects in scene order, faces in mesh
   // order, then screen polygons). A tie keeps what was drawn first, so a
   // front face wins it against a back face.
-  const bool two_passes = geo.back_faces > 0;
+  // Without back faces (single-sided objects) one pass in emission order.
+  auto in_order = [&](auto&& visit) __attribute__((always_inline)) {
+    if (geo.back_faces == 0) {
+      for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);
+      return;
+    }
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
+      if (!mem.polygons[i].back_face) visit(i);
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
+      if (mem.polygons[i].back_face) visit(i);
+  };
   if (geo.band_count == 1 && geo.polygon_count <= mem.bin_entry_capacity) {
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
-    for (int pass = 0; pass < (two_passes ? 2 : 1); ++pass)
-      for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-        if (two_passes && mem.polygons[i].back_face != (pass == 1)) continue;
-        std::int64_t b0, b1;
-        band_range(mem.polygons[i], b0, b1);
-        if (b0 <= b1) mem.bin_entries[k++] = i;
-      }
+    in_order([&](std::uint32_t i) __attribute__((always_inline)) {
+      std::int64_t b0, b1;
+      band_range(mem.polygons[i], b0, b1);
+      if (b0 <= b1) mem.bin_entries[k++] = i;
+    });
     starts[0] = 0;
     starts[1] = k;
     return geo;
@@ -319,13 +328,11 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     return geo;
   }
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
-  for (int pass = 0; pass < (two_passes ? 2 : 1); ++pass)
-    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-      if (two_passes && mem.polygons[i].back_face != (pass == 1)) continue;
-      std::int64_t b0, b1;
-      band_range(mem.polygons[i], b0, b1);
-      for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
-    }
+  in_order([&](std::uint32_t i) __attribute__((always_inline)) {
+    std::int64_t b0, b1;
+    band_range(mem.polygons[i], b0, b1);
+    for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
+  });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
   starts[0] = 0;
   return geo;
