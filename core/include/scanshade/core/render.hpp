@@ -290,8 +290,8 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // Draw order, the tie rule of the depth test: front faces before back
   // faces, each in emission order (objects in scene order, faces in mesh
   // order, then screen polygons). A tie keeps what was drawn first, so a
-  // front face wins it against a back face.
-  // Without back faces (single-sided objects) one pass in emission order.
+  // front face wins it against a back face. A frame without back faces
+  // (single-sided objects) takes one pass.
   auto in_order = [&](auto&& visit) __attribute__((always_inline)) {
     if (geo.back_faces == 0) {
       for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);

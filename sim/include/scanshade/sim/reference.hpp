@@ -2,9 +2,10 @@
 //
 // Both references read the core's snapped screen geometry of the same frame
 // (frame_renderer::last_geometry(): the polygon records with their 1/16 px
-// vertices, raw depths and sources) so that coverage can be
-// compared exactly, and compute every value directly in double precision
-// from the scene_desc: no incremental stepping, no fixed point.
+// vertices, raw depths and sources) so that coverage can be compared
+// exactly, and compute every value directly in double precision from the
+// scene_desc: no incremental stepping, no fixed point (but for the 16-bit
+// depths of the depth test, see Depth).
 //
 // - Coverage: an independent implementation of the fill rule. Pixel (i, j) is
 //   sampled at (16 i + 8, 16 j + 8) in 1/16 px and is covered when it is
