@@ -10,7 +10,7 @@ add_library(scanshade_scene
 target_include_directories(scanshade_scene PUBLIC include)
 target_link_libraries(scanshade_scene
   PUBLIC glm::glm
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader_double scanshade_warnings)
+  PRIVATE scanshade_core tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader_double scanshade_warnings)
 
 # PNG files through libpng, written atomically (temp file + rename).
 add_library(scanshade_png src/png_io.cpp)

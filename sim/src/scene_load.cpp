@@ -14,8 +14,11 @@
 
 #include <glm/geometric.hpp>
 
+#include "scanshade/core/frame.hpp"
+#include "scanshade/core/scene.hpp"
 #include "scanshade/sim/mesh_build.hpp"
 #include "scanshade/sim/obj_mesh.hpp"
+#include "scanshade/sim/polygon_split.hpp"
 #include "scanshade/sim/primitives.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
@@ -449,6 +452,53 @@ object_desc read_object(const toml::table& t, const std::string& file, const fs:
   return o;
 }
 
+// The parts of a screen polygon's even-odd region. A corner keeps its
+// values (the first corner at a repeated point gives them); a point where
+// edges cross gets the mean of the values interpolated along the two edges.
+void split_even_odd(const table_reader& r, const screen_polygon_desc& p, const std::vector<grid_point>& snapped,
+                    std::vector<screen_polygon_desc>& out) {
+  const even_odd_parts eo = partition_even_odd(snapped, core::max_polygon_vertices);
+  if (!eo.ok) r.fail(r.line(), "its edges cross so often near one another that the split did not settle on the 1/16 px grid");
+  const std::size_t n = p.vertices.size();
+  std::vector<std::size_t> first_corner(eo.first_added, n);
+  for (std::size_t c = n; c-- > 0;) first_corner[eo.corner_point[c]] = c;
+  auto along = [&](std::uint32_t edge, const grid_point& at) {
+    const auto& a = p.vertices[edge];
+    const auto& b = p.vertices[(edge + 1) % n];
+    const glm::dvec2 d{b.x - a.x, b.y - a.y};
+    const glm::dvec2 w{static_cast<double>(at.x) / core::subpixel_one - a.x, static_cast<double>(at.y) / core::subpixel_one - a.y};
+    const double len2 = glm::dot(d, d);
+    const double t = len2 > 0.0 ? std::clamp(glm::dot(w, d) / len2, 0.0, 1.0) : 0.0;
+    screen_polygon_desc::vertex v = a;
+    v.depth = a.depth + t * (b.depth - a.depth);
+    v.intensity = a.intensity + t * (b.intensity - a.intensity);
+    v.normal = a.normal + t * (b.normal - a.normal);
+    return v;
+  };
+  for (const auto& part : eo.parts) {
+    screen_polygon_desc q = p;
+    q.vertices.clear();
+    for (const std::uint32_t k : part) {
+      const grid_point& g = eo.points[k];
+      if (k < eo.first_added) {
+        q.vertices.push_back(p.vertices[first_corner[k]]);
+        continue;
+      }
+      const auto& c = eo.crossings[k - eo.first_added];
+      const auto va = along(c.edge_a, g), vb = along(c.edge_b, g);
+      screen_polygon_desc::vertex v{};
+      v.x = static_cast<double>(g.x) / core::subpixel_one;  // on the grid, so it snaps to itself
+      v.y = static_cast<double>(g.y) / core::subpixel_one;
+      v.depth = 0.5 * (va.depth + vb.depth);
+      v.intensity = 0.5 * (va.intensity + vb.intensity);
+      const glm::dvec3 nsum = va.normal + vb.normal;
+      v.normal = glm::length(nsum) > 1e-12 ? glm::normalize(nsum) : va.normal;
+      q.vertices.push_back(v);
+    }
+    out.push_back(std::move(q));
+  }
+}
+
 void read_polygon(const toml::table& t, const std::string& file, int index,
                   std::vector<material_desc>& materials, std::vector<screen_polygon_desc>& out) {
   table_reader r(t, file, "[[polygon]] " + std::to_string(index));
@@ -510,6 +560,17 @@ void read_polygon(const toml::table& t, const std::string& file, int index,
   for (const auto& v : p.vertices) pts.push_back({v.x, v.y});
   if (is_convex_2d(pts)) {
     out.push_back(std::move(p));
+    return;
+  }
+  // Every part keeps the outline as written, for the reference's coverage.
+  p.outline = std::make_shared<const std::vector<glm::dvec2>>(pts);
+  // On the core's grid (quantise.cpp's snap_coordinate): an outline that
+  // meets itself (a bridge to a hole, touching corners, crossing edges)
+  // becomes the parts of its even-odd region there.
+  std::vector<grid_point> snapped;
+  for (const glm::dvec2& q : pts) snapped.push_back({std::llround(q.x * core::subpixel_one), std::llround(q.y * core::subpixel_one)});
+  if (!is_simple_outline(snapped)) {
+    split_even_odd(r, p, snapped, out);
     return;
   }
   // Parts are cut from the polygon without its repeated and straight corners:

@@ -8,11 +8,13 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace scanshade::sim {
@@ -121,6 +123,9 @@ struct screen_polygon_desc {
   // sum of the vertex normals (the first vertex normal when that sum cancels).
   glm::dvec3 flat_intensity{0.0};
   glm::dvec3 flat_normal{0.0, 0.0, 1.0};
+  // The outline as written (x, y), shared by every part of a split polygon;
+  // null for a polygon drawn whole. The reference decides coverage from it.
+  std::shared_ptr<const std::vector<glm::dvec2>> outline;
 };
 
 struct scene_desc {
