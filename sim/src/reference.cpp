@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include <glm/geometric.hpp>
 
 #include "scanshade/core/frame.hpp"
 #include "scanshade/core/scene.hpp"
+#include "scanshade/sim/polygon_split.hpp"
+#include "scanshade/sim/quantise.hpp"
 
 namespace scanshade::sim {
 
@@ -206,6 +209,38 @@ glm::dvec3 normal_of(const attrs& a) { return {a[4], a[5], a[6]}; }
 glm::dvec3 position_of(const attrs& a) { return {a[7], a[8], a[9]}; }
 void set(attrs& a, std::size_t at, const glm::dvec3& v) { a[at] = v.x; a[at + 1] = v.y; a[at + 2] = v.z; }
 
+// A polygon the loader split: whether a pixel is covered is the even-odd rule
+// at its centre on the outline as written (snapped as the core snaps it), not
+// the loader's parts, so a wrong split shows as coverage_mismatch. The parts
+// only say which one shades a pixel; the first that contains it does.
+struct outline_coverage {
+  std::vector<grid_point> outline;  // 1/16 px
+  std::int64_t i0 = 0, j0 = 0, w = 0, h = 0;
+  std::vector<std::uint8_t> claimed;  // pixels of the box some part contains
+  bool claim(std::int64_t i, std::int64_t j) {
+    const std::size_t at = static_cast<std::size_t>((j - j0) * w + (i - i0));
+    if (claimed[at]) return false;
+    claimed[at] = 1;
+    return true;
+  }
+};
+
+outline_coverage make_outline_coverage(std::vector<grid_point> outline, int width, int height) {
+  outline_coverage oc;
+  std::int64_t xmin = outline[0].x, xmax = xmin, ymin = outline[0].y, ymax = ymin;
+  for (const grid_point& p : outline) {
+    xmin = std::min(xmin, p.x); xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y); ymax = std::max(ymax, p.y);
+  }
+  oc.i0 = std::max<std::int64_t>(0, xmin / 16 - 1);
+  oc.j0 = std::max<std::int64_t>(0, ymin / 16 - 1);
+  oc.w = std::max<std::int64_t>(0, std::min<std::int64_t>(width - 1, xmax / 16 + 1) - oc.i0 + 1);
+  oc.h = std::max<std::int64_t>(0, std::min<std::int64_t>(height - 1, ymax / 16 + 1) - oc.j0 + 1);
+  oc.claimed.assign(static_cast<std::size_t>(oc.w * oc.h), 0);
+  oc.outline = std::move(outline);
+  return oc;
+}
+
 }  // namespace
 
 glm::dvec3 illuminate_double(const material_desc& m, const glm::dvec3& ambient, const std::vector<eye_light>& lights,
@@ -262,6 +297,13 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
   std::vector<std::uint32_t> polygon_offset;
   std::uint32_t off = 0;
   for (const screen_polygon_desc& pd : sd.polygons) { polygon_offset.push_back(off); off += static_cast<std::uint32_t>(pd.vertices.size()); }
+  std::map<const void*, outline_coverage> outlines;
+  for (const screen_polygon_desc& pd : sd.polygons) {
+    if (!pd.outline || outlines.count(pd.outline.get())) continue;
+    std::vector<grid_point> g;
+    for (const glm::dvec2& q : *pd.outline) g.push_back({snap_coordinate(q.x), snap_coordinate(q.y)});
+    outlines.emplace(pd.outline.get(), make_outline_coverage(std::move(g), w, h));
+  }
   const bool local = sd.camera.local_viewer;
   const std::uint32_t n_objects = static_cast<std::uint32_t>(sd.objects.size());
   const material_desc unlit_material{};
@@ -357,6 +399,11 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
       if (rec.mode == core::shading::flat) flat_value = pd.lit ? model_poly(unit_or_zero(pd.flat_normal)) : pd.flat_intensity;
     }
 
+    outline_coverage* by_outline = nullptr;
+    if (!is_object) {
+      const screen_polygon_desc& pd = sd.polygons[rec.object - n_objects];
+      if (pd.outline) by_outline = &outlines.at(pd.outline.get());
+    }
     const bool per_pixel_model = rec.mode == core::shading::phong && lit;
     for (const std::vector<ref_vertex>& piece : convex_pieces(verts)) {
       const std::size_t n = piece.size();
@@ -393,6 +440,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
             if (f < 0 || (f == 0 && !e.top_left)) { inside = false; break; }
           }
           if (!inside) continue;
+          if (by_outline && (!inside_even_odd(by_outline->outline, px, py) || !by_outline->claim(i, j))) continue;
           const attrs a = at_pixel(sl, static_cast<double>(px));
           const std::size_t pix = static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i);
           const double zq = std::floor(a[0] / 65536.0 + 0.5);
@@ -417,6 +465,18 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
         }
       }
     }
+  }
+  // A pixel the outline covers and no part does is covered for the
+  // reference all the same (in the background colour), when nothing else
+  // was drawn there: it counts as a coverage mismatch.
+  for (auto& [key, oc] : outlines) {
+    for (std::int64_t j = oc.j0; j < oc.j0 + oc.h; ++j)
+      for (std::int64_t i = oc.i0; i < oc.i0 + oc.w; ++i) {
+        if (oc.claimed[static_cast<std::size_t>((j - oc.j0) * oc.w + (i - oc.i0))]) continue;
+        if (!inside_even_odd(oc.outline, 16 * i + 8, 16 * j + 8)) continue;
+        const std::size_t pix = static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i);
+        if (zbuf[pix] == 0xffff) rf.covered[pix] = 1;
+      }
   }
   return rf;
 }
