@@ -14,7 +14,7 @@ endfunction()
 
 # One line per component test file; keep them sorted.
 scanshade_add_test(test_png test_png.cpp LIBS scanshade_png)
-scanshade_add_test(test_polygon_split test_polygon_split.cpp LIBS scanshade_scene)
+scanshade_add_test(test_polygon_split test_polygon_split.cpp LIBS scanshade_reference scanshade_scene)
 scanshade_add_test(test_scene_load test_scene_load.cpp LIBS scanshade_scene)
 scanshade_add_test(test_hal_panel test_hal_panel.cpp LIBS scanshade_hal)
 scanshade_add_test(test_hal_dirty test_hal_dirty.cpp LIBS scanshade_hal)

@@ -11,9 +11,12 @@
 #include <cstdio>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "scanshade/sim/polygon_split.hpp"
+#include "scanshade/sim/reference.hpp"
+#include "scanshade/sim/scene_desc.hpp"
 
 using namespace scanshade::sim;
 
@@ -143,7 +146,7 @@ TEST(EvenOddParts, IssueBowtieAndPentagram) {
   EXPECT_EQ(t.region, 1953);
   EXPECT_EQ(t.doubled, 0);
   // the pentagram's crossings are off the grid: see CrossingsOffTheGrid
-  EXPECT_LE(t.outside + t.missing, 10);
+  EXPECT_EQ(t.outside + t.missing, 3);
 }
 
 TEST(EvenOddParts, RingsFramesKeyholesTouching) {
@@ -244,4 +247,30 @@ TEST(EvenOddParts, RandomSelfIntersectingFamily) {
               region, crossings, mismatched, 100.0 * mismatched / region, farthest);
   EXPECT_EQ(far, 0);
   EXPECT_GT(crossings, 1000);
+}
+
+// The issue's three [[polygon]] scenes through the loader, the core and the
+// reference (which decides coverage from the outline): what the core covers
+// and how many pixels the two disagree on. The ring and the bowtie cross only
+// on the grid; the pentagram's five crossings are off it, and rounding them
+// leaves three pixel centres that lie within 1/32 px of an edge on the other
+// side (the core covers 1,952 of the rule's 1,953 centres).
+TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
+  const struct { const char* name; std::uint64_t core_pixels, mismatch; } cases[] = {
+      {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}};
+  for (const auto& c : cases) {
+    const scene_desc s = load_scene(std::string(SCANSHADE_TEST_DATA) + "/polygon-split/" + c.name + ".toml");
+    for (const shading_mode mode : {shading_mode::flat, shading_mode::gouraud}) {
+      scene_desc m = s;
+      override_shading(m, mode);
+      const reference_comparison rc = compare_with_reference(m, numeric_config{}, 0);
+      const auto core_pixels = static_cast<std::uint64_t>(std::count(rc.core_covered.begin(), rc.core_covered.end(), 1));
+      EXPECT_EQ(core_pixels, c.core_pixels) << c.name;
+      EXPECT_EQ(rc.same_model.coverage_mismatch, c.mismatch) << c.name;
+      EXPECT_LE(rc.same_model.max_abs_err, 1.0) << c.name;
+      std::printf("[ measured ] %s: core %llu px, coverage_mismatch %llu, max_abs_err %.3f\n", c.name,
+                  static_cast<unsigned long long>(core_pixels),
+                  static_cast<unsigned long long>(rc.same_model.coverage_mismatch), rc.same_model.max_abs_err);
+    }
+  }
 }

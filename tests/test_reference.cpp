@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -219,4 +220,26 @@ TEST(ReferenceVsCore, ScenesWithinBounds) {
       }
     }
   }
+}
+
+// A split polygon's coverage comes from its outline, not its parts: the
+// issue-13 ring (80 x 80, a 40 x 40 hole) given with a wrong part (its outer
+// square, 6,400 px) or with a part that covers only its left 20 columns
+// still covers the ring's 4,800 px, so the core drawing those parts shows up
+// as 1,600 and 3,200 pixels of coverage_mismatch.
+TEST(ReferenceCoverage, SplitPolygonCoverageFromItsOutline) {
+  const std::vector<glm::dvec2> ring{{10, 10}, {10, 90}, {90, 90}, {90, 10}, {50, 10}, {50, 30},
+                                     {70, 30}, {70, 70}, {30, 70}, {30, 30}, {50, 30}, {50, 10}};
+  const auto outline = std::make_shared<const std::vector<glm::dvec2>>(ring);
+  const std::vector<glm::dvec3> grey4(4, glm::dvec3(100.0));
+  auto count = [](const reference_frame& f) { return std::count(f.covered.begin(), f.covered.end(), 1); };
+  hand_case whole(100, 100);
+  whole.add({{160, 160}, {160, 1440}, {1440, 1440}, {1440, 160}}, grey4, sim::shading_mode::gouraud);
+  EXPECT_EQ(count(whole.render()), 6400);
+  whole.scene.polygons[0].outline = outline;
+  EXPECT_EQ(count(whole.render()), 4800);
+  hand_case left(100, 100);
+  left.add({{160, 160}, {160, 1440}, {480, 1440}, {480, 160}}, grey4, sim::shading_mode::gouraud);
+  left.scene.polygons[0].outline = outline;
+  EXPECT_EQ(count(left.render()), 4800);
 }
