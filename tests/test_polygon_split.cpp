@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "scanshade/sim/mesh_build.hpp"
 #include "scanshade/sim/polygon_split.hpp"
 #include "scanshade/sim/reference.hpp"
 #include "scanshade/sim/scene_desc.hpp"
@@ -254,10 +255,12 @@ TEST(EvenOddParts, RandomSelfIntersectingFamily) {
 // and how many pixels the two disagree on. The ring and the bowtie cross only
 // on the grid; the pentagram's five crossings are off it, and rounding them
 // leaves three pixel centres that lie within 1/32 px of an edge on the other
-// side (the core covers 1,952 of the rule's 1,953 centres).
+// side (the core covers 1,952 of the rule's 1,953 centres). thin-ring is an
+// OBJ face with a hole written with a bridge (radii 1 and 0.85, 64 sides,
+// 50 px per unit: 2,176 px of area); before the even-odd split it drew 7,860.
 TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
   const struct { const char* name; std::uint64_t core_pixels, mismatch; } cases[] = {
-      {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}};
+      {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}, {"thin-ring", 2204, 0}};
   for (const auto& c : cases) {
     const scene_desc s = load_scene(std::string(SCANSHADE_TEST_DATA) + "/polygon-split/" + c.name + ".toml");
     for (const shading_mode mode : {shading_mode::flat, shading_mode::gouraud}) {
@@ -273,4 +276,43 @@ TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
                   static_cast<unsigned long long>(rc.same_model.coverage_mismatch), rc.same_model.max_abs_err);
     }
   }
+}
+
+// Mesh building: a face with a hole written with a bridge edge comes out as
+// convex parts of the ring alone, all facing the face's way and sharing the
+// outline; a pentagram face as its five points.
+TEST(EvenOddMesh, RingAndPentagramFaces) {
+  auto area = [](const mesh_desc& m) {
+    double a = 0.0;
+    for (const auto& f : m.faces)
+      for (std::size_t k = 0; k < f.vertices.size(); ++k) {
+        const glm::dvec3 p = m.vertices[f.vertices[k]].position, q = m.vertices[f.vertices[(k + 1) % f.vertices.size()]].position;
+        a += 0.5 * (p.x * q.y - q.x * p.y);
+      }
+    return a;
+  };
+  polygon_soup ring;
+  ring.positions = {{0, 0, 0}, {8, 0, 0}, {8, 8, 0}, {0, 8, 0}, {2, 2, 0}, {2, 6, 0}, {6, 6, 0}, {6, 2, 0}};
+  ring.polygons = {{0, 1, 2, 3, 0, 4, 5, 6, 7, 4}};
+  const mesh_desc m = build_mesh(ring, {});
+  EXPECT_DOUBLE_EQ(area(m), 64.0 - 16.0);
+  ASSERT_EQ(m.outlines.size(), 1u);
+  for (const auto& f : m.faces) {
+    EXPECT_EQ(f.outline, 0);
+    EXPECT_EQ(f.normal, glm::dvec3(0, 0, 1));
+  }
+  polygon_soup star;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 3.14159265358979 / 2 + 4 * 3.14159265358979 * k / 5;
+    star.positions.push_back({std::cos(a), std::sin(a), 0.0});
+  }
+  star.polygons = {{0, 1, 2, 3, 4}};
+  const mesh_desc ms = build_mesh(star, {});
+  EXPECT_EQ(ms.faces.size(), 5u);          // the five points; the centre (wound twice) is left out
+  EXPECT_EQ(ms.vertices.size(), 10u);      // five corners and five crossings
+  // the points: ten triangles centre-corner-crossing (the filled star) less
+  // the inner pentagon; crossings at radius cos 72 / cos 36
+  const double pi = 3.14159265358979323846, ri = std::cos(2 * pi / 5) / std::cos(pi / 5);
+  const double star_area = 10 * 0.5 * ri * std::sin(pi / 5), pent = 2.5 * ri * ri * std::sin(2 * pi / 5);
+  EXPECT_NEAR(area(ms), star_area - pent, 1e-6);
 }

@@ -11,6 +11,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "scanshade/core/frame.hpp"
+#include "scanshade/sim/polygon_split.hpp"
+
 namespace scanshade::sim {
 namespace {
 
@@ -320,13 +323,58 @@ mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options
     }
     const bool planar = off_plane <= 1e-6 * extent;
     std::vector<index_list> parts;
+    std::int32_t outline = -1;
     if (planar && is_convex_2d(flat)) {
       index_list all(n);
       for (std::uint32_t c = 0; c < n; ++c) all[c] = c;
       parts.push_back(std::move(all));
     } else {
-      parts = partition(flat, planar);  // non-planar: triangles, each flat
       ++st.polygons_split;
+      if (planar) {
+        outline = static_cast<std::int32_t>(mesh.outlines.size());
+        mesh.outlines.push_back(corner_vertex);
+      }
+      // On a grid of 2^-28 of the face's size in its plane: an outline that
+      // meets itself becomes the parts of its even-odd region.
+      const double scale = std::ldexp(1.0, 28) / extent;
+      std::vector<grid_point> g;
+      for (const glm::dvec2& q : flat) g.push_back({std::llround(q.x * scale), std::llround(q.y * scale)});
+      if (planar && !is_simple_outline(g)) {
+        const even_odd_parts eo = partition_even_odd(g, core::max_polygon_vertices);
+        if (!eo.ok) throw std::invalid_argument("build_mesh: a face's edges cross too often to split");
+        // Corner k of the parts: an outline corner, or a new vertex where two
+        // edges cross (the mean of the points and normals along both edges).
+        std::vector<std::uint32_t> vertex_of_point(eo.points.size());
+        for (std::size_t c = n; c-- > 0;) vertex_of_point[eo.corner_point[c]] = corner_vertex[c];
+        auto along = [&](std::uint32_t edge, const grid_point& at, glm::dvec3& pos, glm::dvec3& nrm) {
+          const std::size_t a = edge, b = (edge + 1) % n;
+          const glm::dvec2 d = flat[b] - flat[a];
+          const glm::dvec2 w = glm::dvec2(static_cast<double>(at.x), static_cast<double>(at.y)) / scale - flat[a];
+          const double t = std::clamp(glm::dot(w, d) / glm::dot(d, d), 0.0, 1.0);
+          pos += positions[sf.pos[a]] + t * (positions[sf.pos[b]] - positions[sf.pos[a]]);
+          nrm += mesh.vertices[corner_vertex[a]].normal + t * (mesh.vertices[corner_vertex[b]].normal - mesh.vertices[corner_vertex[a]].normal);
+        };
+        for (std::size_t k = eo.first_added; k < eo.points.size(); ++k) {
+          glm::dvec3 pos{0.0}, nrm{0.0};
+          along(eo.crossings[k - eo.first_added].edge_a, eo.points[k], pos, nrm);
+          along(eo.crossings[k - eo.first_added].edge_b, eo.points[k], pos, nrm);
+          vertex_of_point[k] = static_cast<std::uint32_t>(mesh.vertices.size());
+          mesh.vertices.push_back({0.5 * pos, glm::length(nrm) > 1e-12 ? glm::normalize(nrm) : nz});
+        }
+        for (const auto& part : eo.parts) {
+          const std::size_t fan = options.triangulate ? 3 : part.size();
+          for (std::size_t k = 1; k + 1 < part.size(); k += fan - 2) {
+            mesh_desc::face face;
+            face.vertices.push_back(vertex_of_point[part[0]]);
+            for (std::size_t c = k; c < std::min(part.size(), k + fan - 1); ++c) face.vertices.push_back(vertex_of_point[part[c]]);
+            face.normal = nz;
+            face.outline = outline;
+            mesh.faces.push_back(std::move(face));
+          }
+        }
+        continue;
+      }
+      parts = partition(flat, planar);  // non-planar: triangles, each flat
     }
     for (const auto& part : parts) {
       glm::dvec3 part_normal = nz;
@@ -340,6 +388,7 @@ mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options
         mesh_desc::face face;
         for (auto c : corners) face.vertices.push_back(corner_vertex[c]);
         face.normal = part_normal;
+        face.outline = outline;
         mesh.faces.push_back(std::move(face));
       };
       if (options.triangulate && part.size() > 3) {

@@ -304,6 +304,37 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
     for (const glm::dvec2& q : *pd.outline) g.push_back({snap_coordinate(q.x), snap_coordinate(q.y)});
     outlines.emplace(pd.outline.get(), make_outline_coverage(std::move(g), w, h));
   }
+  // Faces of objects: the outline's corners as the core projected and
+  // snapped them this frame, gathered from the parts; a face any part of
+  // which was clipped (a corner the core made) keeps the parts' coverage.
+  {
+    std::map<const void*, std::map<std::uint32_t, grid_point>> seen;
+    std::map<const void*, bool> clipped;
+    for (std::uint32_t pi = 0; pi < geo.polygon_count; ++pi) {
+      const core::polygon_record& rec = geo.polygons[pi];
+      if (rec.object >= sd.objects.size()) continue;
+      const mesh_desc& mesh = sd.objects[rec.object].mesh;
+      const std::int32_t o = mesh.faces[rec.face].outline;
+      if (o < 0) continue;
+      const void* key = &mesh.outlines[static_cast<std::size_t>(o)];
+      for (std::uint32_t k = 0; k < rec.count; ++k) {
+        const core::screen_vertex& sv = geo.vertices[rec.first_vertex + k];
+        if (sv.source == core::no_source) clipped[key] = true;
+        else seen[key][sv.source] = {sv.x, sv.y};
+      }
+    }
+    for (const auto& [key, at] : seen) {
+      if (clipped[key]) continue;
+      std::vector<grid_point> g;
+      for (const std::uint32_t v : *static_cast<const std::vector<std::uint32_t>*>(key)) {
+        const auto it = at.find(v);
+        if (it == at.end()) break;
+        g.push_back(it->second);
+      }
+      if (g.size() == static_cast<const std::vector<std::uint32_t>*>(key)->size())
+        outlines.emplace(key, make_outline_coverage(std::move(g), w, h));
+    }
+  }
   const bool local = sd.camera.local_viewer;
   const std::uint32_t n_objects = static_cast<std::uint32_t>(sd.objects.size());
   const material_desc unlit_material{};
@@ -403,6 +434,9 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
     if (!is_object) {
       const screen_polygon_desc& pd = sd.polygons[rec.object - n_objects];
       if (pd.outline) by_outline = &outlines.at(pd.outline.get());
+    } else if (const std::int32_t o = sd.objects[rec.object].mesh.faces[rec.face].outline; o >= 0) {
+      const auto it = outlines.find(&sd.objects[rec.object].mesh.outlines[static_cast<std::size_t>(o)]);
+      if (it != outlines.end()) by_outline = &it->second;
     }
     const bool per_pixel_model = rec.mode == core::shading::phong && lit;
     for (const std::vector<ref_vertex>& piece : convex_pieces(verts)) {

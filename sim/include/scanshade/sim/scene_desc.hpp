@@ -87,9 +87,13 @@ struct mesh_desc {
   struct face {
     std::vector<std::uint32_t> vertices;  // indices into `vertices`, CCW
     glm::dvec3 normal;                    // unit face normal (object space)
+    std::int32_t outline = -1;            // a part of a split planar face: index into `outlines`
   };
   std::vector<vertex> vertices;
   std::vector<face> faces;
+  // The corners of each split planar face as written (indices into
+  // `vertices`): the reference decides the face's coverage from them.
+  std::vector<std::vector<std::uint32_t>> outlines;
 };
 
 struct object_desc {
