@@ -98,6 +98,24 @@ tally count(const std::vector<grid_point>& outline, int w, int h, Oracle oracle,
   return t;
 }
 
+// How far (grid steps) the farthest of `centres` lies from the outline.
+double farthest_from(const std::vector<grid_point>& o, const std::vector<grid_point>& centres) {
+  double farthest = 0.0;
+  for (const grid_point& c : centres) {
+    double d = 1e30;
+    for (std::size_t k = 0; k < o.size(); ++k) {
+      const grid_point a = o[k], b = o[(k + 1) % o.size()];
+      const double ux = static_cast<double>(b.x - a.x), uy = static_cast<double>(b.y - a.y);
+      const double wx = static_cast<double>(c.x - a.x), wy = static_cast<double>(c.y - a.y);
+      const double len2 = ux * ux + uy * uy;
+      const double u = len2 > 0 ? std::clamp((wx * ux + wy * uy) / len2, 0.0, 1.0) : 0.0;
+      d = std::min(d, std::hypot(wx - u * ux, wy - u * uy));
+    }
+    farthest = std::max(farthest, d);
+  }
+  return farthest;
+}
+
 tally count_exact(const std::vector<grid_point>& outline, int w, int h) {
   return count(outline, w, h, [&](std::int64_t px, std::int64_t py) { return inside_even_odd(outline, px, py); });
 }
@@ -148,6 +166,9 @@ TEST(EvenOddParts, IssueBowtieAndPentagram) {
   EXPECT_EQ(t.doubled, 0);
   // the pentagram's crossings are off the grid: see CrossingsOffTheGrid
   EXPECT_EQ(t.outside + t.missing, 3);
+  EXPECT_LE(farthest_from(star, t.differ), 0.5);  // each within 1/32 px of an edge
+  std::printf("[ measured ] pentagram: %d differ, at most %.3f grid steps from an edge\n", t.outside + t.missing,
+              farthest_from(star, t.differ));
 }
 
 TEST(EvenOddParts, RingsFramesKeyholesTouching) {
@@ -229,19 +250,9 @@ TEST(EvenOddParts, RandomSelfIntersectingFamily) {
     if (rectilinear) {
       EXPECT_EQ(t.outside + t.missing, 0) << trial;
     }
-    for (const grid_point& c : t.differ) {  // distance to the outline as written
-      double d = 1e30;
-      for (std::size_t k = 0; k < o.size(); ++k) {
-        const grid_point a = o[k], b = o[(k + 1) % o.size()];
-        const double ux = static_cast<double>(b.x - a.x), uy = static_cast<double>(b.y - a.y);
-        const double wx = static_cast<double>(c.x - a.x), wy = static_cast<double>(c.y - a.y);
-        const double len2 = ux * ux + uy * uy;
-        const double u = len2 > 0 ? std::clamp((wx * ux + wy * uy) / len2, 0.0, 1.0) : 0.0;
-        d = std::min(d, std::hypot(wx - u * ux, wy - u * uy));
-      }
-      far += d <= bound ? 0 : 1;
-      farthest = std::max(farthest, d);
-    }
+    const double d = farthest_from(o, t.differ);
+    far += d <= bound ? 0 : 1;
+    farthest = std::max(farthest, d);
   }
   std::printf("random family: %d centres in the regions, %d crossings added, %d centres differ (%.3f%%), "
               "at most %.3f grid steps from the outline\n",
@@ -315,4 +326,24 @@ TEST(EvenOddMesh, RingAndPentagramFaces) {
   const double pi = 3.14159265358979323846, ri = std::cos(2 * pi / 5) / std::cos(pi / 5);
   const double star_area = 10 * 0.5 * ri * std::sin(pi / 5), pent = 2.5 * ri * ri * std::sin(2 * pi / 5);
   EXPECT_NEAR(area(ms), star_area - pent, 1e-6);
+}
+
+// An uneven figure eight: both loops are filled and both face the way of the
+// Newell normal (the larger loop's), although the small one is wound the
+// other way.
+TEST(EvenOddMesh, FigureEightFacesOneWay) {
+  polygon_soup eight;
+  eight.positions = {{0, 0, 0}, {4, 4, 0}, {4, 0, 0}, {0, 4, 0}, {-1, 4, 0}, {-1, 0, 0}};
+  // (0,0) -> (4,4) -> (4,0) -> (0,4) -> (-1,4) -> (-1,0): crossing at (2,2)
+  eight.polygons = {{0, 1, 2, 3, 4, 5}};
+  const mesh_desc m = build_mesh(eight, {});
+  double area = 0.0;
+  for (const auto& f : m.faces) {
+    EXPECT_EQ(f.normal, glm::dvec3(0, 0, 1));
+    for (std::size_t k = 0; k < f.vertices.size(); ++k) {
+      const glm::dvec3 p = m.vertices[f.vertices[k]].position, q = m.vertices[f.vertices[(k + 1) % f.vertices.size()]].position;
+      area += 0.5 * (p.x * q.y - q.x * p.y);  // positive: counter-clockwise seen from +z
+    }
+  }
+  EXPECT_DOUBLE_EQ(area, 4.0 + 8.0);  // the right lobe (4, clockwise as written) and the left one (8)
 }
