@@ -585,6 +585,44 @@ TEST(ScreenPolygons, StraightCornersOfASplitPolygonAreKept) {
   EXPECT_EQ(count, 8u + 2u);  // the diagonal's two ends appear in both parts
 }
 
+// An outline that meets itself goes out as the parts of its even-odd region,
+// every part with the outline as written; a crossing point gets the mean of
+// the values along its two edges.
+TEST(ScreenPolygons, SelfMeetingOutlineIsSplitByTheEvenOddRule) {
+  scratch dir;
+  const auto s = load_scene(dir.write("s.toml",
+                                      "[[polygon]]\n"
+                                      "vertices = [[10,10,0],[90,90,0],[90,10,1],[10,90,1]]\n"
+                                      "intensities = [[0,0,0],[200,0,0],[0,0,0],[100,0,0]]\n"));
+  ASSERT_EQ(s.polygons.size(), 2u);  // the bowtie's two triangles
+  for (const auto& p : s.polygons) {
+    ASSERT_TRUE(p.outline);
+    EXPECT_EQ(p.outline->size(), 4u);
+    EXPECT_EQ(p.outline, s.polygons[0].outline);
+    ASSERT_EQ(p.vertices.size(), 3u);
+    bool crossing = false;
+    for (const auto& v : p.vertices) {
+      if (v.x != 50.0 || v.y != 50.0) continue;
+      crossing = true;
+      EXPECT_DOUBLE_EQ(v.intensity.x, 0.5 * (100.0 + 50.0));  // halfway along both edges
+      EXPECT_DOUBLE_EQ(v.depth, 0.5);
+    }
+    EXPECT_TRUE(crossing);
+  }
+}
+
+// A {301/150} star polygon: its edges cross into far more pieces than the
+// split takes; refused with the polygon's line.
+TEST(ScreenPolygons, OutlineCrossingTooOftenIsRefused) {
+  std::string v = "vertices = [", in = "intensities = [";
+  for (int k = 0; k < 301; ++k) {
+    const double a = 2 * std::numbers::pi * (150 * k % 301) / 301;
+    v += (k ? "," : "") + std::string("[") + std::to_string(100 + 90 * std::cos(a)) + "," + std::to_string(100 + 90 * std::sin(a)) + ",0]";
+    in += (k ? "," : "") + std::string("[0,0,0]");
+  }
+  expect_scene_error("[output]\nwidth = 10\n\n[[polygon]]\n" + v + "]\n" + in + "]\n", 4, "more than 8192 pieces");
+}
+
 // --- primitives ----------------------------------------------------------------
 
 namespace {

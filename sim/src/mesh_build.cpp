@@ -153,6 +153,7 @@ struct source_face {
   std::vector<std::uint32_t> pos;        // unique position ids, cleaned
   std::vector<glm::dvec3> file_normals;  // per corner, when given
   glm::dvec3 normal;                     // unit Newell normal
+  std::size_t source = 0;                // index in the soup
 };
 
 }  // namespace
@@ -218,6 +219,7 @@ mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options
   for (std::size_t f = 0; f < soup.polygons.size(); ++f) {
     const auto& poly = soup.polygons[f];
     source_face sf;
+    sf.source = f;
     for (std::size_t c = 0; c < poly.size(); ++c) {
       if (poly[c] >= soup.positions.size()) {
         throw std::invalid_argument("build_mesh: vertex index out of range");
@@ -341,7 +343,7 @@ mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options
       for (const glm::dvec2& q : flat) g.push_back({std::llround(q.x * scale), std::llround(q.y * scale)});
       if (planar && !is_simple_outline(g)) {
         const even_odd_parts eo = partition_even_odd(g, core::max_polygon_vertices);
-        if (!eo.ok) throw std::invalid_argument("build_mesh: a face's edges cross too often to split");
+        if (!eo.ok) throw std::invalid_argument("face " + std::to_string(sf.source + 1) + ": " + eo.problem);
         // Corner k of the parts: an outline corner, or a new vertex where two
         // edges cross (the mean of the points and normals along both edges).
         std::vector<std::uint32_t> vertex_of_point(eo.points.size());

@@ -68,6 +68,8 @@ bool in_wedge(grid_point prev, grid_point v, grid_point next, grid_point d) {
   return !(cross_dir(a, d) == 0 && dot_dir(a, d) > 0);            // a spike: all but its own direction
 }
 
+constexpr const char* no_cut = "the even-odd split found no way to cut its region (please report it)";
+
 struct arrangement {
   std::vector<grid_point>& pts;
   std::map<std::pair<std::int64_t, std::int64_t>, std::uint32_t> index;
@@ -195,8 +197,17 @@ even_odd_parts partition_even_odd(const std::vector<grid_point>& outline, std::s
       next.push_back({from, segs[s].b, segs[s].edge});
     }
     segs = std::move(next);
+    if (segs.size() > max_edge_pieces) {
+      out.ok = false;
+      out.problem = "its edges cross each other into more than 8192 pieces; the even-odd split takes at most that many";
+      return out;
+    }
   }
-  if (!settled) { out.ok = false; return out; }
+  if (!settled) {
+    out.ok = false;
+    out.problem = "its edges cross so often near one another that the crossings did not settle on the grid";
+    return out;
+  }
 
   // 2. A piece walked an even number of times bounds nothing.
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
@@ -249,7 +260,11 @@ even_odd_parts partition_even_odd(const std::vector<grid_point>& outline, std::s
         const int h1 = half(d1), h0 = half(d0);
         if (h1 > h0 || (h1 == h0 && cross_dir(d0, d1) > 0)) best = f;  // larger turn counter-clockwise from `back`
       }
-      if (best == directed.size()) { out.ok = false; return out; }
+      if (best == directed.size()) {
+        out.ok = false;
+        out.problem = no_cut;
+        return out;
+      }
       e = best;
     }
     loops.push_back(std::move(loop));
@@ -278,7 +293,11 @@ even_odd_parts partition_even_odd(const std::vector<grid_point>& outline, std::s
       }
       if (in && (owner == loops.size() || area[o] < area[owner])) owner = o;
     }
-    if (owner == loops.size()) { out.ok = false; return out; }
+    if (owner == loops.size()) {
+      out.ok = false;
+      out.problem = no_cut;
+      return out;
+    }
     holes_of[owner].push_back(h);
   }
 
@@ -329,7 +348,11 @@ even_odd_parts partition_even_odd(const std::vector<grid_point>& outline, std::s
         joined = true;
         break;
       }
-      if (!joined) { out.ok = false; return out; }
+      if (!joined) {
+        out.ok = false;
+        out.problem = no_cut;
+        return out;
+      }
     }
 
     // 7. Ear clipping: an ear is a strictly convex corner whose diagonal lies
@@ -365,7 +388,11 @@ even_odd_parts partition_even_odd(const std::vector<grid_point>& outline, std::s
         cut = true;
       }
       if (!cut && !relaxed) { relaxed = true; continue; }
-      if (!cut) { out.ok = false; return out; }
+      if (!cut) {
+        out.ok = false;
+        out.problem = no_cut;
+        return out;
+      }
       relaxed = false;
     }
     if (poly.size() == 3 && cross(P[poly[0]], P[poly[1]], P[poly[2]]) > 0) tris.push_back(poly);

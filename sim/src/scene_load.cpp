@@ -443,7 +443,12 @@ object_desc read_object(const toml::table& t, const std::string& file, const fs:
   r.finish();
 
   mesh_build_stats stats;
-  o.mesh = build_mesh(soup, build, &stats);
+  try {
+    o.mesh = build_mesh(soup, build, &stats);
+  } catch (const std::invalid_argument& e) {  // a face the even-odd split could not cut
+    if (mesh_node) throw input_error((dir / *r.string("mesh")).string(), 0, e.what());
+    r.fail(r.line(), e.what());
+  }
   o.degenerate_faces_dropped = stats.dropped_degenerate;
   if (o.mesh.faces.empty()) {
     if (mesh_node) throw input_error((dir / *r.string("mesh")).string(), 0, "the mesh has no face with a non-zero area");
@@ -458,7 +463,7 @@ object_desc read_object(const toml::table& t, const std::string& file, const fs:
 void split_even_odd(const table_reader& r, const screen_polygon_desc& p, const std::vector<grid_point>& snapped,
                     std::vector<screen_polygon_desc>& out) {
   const even_odd_parts eo = partition_even_odd(snapped, core::max_polygon_vertices);
-  if (!eo.ok) r.fail(r.line(), "its edges cross so often near one another that the split did not settle on the 1/16 px grid");
+  if (!eo.ok) r.fail(r.line(), eo.problem);
   const std::size_t n = p.vertices.size();
   std::vector<std::size_t> first_corner(eo.first_added, n);
   for (std::size_t c = n; c-- > 0;) first_corner[eo.corner_point[c]] = c;

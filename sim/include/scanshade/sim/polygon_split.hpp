@@ -5,6 +5,7 @@
 // mesh faces), exact predicates throughout.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -41,8 +42,14 @@ struct even_odd_parts {
   // Convex parts, counter-clockwise in (x right, y up) terms (positive
   // shoelace area), indices into points, at most max_corners each.
   std::vector<std::vector<std::uint32_t>> parts;
-  bool ok = true;  // false: the crossings did not settle on the grid (see .cpp)
+  bool ok = true;                 // false: no parts, for the reason in `problem`
+  const char* problem = nullptr;  // what went wrong, for a message
 };
+
+// The edge pieces (outline edges split where they meet) a partition takes:
+// the work grows with the square of their number and more, so an outline
+// whose edges cross each other thousands of times is refused.
+inline constexpr std::size_t max_edge_pieces = 8192;
 
 // Cuts the even-odd region of `outline` into convex parts that share exact
 // vertices (so they tile under the top-left rule: every sample point of the
