@@ -268,7 +268,7 @@ TEST(EvenOddParts, RandomSelfIntersectingFamily) {
 // leaves three pixel centres that lie within 1/32 px of an edge on the other
 // side (the core covers 1,952 of the rule's 1,953 centres). thin-ring is an
 // OBJ face with a hole written with a bridge (radii 1 and 0.85, 64 sides,
-// 50 px per unit: 2,176 px of area); before the even-odd split it drew 7,860.
+// 50 px per unit); before the even-odd split it drew 7,860 px, a disc.
 TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
   const struct { const char* name; std::uint64_t core_pixels, mismatch; } cases[] = {
       {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}, {"thin-ring", 2204, 0}};
@@ -282,6 +282,10 @@ TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
       EXPECT_EQ(core_pixels, c.core_pixels) << c.name;
       EXPECT_EQ(rc.same_model.coverage_mismatch, c.mismatch) << c.name;
       EXPECT_LE(rc.same_model.max_abs_err, 1.0) << c.name;
+      if (std::string(c.name) == "thin-ring") {  // within 2 % of the two 64-gons' area difference
+        const double area = 0.5 * 64 * std::sin(2 * 3.14159265358979323846 / 64) * (1.0 - 0.85 * 0.85) * 50 * 50;
+        EXPECT_NEAR(static_cast<double>(core_pixels), area, 0.02 * area);
+      }
       std::printf("[ measured ] %s: core %llu px, coverage_mismatch %llu, max_abs_err %.3f\n", c.name,
                   static_cast<unsigned long long>(core_pixels),
                   static_cast<unsigned long long>(rc.same_model.coverage_mismatch), rc.same_model.max_abs_err);
