@@ -215,6 +215,71 @@ TEST(EvenOddParts, RingsFramesKeyholesTouching) {
                6400);
 }
 
+// Two holes and an island in one hole, one outline: outer 80 x 80, holes
+// 20 x 20 and 30 x 30 (each reached over its own bridge), and in the second
+// hole a 10 x 10 island reached over a bridge from that hole.
+TEST(EvenOddParts, TwoHolesAndAnIsland) {
+  const auto o = pixels_to_grid({{10, 10}, {10, 90}, {90, 90}, {90, 10},
+                                 // bridge down to hole 1 (20..40 x 20..40), walked clockwise on screen
+                                 {30, 10}, {30, 20}, {40, 20}, {40, 40}, {20, 40}, {20, 20}, {30, 20}, {30, 10},
+                                 // bridge down to hole 2 (50..80 x 50..80), then to the island (60..70)
+                                 {60, 10}, {60, 50}, {80, 50}, {80, 80}, {60, 80}, {60, 70}, {60, 60}, {70, 60},
+                                 {70, 70}, {60, 70}, {60, 80}, {50, 80}, {50, 50}, {60, 50}, {60, 10}});
+  expect_exact(count_exact(o, 100, 100), 6400 - 400 - 900 + 100);
+  expect_exact(count(o, 100, 100, [&](std::int64_t x, std::int64_t y) {
+                 return oracle_inside(o, static_cast<double>(x), static_cast<double>(y));
+               }), 6400 - 400 - 900 + 100);
+}
+
+// Weakly simple rings: random convex outer and inner polygons (the inner one
+// inside the outer), the bridge from a random outer corner to a random inner
+// one, the inner loop walked either way round (either way the even-odd rule
+// makes it a hole). A bridge that passes through the hole crosses inner
+// edges; where such a crossing is off the grid the centres may differ by the
+// rounding bound of RandomSelfIntersectingFamily, elsewhere the parts are exact.
+TEST(EvenOddParts, RandomKeyholes) {
+  std::mt19937 rng(7);
+  int exact = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int no = 3 + static_cast<int>(rng() % 30), ni = 3 + static_cast<int>(rng() % 30);
+    const double r_in = (0.2 + 0.7 * static_cast<double>(rng() % 100) / 100.0) * 30.0 * std::cos(3.14159265358979 / no);
+    std::vector<std::pair<double, double>> outer, inner, c;
+    for (int k = 0; k < no; ++k) {
+      const double a = 2 * 3.14159265358979 * k / no;
+      outer.push_back({32 + 30 * std::cos(a), 32 + 30 * std::sin(a)});
+    }
+    for (int k = 0; k < ni; ++k) {
+      const double a = 2 * 3.14159265358979 * k / ni;
+      inner.push_back({32 + r_in * std::cos(a), 32 + r_in * std::sin(a)});
+    }
+    if (trial % 2) std::reverse(inner.begin(), inner.end());
+    const std::size_t bo = rng() % outer.size();
+    std::size_t bi = rng() % inner.size();
+    if (trial % 4 >= 2) {  // half of them: the bridge to the nearest inner corner, clear of the hole
+      auto d2 = [&](std::size_t k) { return std::pow(inner[k].first - outer[bo].first, 2) + std::pow(inner[k].second - outer[bo].second, 2); };
+      for (std::size_t k = 0; k < inner.size(); ++k)
+        if (d2(k) < d2(bi)) bi = k;
+    }
+    for (std::size_t k = 0; k <= outer.size(); ++k) c.push_back(outer[(bo + k) % outer.size()]);
+    for (std::size_t k = 0; k <= inner.size(); ++k) c.push_back(inner[(bi + k) % inner.size()]);
+    const auto o = pixels_to_grid(c), og = pixels_to_grid(outer), ig = pixels_to_grid(inner);
+    const tally t = count(o, 64, 64, [&](std::int64_t x, std::int64_t y) {
+      return inside_even_odd(og, x, y) && !inside_even_odd(ig, x, y);
+    });
+    SCOPED_TRACE(trial);
+    EXPECT_GT(t.region, 0);
+    if (partition_even_odd(o, 64).crossings.empty()) {
+      expect_exact(t, t.region);
+      ++exact;
+    } else {
+      EXPECT_EQ(t.doubled, 0);
+      EXPECT_LE(farthest_from(o, t.differ), std::sqrt(0.5));
+    }
+  }
+  std::printf("[ measured ] random keyholes: %d of 100 without a crossing, those exact\n", exact);
+  EXPECT_GT(exact, 50);
+}
+
 // Random outlines of 5 to 24 corners. Rectilinear ones cross only on the
 // grid: exact. Others cross off it; a crossing is rounded to the nearest
 // grid point (it moves at most sqrt(1/2) grid step) and the two edges bend
