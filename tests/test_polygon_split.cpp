@@ -334,9 +334,10 @@ TEST(EvenOddParts, RandomSelfIntersectingFamily) {
 // side (the core covers 1,952 of the rule's 1,953 centres). thin-ring is an
 // OBJ face with a hole written with a bridge (radii 1 and 0.85, 64 sides,
 // 50 px per unit); before the even-odd split it drew 7,860 px, a disc.
+// u-shape is simple and concave: split as before, 4,000 px.
 TEST(EvenOddScenes, IssueExamplesThroughCoreAndReference) {
   const struct { const char* name; std::uint64_t core_pixels, mismatch; } cases[] = {
-      {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}, {"thin-ring", 2204, 0}};
+      {"ring", 4800, 0}, {"bowtie", 3200, 0}, {"pentagram", 1952, 3}, {"thin-ring", 2204, 0}, {"u-shape", 4000, 0}};
   for (const auto& c : cases) {
     const scene_desc s = load_scene(std::string(SCANSHADE_TEST_DATA) + "/polygon-split/" + c.name + ".toml");
     for (const shading_mode mode : {shading_mode::flat, shading_mode::gouraud}) {
