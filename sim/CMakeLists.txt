@@ -5,11 +5,12 @@ add_library(scanshade_scene
   src/scene_load.cpp
   src/obj_mesh.cpp
   src/primitives.cpp
-  src/mesh_build.cpp)
+  src/mesh_build.cpp
+  src/polygon_split.cpp)
 target_include_directories(scanshade_scene PUBLIC include)
 target_link_libraries(scanshade_scene
   PUBLIC glm::glm
-  PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader_double scanshade_warnings)
+  PRIVATE scanshade_core tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader_double scanshade_warnings)
 
 # PNG files through libpng, written atomically (temp file + rename).
 add_library(scanshade_png src/png_io.cpp)
