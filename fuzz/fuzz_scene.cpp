@@ -53,9 +53,12 @@ bool small_enough(std::string_view text) {
   for (const auto& node : *objects) {
     const toml::table* t = node.as_table();
     if (!t) continue;
+    // Integers only from integer nodes: value<std::int64_t>() on a float
+    // node converts without a range check (rings = 81e300 is undefined
+    // behaviour there), and the loader refuses a float anyway.
     auto get = [&](const char* key, std::int64_t fallback) {
-      const auto v = (*t)[key].value<std::int64_t>();
-      return v ? std::clamp<std::int64_t>(*v, 0, 1 << 20) : fallback;
+      const toml::value<std::int64_t>* v = (*t)[key].as_integer();
+      return v ? std::clamp<std::int64_t>(v->get(), 0, 1 << 20) : fallback;
     };
     faces += std::max({get("segments", 32) * get("rings", 16), get("subdivisions", 1) * get("subdivisions", 1),
                        std::int64_t{6}});

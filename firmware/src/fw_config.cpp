@@ -30,12 +30,15 @@ struct reader {
   bool get(const toml::table& t, const char* key, T& out, std::int64_t lo, std::int64_t hi) const {
     const toml::node* n = t.get(key);
     if (!n) return false;
-    const auto v = n->value<std::int64_t>();
-    if (!n->is_integer() || !v) fail(*n, std::string(key) + " must be an integer");
-    if (*v < lo || *v > hi)
-      fail(*n, std::string(key) + " = " + std::to_string(*v) + " is out of range " +
+    // Only an integer node is read as one: value<std::int64_t>() converts a
+    // float without a range check (width = 1e300 would be undefined).
+    const toml::value<std::int64_t>* i = n->as_integer();
+    if (!i) fail(*n, std::string(key) + " must be an integer");
+    const std::int64_t v = i->get();
+    if (v < lo || v > hi)
+      fail(*n, std::string(key) + " = " + std::to_string(v) + " is out of range " +
                    std::to_string(lo) + ".." + std::to_string(hi));
-    out = static_cast<T>(*v);
+    out = static_cast<T>(v);
     return true;
   }
   bool get(const toml::table& t, const char* key, bool& out) const {
@@ -106,7 +109,7 @@ fw_config load_config(const std::string& path) {
       const toml::array* a = n->as_array();
       if (!a || a->size() != 2 || !(*a)[0].is_integer() || !(*a)[1].is_integer())
         r.fail(*n, "offset must be [x, y]: the GRAM columns and rows left of and above the glass at rotation 0");
-      const auto x = *(*a)[0].value<std::int64_t>(), y = *(*a)[1].value<std::int64_t>();
+      const std::int64_t x = (*a)[0].as_integer()->get(), y = (*a)[1].as_integer()->get();
       if (x < 0 || y < 0 || x > 200 || y > 200) r.fail(*n, "offset out of range 0..200");
       c.panel.offset_x = static_cast<int>(x);
       c.panel.offset_y = static_cast<int>(y);
