@@ -33,8 +33,13 @@ add_library(scanshade_reference src/reference.cpp src/report.cpp)
 target_include_directories(scanshade_reference PUBLIC include)
 target_link_libraries(scanshade_reference PUBLIC scanshade_render glm::glm PRIVATE scanshade_warnings)
 
+# The render and report commands, apart from the command line so the tests can call them.
+add_library(scanshade_sim_tool src/tool.cpp)
+target_include_directories(scanshade_sim_tool PUBLIC include)
+target_link_libraries(scanshade_sim_tool PUBLIC scanshade_render PRIVATE scanshade_reference scanshade_png scanshade_warnings)
+
 add_executable(scanshade-sim src/main.cpp)
-target_link_libraries(scanshade-sim PRIVATE scanshade_render scanshade_reference scanshade_png CLI11::CLI11 scanshade_warnings)
+target_link_libraries(scanshade-sim PRIVATE scanshade_sim_tool scanshade_render CLI11::CLI11 scanshade_warnings)
 install(TARGETS scanshade-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Frame-time benchmarks (Google Benchmark); never run as a test.

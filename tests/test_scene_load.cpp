@@ -249,13 +249,16 @@ TEST(SceneErrors, OutOfRange) {
   expect_scene_error("[[object]]\nprimitive = \"torus\"\nminor_radius = 2\n", 3,
                      "minor_radius = 2 must be less than major_radius = 1");
   expect_scene_error("[[object]]\nprimitive = \"cube\"\nscale = [1, 0, 1]\n", 3, "must not be zero");
+  expect_scene_error("[[object]]\nprimitive = \"cube\"\nscale = [0, 1, 1]\n", 3,
+                     "[[object]] 1: scale = [0, 1, 1] must not be zero in any axis");
+  expect_scene_error("[[object]]\nprimitive = \"cube\"\nscale = [0.0,1,1]\n", 3, "scale = [0.0,1,1] must not be zero");
   expect_scene_error("[[object]]\nprimitive = \"cube\"\nscale = 0\n", 3, "must not be zero");
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1,0,1.5],[0,1,0]]\n"
                      "intensities = [[0,0,0],[0,0,0],[0,0,0]]\n",
                      2, "vertices[1].depth = 1.5 is outside 0..1");
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1e8,0,0],[0,1,0]]\n"
                      "intensities = [[0,0,0],[0,0,0],[0,0,0]]\n",
-                     2, "vertices[1].x = 100000000 is outside -10000000..10000000");
+                     2, "vertices[1].x = 1e8 is outside -10000000..10000000");
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1,0,0],[0,1,0]]\n"
                      "intensities = [[0,0,0],[0,0,0],\n  [0,0,256]]\n",
                      4, "intensities[2][2] = 256 is outside 0..255");
@@ -272,7 +275,9 @@ TEST(SceneErrors, NonFinite) {
 
 TEST(SceneErrors, WrongType) {
   expect_scene_error("[output]\nwidth = \"240\"\n", 2, "width = \"240\" must be an integer");
-  expect_scene_error("[output]\nwidth = 240.0\n", 2, "width = 240 must be an integer");
+  expect_scene_error("[output]\nwidth = 240.0\n", 2, "width = 240.0 must be an integer");
+  expect_scene_error("[output]\nwidth = 2.4e2 # as written\n", 2, "width = 2.4e2 must be an integer");
+  expect_scene_error("[[object]]\nprimitive = \"sphere\"\nrings = 81e300\n", 3, "rings = 81e300 must be an integer");
   expect_scene_error("[output]\ndither = 1\n", 2, "dither = 1 must be true or false");
   expect_scene_error("[camera]\neye = [0, 0]\n", 2, "eye has 2 elements, must be an array of 3");
   expect_scene_error("[camera]\neye = 4\n", 2, "eye = 4 must be an array of 3");
@@ -311,7 +316,10 @@ TEST(SceneErrors, Polygons) {
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1,0,0]]\nintensities = [[0,0,0],[0,0,0]]\n", 2,
                      "vertices has 2 elements, must be an array of at least 3");
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1,0,0],[0,1,0]]\nintensities = [[0,0,0],[0,0,0]]\n", 3,
-                     "intensities has 2 elements, must be an array of 3");
+                     "intensities has 2 elements, must be an array of one per vertex (3)");
+  expect_scene_error("[[material]]\nname = \"m\"\n[[polygon]]\nvertices = [[0,0,0],[1,0,0],[0,1,0],[1,1,0]]\n"
+                     "normals = [[0,0,1]]\nmaterial = \"m\"\n",
+                     5, "normals has 1 element, must be an array of one per vertex (4)");
   expect_scene_error("[[polygon]]\nvertices = [[0,0,0],[1,0,0],[0,1,0]]\n", 1, "needs intensities");
   expect_scene_error("[[material]]\nname = \"m\"\n[[polygon]]\nvertices = [[0,0,0],[1,0,0],[0,1,0]]\n"
                      "intensities = [[0,0,0],[0,0,0],[0,0,0]]\nnormals = [[0,0,1],[0,0,1],[0,0,1]]\n",

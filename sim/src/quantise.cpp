@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -130,7 +131,9 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
   }
 
   // ---- meshes and objects
+  int object_number = 0;  // as the loader counts them: [[object]] 1 is the first
   for (const object_desc& od : d.objects) {
+    ++object_number;
     const mesh_desc& md = od.mesh;
     double max_abs = 0.0, radius = 0.0;
     for (const auto& v : md.vertices) {
@@ -194,9 +197,12 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     }
     const double smax = std::max({std::abs(od.scale.x), std::abs(od.scale.y), std::abs(od.scale.z)});
     const double extent = glm::length(od.translate - cd.eye) + smax * radius;
-    if (extent > static_cast<double>(core::max_world_extent))
-      fail(od.source, "the object reaches " + std::to_string(extent) +
+    if (extent > static_cast<double>(core::max_world_extent)) {
+      char reach[64];
+      std::snprintf(reach, sizeof reach, "%.1f", extent);
+      fail(od.source, "[[object]] " + std::to_string(object_number) + ": it reaches " + reach +
                           " world units from the eye; the fixed-point range is 512");
+    }
     const int ea = exponent_for(smax * std::ldexp(1.0, e));
     const double inv_max = std::max({1.0 / std::abs(od.scale.x), 1.0 / std::abs(od.scale.y), 1.0 / std::abs(od.scale.z)});
     for (int i = 0; i < 3; ++i) {

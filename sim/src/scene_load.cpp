@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -45,9 +46,26 @@ std::string number_text(double v) {
 
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
-// The value as a person wrote it, for messages.
+// The node's text in its file, when it sits on one line of plain ASCII
+// (toml++ counts columns in characters, from 1, the end exclusive).
+std::optional<std::string> source_text(const toml::node& n) {
+  const toml::source_region& s = n.source();
+  if (!s.path || s.begin.line == 0 || s.begin.line != s.end.line || s.end.column <= s.begin.column) return std::nullopt;
+  std::ifstream f(*s.path, std::ios::binary);
+  std::string line;
+  for (toml::source_index i = 0; i < s.begin.line; ++i)
+    if (!std::getline(f, line)) return std::nullopt;
+  if (s.end.column - 1 > line.size()) return std::nullopt;
+  if (std::any_of(line.begin(), line.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x80; })) return std::nullopt;
+  return line.substr(s.begin.column - 1, s.end.column - s.begin.column);
+}
+
+// The value as a person wrote it, for messages: numbers other than integers
+// and arrays as they are in the file (240.0 stays 240.0).
 std::string describe(const toml::node& n) {
   if (auto i = n.as_integer()) return std::to_string(i->get());
+  if (n.is_floating_point() || n.is_array())
+    if (const std::optional<std::string> text = source_text(n)) return *text;
   if (auto f = n.as_floating_point()) return number_text(f->get());
   if (auto s = n.as_string()) return "\"" + s->get() + "\"";
   if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
@@ -165,14 +183,17 @@ class table_reader {
     fail(*n, std::string(key) + " = " + describe(*n) + " must be one of " + allowed);
   }
 
+  // `want` names what the elements are, when a count alone does not say it
+  // ("one per vertex (3)").
   const toml::array& array_of(const toml::node& n, const std::string& name, std::size_t min_size,
-                              std::size_t max_size) const {
+                              std::size_t max_size, const std::string& want_text = {}) const {
     auto a = n.as_array();
-    const std::string want = min_size == max_size ? "an array of " + std::to_string(min_size)
-                                                  : "an array of at least " + std::to_string(min_size);
+    const std::string want = !want_text.empty()      ? want_text
+                             : min_size == max_size ? "an array of " + std::to_string(min_size)
+                                                    : "an array of at least " + std::to_string(min_size);
     if (!a) fail(n, name + " = " + describe(n) + " must be " + want);
     if (a->size() < min_size || a->size() > max_size) {
-      fail(n, name + " has " + std::to_string(a->size()) + " elements, must be " + want);
+      fail(n, name + " has " + std::to_string(a->size()) + (a->size() == 1 ? " element" : " elements") + ", must be " + want);
     }
     return *a;
   }
@@ -472,7 +493,7 @@ void read_polygon(const toml::table& t, const std::string& file, int index,
   if (in && nn) r.fail(*nn, "has both intensities and normals; give one");
   if (!in && !nn) r.fail(r.line(), "needs intensities = [[r, g, b], ...] or normals = [...] with a material");
   auto per_vertex = [&](const toml::node& node, const char* key, range rg) {
-    const toml::array& a = r.array_of(node, key, n, n);
+    const toml::array& a = r.array_of(node, key, n, n, "an array of one per vertex (" + std::to_string(n) + ")");
     std::vector<glm::dvec3> values;
     for (std::size_t i = 0; i < n; ++i) {
       values.push_back(r.vec3_value(*a.get(i), std::string(key) + "[" + std::to_string(i) + "]", rg));
