@@ -1,6 +1,12 @@
 # firmware/: scanshade-fw, its module presets and the systemd unit.
 
 add_library(scanshade_fw_config STATIC src/fw_config.cpp)
+# toml++'s value<int64_t>() casts a float without a range check; GCC's
+# -fsanitize=undefined leaves such casts unchecked, so a sanitized build
+# checks them here (a config with width = 1e300 must be refused, not cast).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
+  target_compile_options(scanshade_fw_config PRIVATE -fsanitize=float-cast-overflow)
+endif()
 target_include_directories(scanshade_fw_config PUBLIC src)
 target_link_libraries(scanshade_fw_config
   PUBLIC scanshade_hal

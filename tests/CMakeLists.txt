@@ -19,7 +19,7 @@ scanshade_add_test(test_hal_panel test_hal_panel.cpp LIBS scanshade_hal)
 scanshade_add_test(test_hal_dirty test_hal_dirty.cpp LIBS scanshade_hal)
 scanshade_add_test(test_panel_sim test_panel_sim.cpp LIBS scanshade_panel_sim scanshade_hal)
 scanshade_add_test(test_firmware_config test_firmware_config.cpp LIBS scanshade_fw_config)
-scanshade_add_test(test_firmware_run test_firmware_run.cpp LIBS scanshade_panel_sim scanshade_hal)
+scanshade_add_test(test_firmware_run test_firmware_run.cpp LIBS scanshade_panel_sim scanshade_hal scanshade_render scanshade_scene)
 scanshade_add_test(test_panel_sim_scenes test_panel_sim_scenes.cpp LIBS scanshade_panel_sim scanshade_render scanshade_scene)
 scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
 # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "fw_config.hpp"
 
@@ -15,6 +17,20 @@ std::string error_of(const std::string& file) {
     fw::load_config(data + file);
   } catch (const fw::config_error& e) {
     return e.what();
+  }
+  return "";
+}
+// The message of a config with this text (written to a scratch file), or "".
+std::string error_of_text(const std::string& text, const std::string& name = "c.toml") {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /
+                                    ("scanshade-fw-config-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  try {
+    fw::validate_config(fw::load_config(path));
+  } catch (const fw::config_error& e) {
+    return std::string(e.what()).substr(path.size());
   }
   return "";
 }
@@ -52,10 +68,42 @@ TEST(FirmwareConfig, ErrorsNameFileAndLine) {
   const std::string unknown = error_of("unknown_key.toml");
   EXPECT_EQ(unknown.rfind(data + "unknown_key.toml:4: unknown key panel.widht", 0), 0u) << unknown;
   const std::string range = error_of("out_of_range.toml");
-  EXPECT_EQ(range.rfind(data + "out_of_range.toml:5: mode = 4 is out of range 0..3", 0), 0u) << range;
+  EXPECT_EQ(range.rfind(data + "out_of_range.toml:5: [spi] mode = 4 is out of range 0..3", 0), 0u) << range;
   const std::string wide = error_of("too_wide.toml");
   EXPECT_EQ(wide.rfind(data + "too_wide.toml:2: ", 0), 0u) << wide;
   EXPECT_NE(wide.find("rotation = 90"), std::string::npos) << wide;
-  EXPECT_NE(error_of("bad_enum.toml").find(":2: dirty must be"), std::string::npos);
+  EXPECT_NE(error_of("bad_enum.toml").find(":2: [render] dirty = \"sometimes\" must be"), std::string::npos);
   EXPECT_NE(error_of("no_such_file.toml").find("cannot read"), std::string::npos);
+}
+
+// Issue 15, items 10 and 13: messages name the table and show the value as
+// written; a float where an integer belongs is refused without converting it.
+TEST(FirmwareConfig, MessagesNameTheTableAndTheValue) {
+  EXPECT_EQ(error_of_text("[gpio]\ndc = -2\n"),
+            ":2: [gpio] dc = -2 is out of range 0..1023 (the D/C line must be wired: 4-wire SPI panels need it)");
+  EXPECT_EQ(error_of_text("[gpio]\nreset = -2\n"), ":2: [gpio] reset = -2 is out of range -1 (not wired) or 0..1023");
+  EXPECT_EQ(error_of_text("[gpio]\nreset = -1\nbacklight = -1\ncs = -1\n"), "");
+  EXPECT_EQ(error_of_text("[panel]\nwidth = 240.5\n"), ":2: [panel] width = 240.5 must be an integer");
+  EXPECT_EQ(error_of_text("[panel]\nwidth = 1e300\n"), ":2: [panel] width = 1e300 must be an integer");
+  EXPECT_EQ(error_of_text("[render]\nframes = -1e300\n"), ":2: [render] frames = -1e300 must be an integer");
+  EXPECT_EQ(error_of_text("[spi]\nspeed_hz = \"fast\"\n"), ":2: [spi] speed_hz = \"fast\" must be an integer");
+  EXPECT_EQ(error_of_text("[panel]\noffset = [-1, 0]\n"), ":2: [panel] offset = [-1, 0] is out of range: each of x, y 0..200");
+  EXPECT_EQ(error_of_text("[panel]\noffset = [1.5, 0]\n").rfind(":2: [panel] offset = [1.5, 0] must be [x, y]", 0), 0u);
+  EXPECT_EQ(error_of_text("[panel]\nrotation = 45\n"), ":2: [panel] rotation = 45 must be 0, 90, 180 or 270");
+  EXPECT_EQ(error_of_text("[render]\ndirty = \"some\"\n").rfind(":2: [render] dirty = \"some\" must be", 0), 0u);
+}
+
+// Item 10: a scene the file names that is not there is the file's error, at its line.
+TEST(FirmwareConfig, MissingSceneNamesTheConfigLine) {
+  EXPECT_EQ(error_of_text("[render]\nband_lines = 8\nscene = \"nosuch.toml\"\n"),
+            ":3: [render] scene = \"nosuch.toml\": no such file (looked for " +
+                (std::filesystem::path(testing::TempDir()) / ("scanshade-fw-config-" + std::to_string(::getpid())) /
+                 "nosuch.toml").string() +
+                " and nosuch.toml)");
+  EXPECT_EQ(error_of_text("[render]\nscene = \"/no/such/scene.toml\"\n"),
+            ":2: [render] scene = \"/no/such/scene.toml\": no such file (looked for /no/such/scene.toml)");
+  EXPECT_EQ(error_of_text("[render]\nscene = \"pattern\"\n"), "");
+  // a scene beside the config is found from anywhere
+  error_of_text("", "beside.toml");
+  EXPECT_EQ(error_of_text("[render]\nscene = \"beside.toml\"\n"), "");
 }

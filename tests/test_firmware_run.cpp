@@ -8,15 +8,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <thread>
 
 #include "scanshade/hal/spi_log.hpp"
 #include "scanshade/hal/test_pattern.hpp"
+#include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/panel_sim.hpp"
+#include "scanshade/sim/scene_desc.hpp"
 
 namespace fs = std::filesystem;
 using namespace scanshade;
@@ -109,7 +114,7 @@ TEST(FirmwareRun, SpiLogReplaysToTheFrameShown) {
     const result r = run("--config " + data + "sim_st7735.toml --rotation " + std::to_string(rot) +
                          " --frames 5 --frame 40 --spi-log " + log + " --out-dir " + out + " --json");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_TRUE(fs::exists(out + "/frame-0004.png"));
+    EXPECT_TRUE(fs::exists(out + "/frame-0044.png"));  // named by animation frame: 40..44
     EXPECT_EQ(json_number(r.out, "protocol_faults"), 0);
     std::vector<hal::spi_record> recs;
     ASSERT_TRUE(hal::parse_spi_log(read_all(log), recs));
@@ -221,7 +226,7 @@ TEST(FirmwareRun, ReplayOfTheSpiLogShowsTheLastFrame) {
   const result rep = run("--config " + data + "sim_st7735.toml --rotation 90 --replay " + log + " --out " + png + " --json");
   ASSERT_EQ(rep.status, 0) << rep.err;
   EXPECT_EQ(json_number(rep.out, "protocol_faults"), 0) << rep.err;
-  EXPECT_EQ(read_all(png), read_all(out + "/frame-0002.png"));
+  EXPECT_EQ(read_all(png), read_all(out + "/frame-0014.png"));  // frames 12, 13, 14
 
   // a log cut in the middle of a record is bad input, and nothing is written
   const std::vector<std::uint8_t> whole = read_all(log);
@@ -232,4 +237,130 @@ TEST(FirmwareRun, ReplayOfTheSpiLogShowsTheLastFrame) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
   EXPECT_FALSE(fs::exists(png));
+}
+
+// ---- issue 15 -----------------------------------------------------------------
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// Item 7: --out-dir files are named by their animation frame.
+TEST(FirmwareRun, OutDirFilesAreNamedByAnimationFrame) {
+  const std::string out = scratch_dir() + "/fw_numbered";
+  fs::remove_all(out);
+  const result r = run("--display sim --frames 2 --frame 40 --out-dir " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame-0040.png", "frame-0041.png"}));
+}
+
+// Item 8: --replay needs --out (or --json); a log of another panel is a
+// fault summary, one line with each kind counted, and exit 2.
+TEST(FirmwareRun, ReplayFaultsAreSummarisedAndFail) {
+  const std::string log = scratch_dir() + "/fw_ili.log";
+  const std::string png = scratch_dir() + "/fw_ili.png";
+  const result rec = run("--preset ili9341-2.8-breakout --display sim --frames 1 --spi-log " + log);
+  ASSERT_EQ(rec.status, 0) << rec.err;
+
+  const result bare = run("--preset ili9341-2.8-breakout --replay " + log);
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_EQ(bare.err, "error: --replay needs --out FILE.png for the picture the glass would show (or --json for the counts alone)\n");
+
+  const result same = run("--preset ili9341-2.8-breakout --replay " + log + " --json");
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_EQ(json_number(same.out, "protocol_faults"), 0);
+  EXPECT_GT(json_number(same.out, "records"), 0);
+  EXPECT_GT(json_number(same.out, "bytes"), 153600);
+
+  fs::remove(png);
+  const result other = run("--preset st7735-1.8-tab --replay " + log + " --out " + png + " --json");
+  EXPECT_EQ(other.status, 2);
+  const std::vector<std::string> err = lines_of(other.err);
+  ASSERT_EQ(err.size(), 1u) << other.err;
+  EXPECT_EQ(err[0].rfind("error: " + log + ": ", 0), 0u) << err[0];
+  EXPECT_NE(err[0].find(" protocol faults on the simulated st7735 128x160: "), std::string::npos) << err[0];
+  EXPECT_NE(err[0].find("RAMWR outside the GRAM (x"), std::string::npos) << err[0];
+  // every fault counted, not the first 100
+  const double faults = json_number(other.out, "protocol_faults");
+  EXPECT_GT(faults, 100) << other.out;
+  EXPECT_NE(err[0].find(": " + std::to_string(static_cast<long long>(faults)) + " protocol faults"), std::string::npos);
+  EXPECT_TRUE(fs::exists(png));  // the picture that panel would show, written all the same
+}
+
+// Item 12: an unknown preset lists the presets there are.
+TEST(FirmwareRun, UnknownPresetListsThePresets) {
+  const result r = run("--preset nosuch --display sim --frames 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("error: no preset \"nosuch\" in ", 0), 0u) << r.err;
+  for (const auto& e : fs::directory_iterator(std::string(SCANSHADE_SOURCE_DIR) + "/firmware/presets"))
+    EXPECT_NE(r.err.find(e.path().stem().string()), std::string::npos) << r.err;
+}
+
+// Item 10: a config naming a scene that is not there: the config's FILE:LINE.
+TEST(FirmwareRun, MissingSceneOfTheConfigNamesItsLine) {
+  const std::string cfg = scratch_dir() + "/fw_noscene.toml";
+  std::ofstream(cfg) << "display = \"sim\"\n\n[render]\nscene = \"no-such-scene.toml\"\n";
+  const result r = run("--config " + cfg + " --frames 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("error: " + cfg + ":4: [render] scene = \"no-such-scene.toml\": no such file", 0), 0u) << r.err;
+  // --scene replaces it: then the scene loader names the file it could not read
+  const result flag = run("--config " + cfg + " --frames 1 --scene " + scratch_dir() + "/nor-this.toml");
+  EXPECT_EQ(flag.status, 2);
+  EXPECT_EQ(flag.err.rfind("error: " + scratch_dir() + "/nor-this.toml", 0), 0u) << flag.err;
+}
+
+// Item 9: a scene whose [output] shape differs from the panel's keeps its
+// whole horizontal extent: trio.toml (320x120, fov_y 22) on the 240x240
+// panel is the same scene rendered at 240x240 with the vertical view widened
+// by (320/120) / (240/240).
+TEST(FirmwareRun, SceneOfAnotherShapeKeepsItsHorizontalExtent) {
+  const std::string scene = std::string(SCANSHADE_SOURCE_DIR) + "/scenes/trio.toml";
+  const std::string log = scratch_dir() + "/fw_trio.log";
+  const result r = run("--display sim --scene " + scene + " --frames 1 --band-lines 240 --spi-log " + log);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<hal::spi_record> recs;
+  ASSERT_TRUE(hal::parse_spi_log(read_all(log), recs));
+  hal::panel_config c;
+  c.model = hal::controller::st7789;
+  c.width = 240;
+  c.height = 240;
+  sim::panel_sim_config sc = sim::sim_config_for(c, {});
+  sc.reset_line = false;
+  sim::panel_sim panel(sc);
+  ASSERT_TRUE(panel.set_backlight(true).ok());
+  for (const hal::spi_record& rec : recs) {
+    if (rec.level == hal::dc_level::command && rec.bytes.size() == 1 && rec.bytes[0] == hal::dcs::dispoff) break;
+    ASSERT_TRUE(panel.transfer(rec.level, rec.bytes, hal::clock_class::pixel).ok());
+    panel.delay_us(200'000);
+  }
+  int w = 0, h = 0;
+  const std::vector<std::uint16_t> shown = panel.view_rgb565(0, w, h);
+  ASSERT_EQ(w, 240);
+  ASSERT_EQ(h, 240);
+
+  auto render = [&](double fov_y_deg) {
+    sim::scene_desc d = sim::load_scene(scene);
+    EXPECT_EQ(d.output.width, 320);
+    EXPECT_EQ(d.output.height, 120);
+    d.output.width = 240;
+    d.output.height = 240;
+    d.camera.fov_y_deg = fov_y_deg;
+    sim::frame_renderer fr(d, {});
+    std::vector<std::uint16_t> px(240 * 240);
+    fr.render(0, [&](const sim::band_view& b) {
+      const auto* p = static_cast<const std::uint16_t*>(b.pixels);
+      std::copy(p, p + static_cast<std::ptrdiff_t>(b.lines) * b.width, px.begin() + static_cast<std::ptrdiff_t>(b.y0) * 240);
+    });
+    return px;
+  };
+  const double deg = 3.14159265358979323846 / 180.0;
+  const double widened = 2.0 * std::atan(std::tan(22.0 * deg / 2.0) * (320.0 / 120.0) / (240.0 / 240.0)) / deg;
+  EXPECT_EQ(shown, render(widened));
+  EXPECT_NE(shown, render(22.0));  // the scene's own vertical view cuts the outer spheres
 }

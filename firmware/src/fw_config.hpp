@@ -28,6 +28,8 @@ struct fw_config {
   hal::spidev_config spi;
   hal::pins_config pins;
   std::string scene = "pattern";  // a scene file, or "pattern" for the bring-up picture
+  std::string scene_written;    // [render] scene as the file wrote it (before resolving beside the file)
+  int scene_line = 0;           // its line in the file; 0 when the scene is not the file's (--scene)
   int band_lines = 24;
   hal::dirty_mode dirty = hal::dirty_mode::off;
   overlap_mode overlap = overlap_mode::automatic;

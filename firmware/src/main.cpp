@@ -2,8 +2,10 @@
 // panel (or the simulated one), frame after frame, until told to stop.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
@@ -11,7 +13,9 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <map>
 #include <optional>
+#include <set>
 #include <thread>
 #include <unistd.h>
 
@@ -55,6 +59,37 @@ double ms_since(clock_type::time_point t) {
   return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
 }
 
+#if SCANSHADE_FW_HAVE_RENDER
+// The panel decides the picture size. Where its shape differs from the
+// scene's [output], the scene's whole view stays in the picture: on a panel
+// narrower than the scene the camera widens vertically so the horizontal
+// extent is kept (a 320x120 scene on 240x240 shows all of its width and more
+// above and below); on a wider one the vertical extent is kept and more is
+// seen at the sides. A view that would need more than the 170 degrees a scene
+// may have is clamped there, with a warning (the sides are then cut).
+void fit_to_panel(sim::scene_desc& scene, int width, int height) {
+  const double scene_aspect = static_cast<double>(scene.output.width) / scene.output.height;
+  const double panel_aspect = static_cast<double>(width) / height;
+  if (panel_aspect < scene_aspect) {
+    const double widen = scene_aspect / panel_aspect;
+    sim::camera_desc& cam = scene.camera;
+    if (cam.projection == sim::projection_kind::orthographic) {
+      cam.height_world *= widen;
+    } else {
+      constexpr double max_fov_deg = 170.0, deg = 3.14159265358979323846 / 180.0;
+      const double fov = 2.0 * std::atan(std::tan(cam.fov_y_deg * deg / 2.0) * widen) / deg;
+      if (fov > max_fov_deg)
+        std::fprintf(stderr, "warning: %s: a %dx%d scene needs a %.1f degree view on the %dx%d panel; shown at %.0f degrees, "
+                     "its sides cut off\n", scene.path.c_str(), scene.output.width, scene.output.height, fov, width,
+                     height, max_fov_deg);
+      cam.fov_y_deg = std::min(fov, max_fov_deg);
+    }
+  }
+  scene.output.width = width;
+  scene.output.height = height;
+}
+#endif
+
 // The picture source: a scene through the renderer, or the bring-up pattern.
 // Calls sink(y0, lines, pixels) per band, top to bottom.
 class band_source {
@@ -69,8 +104,7 @@ class band_source {
 #if SCANSHADE_FW_HAVE_RENDER
     try {
       sim::scene_desc scene = sim::load_scene(cfg.scene);
-      scene.output.width = width;  // the panel decides the picture size
-      scene.output.height = height;
+      fit_to_panel(scene, width, height);
       sim::render_options o;
       o.band_lines = lines_;
       renderer_ = std::make_unique<sim::frame_renderer>(scene, o);
@@ -186,6 +220,23 @@ struct run_options {
   std::string out_dir, spi_log;
 };
 
+// The simulated panel's protocol faults in one line: how many, and each
+// kind with its count, in the order first seen.
+std::string fault_summary(const sim::panel_sim& panel, const fw::fw_config& cfg) {
+  const auto& kinds = panel.fault_kinds();
+  std::uint64_t listed = 0;
+  std::string text = std::to_string(panel.fault_count()) + " protocol fault" + (panel.fault_count() == 1 ? "" : "s") +
+                     " on the simulated " + std::string(hal::describe(cfg.panel.model).name) + " " +
+                     std::to_string(cfg.panel.width) + "x" + std::to_string(cfg.panel.height) + ": ";
+  constexpr std::size_t shown_kinds = 3;
+  for (std::size_t i = 0; i < kinds.size() && i < shown_kinds; ++i) {
+    text += (i ? "; " : "") + kinds[i].first + " (x" + std::to_string(kinds[i].second) + ")";
+    listed += kinds[i].second;
+  }
+  if (panel.fault_count() > listed) text += "; and " + std::to_string(panel.fault_count() - listed) + " of other kinds";
+  return text + " (was the log recorded with another panel? --config/--preset/--display must match it)";
+}
+
 // --replay: a recorded --spi-log (from the board, or any run) decoded on the
 // simulated panel configured like the real one, written as the PNG the glass
 // would show. The log holds no timing, so the replay waits the longest
@@ -223,10 +274,10 @@ int replay(const fw::fw_config& cfg, const std::string& log_path, const std::str
                          r.level == hal::dc_level::command ? hal::clock_class::command : hal::clock_class::pixel);
   }
   take();
-  for (const std::string& v : panel.violations()) std::fprintf(stderr, "replay: %s\n", v.c_str());
   if (json)
-    std::printf("{\"records\": %zu, \"bytes\": %llu, \"protocol_faults\": %zu}\n", records.size(),
-                static_cast<unsigned long long>(panel.bytes()), panel.violations().size());
+    std::printf("{\"records\": %zu, \"bytes\": %llu, \"protocol_faults\": %llu}\n", records.size(),
+                static_cast<unsigned long long>(panel.bytes()), static_cast<unsigned long long>(panel.fault_count()));
+  if (panel.fault_count() > 0) throw exit_with{exit_bad_input, log_path + ": " + fault_summary(panel, cfg)};
   return 0;
 }
 
@@ -316,7 +367,8 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
     if (frames == 1) rss_first = rss_kb();
     if (simulated && !opt.out_dir.empty()) {
       char name[32];
-      std::snprintf(name, sizeof name, "frame-%04llu.png", static_cast<unsigned long long>(frames - 1));
+      // named by the animation frame, as scanshade-sim names them
+      std::snprintf(name, sizeof name, "frame-%04llu.png", static_cast<unsigned long long>(n));
       try {
         simulated->write_png((fs::path(opt.out_dir) / name).string(), cfg.panel.rotation);
       } catch (const std::exception& e) {
@@ -338,8 +390,8 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
   if (!slept.ok()) throw device_error(slept);
   if (!logged.ok()) throw exit_with{exit_bad_input, logged.message()};
   if (simulated && !simulated->violations().empty())
-    std::fprintf(stderr, "warning: simulated panel: %s (%zu protocol faults)\n",
-                 simulated->violations().front().c_str(), simulated->violations().size());
+    std::fprintf(stderr, "warning: simulated panel: %s (%llu protocol faults)\n",
+                 simulated->violations().front().c_str(), static_cast<unsigned long long>(simulated->fault_count()));
 
   if (opt.json) {
     const double f = frames ? static_cast<double>(frames) : 1.0;
@@ -350,7 +402,7 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
         "\"controller\": \"%s\", \"width\": %d, \"height\": %d, \"rotation\": %d, "
         "\"band_lines\": %d, \"dirty\": \"%s\", \"overlap\": %s, \"spi_init_bytes\": %llu, "
         "\"rectangles_per_frame\": %.2f, \"rss_kb_first_frame\": %ld, \"rss_kb_end\": %ld, "
-        "\"protocol_faults\": %zu}\n",
+        "\"protocol_faults\": %llu}\n",
         static_cast<unsigned long long>(frames), wall_ms > 0 ? static_cast<double>(frames) * 1000.0 / wall_ms : 0.0,
         render_ms / f, static_cast<double>(frame_bytes) / f,
         (bus.counters().seconds(clocks) - init_seconds) * 1000.0 / f,
@@ -359,17 +411,27 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
         cfg.dirty == hal::dirty_mode::off ? "off" : cfg.dirty == hal::dirty_mode::rows ? "rows" : "spans",
         overlap ? "true" : "false", static_cast<unsigned long long>(init_bytes),
         static_cast<double>(flusher.rectangles()) / f, rss_first, rss_kb(),
-        simulated ? simulated->violations().size() : std::size_t{0});
+        static_cast<unsigned long long>(simulated ? simulated->fault_count() : 0));
   }
   return 0;
 }
 
 std::string find_preset(const std::string& name) {
-  for (const char* dir : {SCANSHADE_FW_PRESET_DIR, SCANSHADE_FW_SOURCE_PRESET_DIR}) {
+  const char* const dirs[] = {SCANSHADE_FW_PRESET_DIR, SCANSHADE_FW_SOURCE_PRESET_DIR};
+  for (const char* dir : dirs) {
     const fs::path p = fs::path(dir) / (name + ".toml");
     if (fs::exists(p)) return p.string();
   }
-  throw exit_with{exit_bad_input, "no preset \"" + name + "\" in " SCANSHADE_FW_PRESET_DIR};
+  std::set<std::string> known;
+  for (const char* dir : dirs) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".toml") known.insert(it->path().stem().string());
+  }
+  std::string list;
+  for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw exit_with{exit_bad_input, "no preset \"" + name + "\" in " SCANSHADE_FW_PRESET_DIR +
+                                      (known.empty() ? std::string(" (none installed)") : " (presets: " + list + ")")};
 }
 
 }  // namespace
@@ -430,7 +492,10 @@ int main(int argc, char** argv) {
     }
     if (!spi.empty()) cfg.spi.device = spi;
     if (speed) cfg.spi.pixel_hz = *speed;
-    if (!scene.empty()) cfg.scene = scene;
+    if (!scene.empty()) {
+      cfg.scene = scene;
+      cfg.scene_line = 0;  // the flag's scene: the scene loader names it
+    }
     if (frames) cfg.frames = static_cast<std::uint64_t>(*frames);
     if (first_frame) cfg.first_frame = static_cast<std::uint64_t>(*first_frame);
     if (rotation) cfg.panel.rotation = *rotation;
@@ -439,7 +504,11 @@ int main(int argc, char** argv) {
     if (overlap == "on") cfg.overlap = fw::overlap_mode::on;
     if (overlap == "off") cfg.overlap = fw::overlap_mode::off;
     fw::validate_config(cfg);
-    if (!replay_log.empty()) return replay(cfg, replay_log, replay_out, opt.json);
+    if (!replay_log.empty()) {
+      if (replay_out.empty() && !opt.json)
+        throw exit_with{exit_bad_input, "--replay needs --out FILE.png for the picture the glass would show (or --json for the counts alone)"};
+      return replay(cfg, replay_log, replay_out, opt.json);
+    }
     if (!replay_out.empty()) throw exit_with{exit_bad_input, "--out goes with --replay (frames: --display sim --out-dir DIR)"};
     if (!opt.out_dir.empty() && !cfg.simulate)
       throw exit_with{exit_bad_input, "--out-dir needs --display sim"};

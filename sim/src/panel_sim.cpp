@@ -1,5 +1,7 @@
 #include "scanshade/sim/panel_sim.hpp"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <string>
 #include <utility>
@@ -67,7 +69,12 @@ void panel_sim::clear_counters() {
 }
 
 void panel_sim::fault(std::string what) {
-  if (violations_.size() < 100) violations_.push_back(std::move(what));
+  ++fault_count_;
+  constexpr std::size_t kept = 100;
+  auto kind = std::find_if(fault_kinds_.begin(), fault_kinds_.end(), [&](const auto& k) { return k.first == what; });
+  if (kind != fault_kinds_.end()) ++kind->second;
+  else if (fault_kinds_.size() < kept) fault_kinds_.emplace_back(what, 1);
+  if (violations_.size() < kept) violations_.push_back(std::move(what));
 }
 
 hal::status panel_sim::set_reset(bool asserted) {

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scanshade/hal/dbi_bus.hpp"
@@ -67,8 +68,12 @@ class panel_sim final : public hal::dbi_link {
   // view_rgb565 as a PNG (8 bits per channel). Throws std::runtime_error.
   void write_png(const std::string& path, int rotation) const;
 
-  // Protocol and timing faults seen so far (empty when the stream is clean).
+  // Protocol and timing faults seen so far (empty when the stream is clean):
+  // the first 100 of them, and how many there were in all.
   const std::vector<std::string>& violations() const { return violations_; }
+  std::uint64_t fault_count() const { return fault_count_; }
+  // Each distinct fault message (the first 100 kinds) with how often it came, in the order first seen.
+  const std::vector<std::pair<std::string, std::uint64_t>>& fault_kinds() const { return fault_kinds_; }
 
   std::uint64_t command_bytes() const { return command_bytes_; }
   std::uint64_t pixel_bytes() const { return pixel_bytes_; }
@@ -91,6 +96,8 @@ class panel_sim final : public hal::dbi_link {
   panel_sim_config cfg_;
   std::vector<std::uint16_t> gram_;
   std::vector<std::string> violations_;
+  std::uint64_t fault_count_ = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> fault_kinds_;
 
   // Controller registers.
   bool sleeping_ = true, display_on_ = false, invert_ = false, backlight_ = false;
