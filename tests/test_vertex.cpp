@@ -168,6 +168,43 @@ TEST(Vertex, ProjectAndSnap) {
   EXPECT_NEAR(static_cast<double>(z), static_cast<double>(depth_far_raw), 2.0);
 }
 
+// The crossing's t is rounded to nearest whichever way the edge runs (in to
+// out or out to in). A vertex outside at 0 and inside at 2^30 in one channel
+// reads t back from the clip vertex. Before the fix the out-to-in edges
+// divided by a negative denominator: one Q30 unit low on x86-64, and t = 0 (the
+// clip vertex left outside the plane) in the portable 128-bit path of 32-bit
+// targets.
+TEST(Vertex, ClipCrossingRoundsToNearestBothWays) {
+  const camera cam = test_camera();
+  const std::int64_t one = std::int64_t{1} << 24;
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::int64_t> zd(-8 * one, -cam.near_q24 - 1);
+  int checked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    clip_vertex v[max_polygon_vertices]{}, scratch[max_polygon_vertices]{};
+    const std::int64_t pts[3][3] = {{0, 0, cam.near_q24 / 2 + (trial % 97) * 1009}, {one / 8, 0, zd(rng)},
+                                    {-one / 8, one / 8, zd(rng)}};
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) v[i].p[k] = pts[i][k];
+      v[i].rgb[0] = i == 0 ? 0 : (1 << 30);
+    }
+    const std::int64_t d0 = clip_distance(cam, v[0].p).d[0];
+    ASSERT_LT(d0, 0);
+    const std::uint32_t n = clip_polygon(cam, v, 3, scratch, 1u);
+    ASSERT_EQ(n, 4u);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (v[i].source != no_source) continue;
+      // which inside vertex the crossing lies towards: the one with the same x sign
+      const int j = v[i].p[0] > 0 ? 1 : 2;
+      const std::int64_t dj = clip_distance(cam, pts[j]).d[0];
+      const double exact = std::ldexp(1.0, 30) * static_cast<double>(-d0) / static_cast<double>(dj - d0);
+      EXPECT_LE(std::fabs(v[i].rgb[0] - exact), 0.5 + 1e-6) << "trial " << trial << " vertex " << i;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 4000);
+}
+
 TEST(Vertex, NearPlaneClipping) {
   const camera cam = test_camera();
   // a triangle with one vertex behind the eye and two in front

@@ -182,7 +182,10 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
       const std::int64_t dd = clip_distance(cam, d.p).d[pl];
       if (dc >= 0 && m < max_polygon_vertices) out[m++] = c;
       if ((dc >= 0) != (dd >= 0) && m < max_polygon_vertices) {
-        const std::int64_t t = mul_div_round(dc, q30_one, dc - dd);  // Q30 in [0, 1]
+        // t = dc / (dc - dd), Q30 in [0, 1], measured from c; numerator and
+        // denominator taken positive, as mul_div_round requires, for both
+        // directions of the edge
+        const std::int64_t t = dc >= 0 ? mul_div_round(dc, q30_one, dc - dd) : mul_div_round(-dc, q30_one, dd - dc);
         clip_vertex v{};
         for (int k = 0; k < 3; ++k) {
           v.p[k] = lerp_q30(c.p[k], d.p[k], t);

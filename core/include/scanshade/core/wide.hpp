@@ -36,7 +36,9 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   return neg ? -r : r;
 }
 
-// round(a * b / c) for c > 0, ties away from zero, saturated.
+// round(a * b / c) for c > 0 (a negative c is outside the contract: the
+// portable path below would read it as a huge unsigned divisor), ties away
+// from zero, saturated.
 constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_t c) {
   if (std::int64_t q = 0; detail::product_fits(a, b, q) && c < (std::int64_t{1} << 62)) {
     const std::int64_t m = q >> 63;  // 0 or -1: negate without a branch
