@@ -231,4 +231,7 @@ TEST(SimTool, ReachMessageNamesTheObject) {
   EXPECT_NE(r.err.find(" world units from the eye; the fixed-point range is 512\n"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.png"));
+  // nor a folder for frames
+  EXPECT_EQ(sim("render far.toml --frames 2 --out-dir frames", dir).status, 2);
+  EXPECT_FALSE(fs::exists(dir / "frames"));
 }

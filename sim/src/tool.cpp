@@ -95,13 +95,13 @@ render_outcome run_render(const render_args& a, std::ostream& out) {
     throw usage_error("--frames " + std::to_string(a.frames) + " needs --out-dir DIR (or --json, to time them)");
   if (a.repeat > 0 && a.frames > 1)
     throw usage_error("--repeat times one frame; with --frames " + std::to_string(a.frames) + " the frames themselves are timed");
-  // Every check before the first file or folder is made.
-  if (!a.out_dir.empty()) make_out_dir(a.out_dir);
   render_options opt;
   opt.format = a.pixel_format_name == "rgb888" ? pixel_format::rgb888 : pixel_format::rgb565;
   opt.band_lines = a.band_lines;
   opt.numeric = a.numeric;
-  frame_renderer renderer(scene, opt);
+  frame_renderer renderer(scene, opt);  // the fixed-point range checks (input_error)
+  // Every check before the first file or folder is made.
+  if (!a.out_dir.empty()) make_out_dir(a.out_dir);
 
   render_outcome done;
   const bool progress = isatty(fileno(stderr)) && a.frames > 1;
