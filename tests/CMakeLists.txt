@@ -23,10 +23,19 @@ scanshade_add_test(test_firmware_config test_firmware_config.cpp LIBS scanshade_
 scanshade_add_test(test_firmware_run test_firmware_run.cpp LIBS scanshade_panel_sim scanshade_hal scanshade_render scanshade_scene)
 scanshade_add_test(test_panel_sim_scenes test_panel_sim_scenes.cpp LIBS scanshade_panel_sim scanshade_render scanshade_scene)
 scanshade_add_test(test_facing test_facing.cpp LIBS scanshade_reference scanshade_render scanshade_scene)
-scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
-# the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
-set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
-scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
+# test_fixed and test_math check against exact 128-bit references
+# (wide_reference.hpp), which a 32-bit target (armhf) has no __int128 for.
+include(CheckCXXSourceCompiles)
+check_cxx_source_compiles("__extension__ typedef __int128 i128; int main() { i128 x = 1; return static_cast<int>(x - 1); }"
+  SCANSHADE_HAVE_INT128)
+if(SCANSHADE_HAVE_INT128)
+  scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
+  # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
+  set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
+  scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
+else()
+  message(STATUS "no __int128: test_fixed and test_math (128-bit references) are not built")
+endif()
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)
 scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference scanshade_scene)
