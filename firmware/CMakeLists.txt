@@ -38,5 +38,5 @@ configure_file(scanshade-fw.service.in ${CMAKE_CURRENT_BINARY_DIR}/scanshade-fw.
 set(SCANSHADE_SYSTEMD_UNIT_DIR "lib/systemd/system" CACHE STRING
   "where the systemd unit goes, relative to the install prefix")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scanshade-fw.service DESTINATION ${SCANSHADE_SYSTEMD_UNIT_DIR})
-install(FILES presets/st7789-240x240-hat.toml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/scanshade
+install(FILES presets/st7789-240x240-hat.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/scanshade
   RENAME scanshade-fw.toml.example)
