@@ -1,22 +1,52 @@
 #!/usr/bin/env bash
 # Builds and runs every test: the CI preset (warnings as errors), then the
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
-# (trapping on signed overflow). Installs missing Debian packages first.
+# (trapping on signed overflow), the fuzzers briefly, the firmware against a
+# real kernel under qemu (scripts/kernel-vm-test.sh), and the amd64 package
+# installed in a clean Debian 12 root (scripts/package-test.sh); with
+# SCANSHADE_CROSS=1 also the arm64/armhf cross builds (scripts/cross-test.sh).
+# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,PACKAGE,KERNEL_VM}=1
+# leave a part out. Prints each part's wall time at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 jobs=$(nproc)
+times=()
+t=$(date +%s)
+lap() { times+=("$1 $(($(date +%s) - t)) s"); t=$(date +%s); }
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
 ctest --preset ci -j"$jobs"
 # The libgpiod v2 backend, which Debian 12 cannot build, against the 2.x header.
 bash scripts/check-gpiod-v2.sh
+lap ci
 if [ "${SCANSHADE_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --preset sanitize >/dev/null
   cmake --build --preset sanitize -j"$jobs"
   ctest --preset sanitize -j"$jobs"
+  lap sanitize
 fi
 # libFuzzer targets of the scene and OBJ loaders, briefly (scripts/fuzz.sh).
 if [ "${SCANSHADE_SKIP_FUZZ:-0}" != 1 ]; then
   FUZZ_SECONDS=30 bash scripts/fuzz.sh
+  lap fuzz
 fi
+# spidev + libgpiod against a real kernel, with the CI build's firmware; the
+# kernel packages and modules are cached in SCANSHADE_KVM_DIR.
+if [ "${SCANSHADE_SKIP_KERNEL_VM:-0}" != 1 ]; then
+  SCANSHADE_FW=$(pwd)/build/ci/firmware/scanshade-fw \
+    SCANSHADE_KVM_DIR=${SCANSHADE_KVM_DIR:-/var/cache/scanshade-kvm} bash scripts/kernel-vm-test.sh
+  lap kernel-vm
+fi
+# The arm64/armhf cross builds under qemu-user: opt-in (SCANSHADE_CROSS=1)
+# until scanshade-fw's band pipeline (--overlap on) stops hanging under
+# qemu-aarch64 (FirmwareRun tests; with --overlap off it finishes).
+if [ "${SCANSHADE_CROSS:-0}" = 1 ]; then
+  bash scripts/cross-test.sh
+  lap cross
+fi
+if [ "${SCANSHADE_SKIP_PACKAGE:-0}" != 1 ]; then
+  bash scripts/package-test.sh
+  lap package
+fi
+(IFS=,; echo "test.sh: wall time per part: ${times[*]}" >&2)
