@@ -40,9 +40,10 @@ std::vector<std::uint16_t> render565(const sim::quantised_scene& q) {
   std::vector<core::transformed_vertex> tv(1);
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> pr(q.total_polygons());
+  std::vector<core::polygon_setup> setups(pr.size());
   std::vector<std::uint32_t> entries(pr.size()), starts(2);
   core::frame_memory mem{tv.data(), 1, sv.data(), static_cast<std::uint32_t>(sv.size()), pr.data(),
-                         static_cast<std::uint32_t>(pr.size()), entries.data(), static_cast<std::uint32_t>(entries.size()),
+                         static_cast<std::uint32_t>(pr.size()), setups.data(), entries.data(), static_cast<std::uint32_t>(entries.size()),
                          starts.data(), 1};
   core::frame_stats st{};
   const core::frame_geometry geo = core::build_frame<F>(sc, 0, mem, 0, st);

@@ -14,6 +14,7 @@ struct frame_renderer::impl {
   std::vector<core::transformed_vertex> vertices;
   std::vector<core::screen_vertex> screen_vertices;
   std::vector<core::polygon_record> polygons;
+  std::vector<core::polygon_setup> setups;
   std::vector<std::uint32_t> bin_entries, bin_starts;
   std::vector<std::uint16_t> color565, depth;
   std::vector<std::uint8_t> color888;
@@ -31,6 +32,7 @@ struct frame_renderer::impl {
     vertices.resize(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
     screen_vertices.resize(q.total_face_vertices());
     polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
+    setups.resize(polygons.size());
     bin_entries.resize(static_cast<std::size_t>(polygons.size()) * bands);
     bin_starts.resize(bands + 1);
     const auto pixels = static_cast<std::size_t>(s.out.width) * static_cast<std::size_t>(band_lines);
@@ -39,7 +41,7 @@ struct frame_renderer::impl {
     else color888.resize(3 * pixels);
     mem = {vertices.data(), static_cast<std::uint32_t>(vertices.size()),
            screen_vertices.data(), static_cast<std::uint32_t>(screen_vertices.size()),
-           polygons.data(), static_cast<std::uint32_t>(polygons.size()),
+           polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(),
            bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()),
            bin_starts.data(), bands};
   }

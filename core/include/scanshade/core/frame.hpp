@@ -1,7 +1,7 @@
 // What one frame's stages hand each other, all in caller-owned memory:
 // transform -> clip -> set-up -> bins per band -> spans. Sizes are computed
-// by the caller from the scene (see frame_capacity); the stages never write
-// past them, and count what they had to drop.
+// by the caller from the scene (sim/src/frame_renderer.cpp); the stages never
+// write past them, and count what they had to drop.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +41,8 @@ struct polygon_record {
   bool drawn;                  // set by the raster stage when a pixel was covered
 };
 
+struct polygon_setup;  // setup.hpp
+
 // Per mesh vertex, per frame.
 struct transformed_vertex {
   std::int64_t p[3];     // eye space, Q24
@@ -59,6 +61,7 @@ struct frame_memory {
   std::uint32_t screen_vertex_capacity;
   polygon_record* polygons;
   std::uint32_t polygon_capacity;
+  polygon_setup* setups;               // one per polygon record (polygon_capacity)
   std::uint32_t* bin_entries;          // polygon indices, grouped by band
   std::uint32_t bin_entry_capacity;
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries

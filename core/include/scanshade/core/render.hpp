@@ -1,6 +1,7 @@
 // One frame, stage by stage: transform -> clip -> set-up -> bins per band ->
-// spans -> shade -> pack. build_frame runs the vertex stage and bins the
-// polygons; render_band fills one band of rows. Everything lives in caller
+// spans -> shade -> pack. build_frame runs the vertex stage, sets up each
+// polygon once (setup.hpp) and bins the polygons; render_band fills one band
+// of rows, stepping the stored set-ups (raster.hpp). Everything lives in caller
 // memory; nothing allocates.
 #pragma once
 
@@ -12,6 +13,7 @@
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/raster.hpp"
 #include "scanshade/core/scene.hpp"
+#include "scanshade/core/setup.hpp"
 #include "scanshade/core/vertex.hpp"
 
 namespace scanshade::core {
@@ -272,6 +274,13 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) detail::emit_object<F>(sc, oi, frame, mem, em);
   if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
 
+  // set-up, once per polygon per frame (not per band) for the polygons that reach the frame's rows
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+    const polygon_record& r = mem.polygons[i];
+    if (r.row_max < 0 || r.row_min >= static_cast<std::int32_t>(height)) mem.setups[i].k = kernel::none;
+    else setup_polygon<F>(mem.setups[i], r, sc, mem.screen_vertices);
+  }
+
   // bins per band: counting sort of polygon indices by the bands they touch
   if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
   std::uint32_t* starts = mem.bin_starts;
@@ -360,8 +369,9 @@ inline void render_band(const scene& sc, frame_memory& mem, const frame_geometry
   if (band >= geo.band_count) return;
   const raster_context ctx{&sc, target, &stats};
   for (std::uint32_t e = mem.bin_starts[band]; e < mem.bin_starts[band + 1]; ++e) {
-    polygon_record& pr = mem.polygons[mem.bin_entries[e]];
-    const std::uint64_t covered = raster_polygon<F>(ctx, pr, mem.screen_vertices);
+    const std::uint32_t i = mem.bin_entries[e];
+    polygon_record& pr = mem.polygons[i];
+    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[i], mem.screen_vertices);
     if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
   }
 }

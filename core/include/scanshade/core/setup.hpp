@@ -1,0 +1,415 @@
+// Set-up: once per polygon per frame, everything the raster stage needs that
+// costs a division or a wide product, stored in caller memory (one
+// polygon_setup per polygon record): the kernel that draws the polygon, its
+// rows, and either a triangle's planes and exact edges or a convex polygon's
+// edge chains. A band's walker only advances the stored edges to its first
+// row (cover_jump, edge_jump: O(1) per edge, exact) and steps.
+//
+// Coverage is exact: the crossing of an edge with a row's sample line is an
+// integer quotient and remainder (no rounding), so the top-left rule holds on
+// the snapped vertices and polygons sharing an edge cover each pixel once.
+//
+// A triangle's attributes are planes over the pixel grid, set up with one
+// reciprocal of its area,
+//
+//   A(px, py) = c + gx px + gy py   (pixel centre (px, py), edge precision)
+//
+// Any other convex polygon keeps the seed's scan-line interpolation: the
+// attributes are stepped down the left and right edges (A' = A + dA per scan
+// line) and each span interpolates between its two crossings,
+//
+//   I_p = (x_5 - x_p)/(x_5 - x_4) I_4 + (x_p - x_4)/(x_5 - x_4) I_5
+#pragma once
+
+#include <cstdint>
+
+#include "scanshade/core/features.hpp"
+#include "scanshade/core/frame.hpp"
+#include "scanshade/core/illumination.hpp"
+#include "scanshade/core/scene.hpp"
+#include "scanshade/core/vertex.hpp"
+#include "scanshade/core/wide.hpp"
+
+namespace scanshade::core {
+
+inline constexpr int edge_extra_bits = 16;  // attributes down edges carry 16 bits below their own format
+inline constexpr int max_attributes = 7;
+inline constexpr int depth_span_bits = 15;  // depth along spans: Q15 in int32, 0..65535
+
+// Which attributes a polygon interpolates.
+struct attribute_set {
+  int count;          // 1 + ...
+  bool rgb;           // [1..3] intensities (Q16)
+  bool position;      // [4..6] eye position (Q24)
+};
+
+constexpr std::int64_t attribute(const screen_vertex& v, const attribute_set& s, int k) {
+  if (k == 0) return static_cast<std::int64_t>(v.z);
+  if (s.rgb) return v.rgb[k - 1];
+  if (k <= 3) return k == 1 ? v.n.x : (k == 2 ? v.n.y : v.n.z);
+  return v.p[k - 4];
+}
+
+constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc, const features& f) {
+  attribute_set s{1, false, false};
+  if (pr.mode == shading::gouraud || (pr.mode == shading::phong && !pr.lit)) { s.rgb = true; s.count = 4; }
+  else if (pr.mode == shading::phong) {
+    s.count = 4;  // [1..3] normal (Q30)
+    bool need_pos = false;
+    if (f.local_viewer && sc.cam.local_viewer) need_pos = true;
+    if (f.point)
+      for (std::uint32_t i = 0; i < sc.light_count; ++i) need_pos = need_pos || sc.lights[i].kind == light_kind::point;
+    if (need_pos) { s.position = true; s.count = 7; }
+  }
+  return s;
+}
+
+// An edge's exact crossing, stepped row by row: q = ceil((X - 8) / 16), X
+// the crossing in 1/16 px, tracked as a floor with remainder r so that each
+// row adds sq or sq + 1 to the first pixel.
+struct edge_cover {
+  std::int64_t q, r, den, sq, sr;
+};
+
+[[gnu::always_inline]] inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
+                                               std::int32_t yc) {
+  const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
+  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  e.den = dy * subpixel_one;
+  // ceil(n / den) = floor((n + den - 1) / den)
+  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
+  e.q = div_floor(n, e.den);
+  e.r = n - e.q * e.den;
+  const std::int64_t step = dxs * subpixel_one;
+  e.sq = div_floor(step, e.den);
+  e.sr = step - e.sq * e.den;
+}
+
+// one row down: the first pixel moves by sq or sq + 1; the carry is data
+// (it alternates along a slanted edge), so no branch
+[[gnu::always_inline]] inline std::int64_t cover_step(edge_cover& e) {
+  e.r += e.sr;
+  const std::int64_t c = e.r >= e.den ? 1 : 0;
+  e.r -= e.den & -c;
+  e.q += e.sq + c;
+  return c;  // 1 when the first pixel moved by sq + 1
+}
+
+// k rows down (or up, k < 0) at once: the same integers as k cover_steps
+// (the numerator of q grows by k (sq den + sr)), one division when k != 0.
+[[gnu::always_inline]] inline void cover_jump(edge_cover& e, std::int64_t k) {
+  if (k == 0) return;
+  const std::int64_t r = e.r + k * e.sr;  // |k| < 2^14, sr < den < 2^22
+  const std::int64_t c = div_floor(r, e.den);
+  e.q += k * e.sq + c;
+  e.r = r - c * e.den;
+}
+
+// An edge with its Q32 crossing and attributes stepped down it (polygons with
+// more than three vertices interpolate between their two crossings).
+struct edge_walk {
+  edge_cover c;
+  std::int64_t x, dx;  // crossing in Q32 pixels (for interpolation only)
+  std::int64_t a[max_attributes], da[max_attributes];
+};
+
+inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
+                       const attribute_set& s) {
+  cover_start(e.c, va, vb, yc);
+  const std::int64_t dy = std::int64_t{vb.y} - va.y;
+  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  const std::int64_t ty = std::int64_t{yc} - va.y;
+  e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
+  e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
+  for (int k = 0; k < s.count; ++k) {
+    const std::int64_t a0 = attribute(va, s, k) << edge_extra_bits;
+    const std::int64_t d = (attribute(vb, s, k) << edge_extra_bits) - a0;
+    e.a[k] = a0 + mul_div_round(d, ty, dy);
+    e.da[k] = mul_div_round(d, subpixel_one, dy);
+  }
+}
+
+template <int K>
+[[gnu::always_inline]] inline void edge_step(edge_walk& e) {
+  cover_step(e.c);
+  e.x += e.dx;
+  for (int k = 0; k < K; ++k) e.a[k] += e.da[k];
+}
+
+// k edge_steps at once (the attributes only add, so exactly).
+template <int K>
+[[gnu::always_inline]] inline void edge_jump(edge_walk& e, std::int64_t k) {
+  if (k == 0) return;
+  cover_jump(e.c, k);
+  e.x += k * e.dx;
+  for (int j = 0; j < K; ++j) e.a[j] += k * e.da[j];
+}
+
+// Per-pixel steps in the inner loops' own formats, derived from the
+// gradients once per triangle (or once per span of a longer polygon).
+struct span_steps {
+  std::int32_t dz;     // depth, Q15
+  std::int32_t dc[3];  // intensities, Q(span_bits)
+};
+
+template <features F, int K>
+constexpr span_steps inner_steps(const std::int64_t* g, bool rgb) {
+  span_steps st{};
+  st.dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[0], edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
+  if (K >= 4 && rgb) {
+    constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
+    for (int k = 0; k < 3; ++k)
+      st.dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
+  }
+  return st;
+}
+
+namespace detail {
+
+struct triangle_frame {
+  std::int64_t dx1, dy1, dx2, dy2, cross, inv, sign, cabs;
+  std::int32_t ax, ay;
+};
+
+// The frame of triangle (a, b, c) for plane_of; false when a vertex is 2^16
+// (4096 px) or more from the origin, outside the bounds the planes are proved
+// for. cross (twice the signed area, 1/256 px^2; > 0: b is right of a-c) may
+// be 0, and then nothing else is set.
+//
+// Bounds (else the triangle is drawn as a convex polygon): vertex
+// coordinates below 2^16 in magnitude, so differences are below 2^17 and the
+// doubled area below 2^35; attributes below 2^35 (depth raw 2^32,
+// intensities Q16 2^24, normals Q30, positions Q24 below 2^33). Then the
+// numerators d1 dy2 - d2 dy1 stay below 2^53, and the gradients are checked
+// below 2^44 per pixel, so c (< 2^61), c + gy row and gx x0 (rows and columns
+// below 2^12) fit int64. inv = 2^62 / |area2| has at least 27 significant
+// bits; a gradient's relative error 2^-27 over the triangle moves a value by
+// less than 2^-8 of its unit, and the values at covered pixel centres, convex
+// combinations of the vertex values, stay in range.
+[[gnu::always_inline]] constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
+  constexpr std::int32_t lim = std::int32_t{1} << 16;
+  auto small = [](std::int32_t q) { return q < lim && q > -lim; };
+  if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
+  f = {std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x, std::int64_t{c.y} - a.y, 0, 0, 1, 0, a.x, a.y};
+  f.cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
+  if (f.cross == 0) return true;
+  f.sign = f.cross < 0 ? -1 : 1;
+  f.cabs = f.cross < 0 ? -f.cross : f.cross;
+  f.inv = (std::int64_t{1} << 62) / f.cabs;
+  return true;
+}
+
+// A gradient is n 2^20 / area2 per pixel (16 extra bits, 16 subpixels): below
+// 2^44 exactly when |n| < 2^24 |area2|. Checked on n, before any product that
+// a larger gradient would overflow.
+constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
+  const std::int64_t lim = cabs << 24;  // cabs < 2^35
+  return n < lim && n > -lim;
+}
+
+// One attribute's plane: c, gx, gy at edge precision; false when a gradient
+// is outside the bounds above.
+[[gnu::always_inline]] constexpr bool plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc,
+                                              std::int64_t& c, std::int64_t& gx, std::int64_t& gy) {
+  constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
+  const std::int64_t d1 = vb - va, d2 = vc - va;
+  const std::int64_t nx = f.sign * (d1 * f.dy2 - d2 * f.dy1), ny = f.sign * (f.dx1 * d2 - f.dx2 * d1);  // < 2^53
+  if (!(gradient_fits(nx, f.cabs) && gradient_fits(ny, f.cabs))) return false;
+  gx = mul_shift_half_up(nx, f.inv, to_px);
+  gy = mul_shift_half_up(ny, f.inv, to_px);
+  // pixel (px, py) samples (16 px + 8, 16 py + 8)
+  c = (va << edge_extra_bits) -
+      ((gx * (std::int64_t{f.ax} - sample_offset) + gy * (std::int64_t{f.ay} - sample_offset) + subpixel_one / 2) >>
+       subpixel_bits);
+  return true;
+}
+
+}  // namespace detail
+
+// Which loop draws a polygon, chosen once at set-up (see draw_polygon in
+// raster.hpp, the one place that maps a kernel to its loop).
+enum class kernel : std::uint8_t {
+  none,              // covers no pixel
+  triangle_565,      // Gouraud triangle, RGB565 + depth, no dither: planes z, r, g, b
+  triangle_565_flat, // flat triangle, RGB565 + depth, no dither: the depth plane and one packed pixel
+  triangle,          // any other triangle: planes of its attribute set (count 1, 4 or 7)
+  convex_565,        // Gouraud convex polygon, RGB565 + depth, no dither: edge-stepped attributes
+  convex,            // any other convex polygon (or a triangle outside the planes' bounds)
+  concave,           // made concave by snapping: cut into ears per band (rare)
+};
+
+// A triangle sorted by y (a top, b middle, c bottom): rows row_top..row_bottom
+// have sample lines in [a.y, c.y), rows up to row_b are above b. The long edge
+// a-c and the short chain's edges a-b (from row_top) and b-c (from row_b + 1),
+// positioned at those rows; the planes of the attributes.
+struct triangle_setup {
+  std::int32_t row_top, row_b, row_bottom;
+  bool long_left;  // b is right of a-c: the long edge is the left one
+  edge_cover lng, upper, lower;
+  std::int64_t c[max_attributes], gx[max_attributes], gy[max_attributes];
+  span_steps steps;
+};
+
+// A convex polygon: its vertices (deduplicated, as indices from the record's
+// first vertex), and the left and right chains, each on one edge at one row.
+// A band's walker continues the chains from where they are (the previous
+// band left them there) or repositions them; either way each edge starts at
+// the first row whose sample line reaches it, as a whole-frame walk would.
+struct edge_chain {
+  std::uint8_t cur, next;
+  std::int32_t row;  // the row e is positioned at
+  edge_walk e;
+};
+struct convex_setup {
+  std::int32_t row_top, row_bottom;
+  std::uint8_t n, top, bottom;
+  bool forward_is_right;  // area2 > 0: walking forward from the top follows the right chain
+  edge_chain left, right;
+  std::uint8_t order[max_polygon_vertices];
+};
+
+struct polygon_setup {
+  kernel k;
+  attribute_set attributes;
+  union {
+    triangle_setup tri;
+    convex_setup poly;
+  };
+};
+
+// The RGB565 + depth kernels serve this build (the 8-lane spans need 16 or
+// more span bits) and, without dither, this scene.
+template <features F>
+constexpr bool lean_target() {
+  return is_rgb565(F.format) && F.depth_test && F.span_bits >= 16;
+}
+template <features F>
+constexpr bool lean_565(const scene& sc) {
+  return lean_target<F>() && !(F.dither && sc.out.dither);
+}
+
+// The rows whose sample lines lie in [y_lo, y_hi): first and last.
+constexpr std::int32_t first_row(std::int32_t y_lo) { return static_cast<std::int32_t>(first_row_from(y_lo)); }
+constexpr std::int32_t last_row(std::int32_t y_hi) { return static_cast<std::int32_t>(first_row_from(y_hi)) - 1; }
+
+namespace detail {
+
+// The rows a walk starts from: the frame's first row or the polygon's.
+constexpr std::int32_t start_row(std::int32_t row_top) { return row_top < 0 ? 0 : row_top; }
+
+inline std::uint8_t chain_step(std::uint8_t i, int dir, std::uint8_t n) {
+  return static_cast<std::uint8_t>(dir > 0 ? (i + 1 == n ? 0 : i + 1) : (i == 0 ? n - 1 : i - 1));
+}
+
+inline void setup_convex(polygon_setup& ps, const screen_vertex* base, const std::uint8_t* order, std::uint32_t n,
+                         std::int64_t area2, bool lean) {
+  convex_setup& cs = ps.poly;
+  cs.n = static_cast<std::uint8_t>(n);
+  cs.top = 0;
+  cs.bottom = 0;
+  for (std::uint32_t i = 0; i < n; ++i) cs.order[i] = order[i];
+  for (std::uint32_t i = 1; i < n; ++i) {
+    if (base[order[i]].y < base[order[cs.top]].y) cs.top = static_cast<std::uint8_t>(i);
+    if (base[order[i]].y > base[order[cs.bottom]].y) cs.bottom = static_cast<std::uint8_t>(i);
+  }
+  cs.row_top = first_row(base[order[cs.top]].y);
+  cs.row_bottom = last_row(base[order[cs.bottom]].y);
+  cs.forward_is_right = area2 > 0;
+  if (cs.row_top > cs.row_bottom) { ps.k = kernel::none; return; }
+  // the chains start on no edge (next == cur): the walker positions them
+  cs.left = edge_chain{cs.top, cs.top, 0, {}};
+  cs.right = edge_chain{cs.top, cs.top, 0, {}};
+  ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;
+}
+
+}  // namespace detail
+
+// Sets up a triangle (vertices in any order, area2 its doubled signed area,
+// not 0): planes when its coordinates and gradients are inside their bounds,
+// else the convex polygon walk. `lean`: the RGB565 kernels may draw it
+// (lean_565): the Gouraud one when it interpolates intensities, the flat one
+// for a flat triangle.
+template <features F>
+inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const screen_vertex* base,
+                           const std::uint8_t* order, std::int64_t area2, bool lean) {
+  const screen_vertex* v[3] = {&base[order[0]], &base[order[1]], &base[order[2]]};
+  std::uint32_t top = 0, bottom = 0;
+  for (std::uint32_t i = 1; i < 3; ++i) {
+    if (v[i]->y < v[top]->y) top = i;
+    if (v[i]->y >= v[bottom]->y) bottom = i;
+  }
+  if (top == bottom) { ps.k = kernel::none; return; }
+  const screen_vertex& a = *v[top];
+  const screen_vertex& b = *v[3 - top - bottom];
+  const screen_vertex& c = *v[bottom];
+  triangle_setup& ts = ps.tri;
+  ts.row_top = first_row(a.y);
+  ts.row_bottom = last_row(c.y);
+  if (ts.row_top > ts.row_bottom) { ps.k = kernel::none; return; }
+  detail::triangle_frame f{};
+  bool ok = detail::frame_of(a, b, c, f) && f.cross != 0;
+  const attribute_set& s = ps.attributes;
+  for (int k = 0; k < max_attributes; ++k) ts.c[k] = ts.gx[k] = ts.gy[k] = 0;
+  for (int k = 0; k < s.count && ok; ++k)
+    ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
+  if (!ok) { detail::setup_convex(ps, base, order, 3, area2, lean); return; }
+  ts.steps = inner_steps<F, max_attributes>(ts.gx, s.rgb);
+  ts.long_left = f.cross > 0;
+  ts.row_b = last_row(b.y);
+  cover_start(ts.lng, a, c, sample_line(ts.row_top));
+  // an edge without rows (a-b or b-c horizontal, or between two sample lines) is never walked
+  ts.upper = ts.lower = edge_cover{};
+  if (ts.row_top <= ts.row_b) cover_start(ts.upper, a, b, sample_line(ts.row_top));
+  if (ts.row_b < ts.row_bottom) cover_start(ts.lower, b, c, sample_line(ts.row_b + 1));
+  if (lean && s.rgb) ps.k = kernel::triangle_565;
+  else if (lean && pr.mode == shading::flat) ps.k = kernel::triangle_565_flat;
+  else ps.k = kernel::triangle;
+}
+
+// Sets up one polygon record: vertices that repeat their predecessor are
+// dropped, a polygon without area draws nothing, a convex one gets its
+// kernel, one that snapping made concave is cut into ears when drawn.
+template <features F>
+inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
+  ps.k = kernel::none;
+  ps.attributes = attributes_for(pr, sc, F);
+  const screen_vertex* base = sv + pr.first_vertex;
+  const bool lean = lean_565<F>(sc);
+  std::uint8_t order[max_polygon_vertices];
+  if (pr.count == 3) {
+    // a triangle is convex; repeated vertices leave it without area
+    order[0] = 0; order[1] = 1; order[2] = 2;
+    const std::int64_t a2 = cross3(base[0], base[1], base[2]);
+    if (a2 != 0) setup_triangle<F>(ps, pr, base, order, a2, lean);
+    return;
+  }
+  std::uint32_t n = 0;
+  for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
+    const screen_vertex& p = base[i];
+    if (n > 0 && p.x == base[order[n - 1]].x && p.y == base[order[n - 1]].y) continue;
+    order[n++] = static_cast<std::uint8_t>(i);
+  }
+  while (n > 1 && base[order[0]].x == base[order[n - 1]].x && base[order[0]].y == base[order[n - 1]].y) --n;
+  if (n < 3) return;
+  std::int64_t area2 = 0;
+  for (std::uint32_t i = 0, j = n - 1; i < n; j = i++) {
+    const screen_vertex& p = base[order[j]];
+    const screen_vertex& q = base[order[i]];
+    area2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+  }
+  if (area2 == 0) return;
+  bool convex = true;
+  for (std::uint32_t i = 0; i < n && convex; ++i) {
+    const std::uint32_t i1 = i + 1 < n ? i + 1 : i + 1 - n, i2 = i + 2 < n ? i + 2 : i + 2 - n;
+    const std::int64_t c = cross3(base[order[i]], base[order[i1]], base[order[i2]]);
+    if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
+  }
+  if (!convex) {
+    ps.k = kernel::concave;
+    return;
+  }
+  if (n == 3) setup_triangle<F>(ps, pr, base, order, area2, lean);
+  else detail::setup_convex(ps, base, order, n, area2, lean);
+}
+
+}  // namespace scanshade::core
