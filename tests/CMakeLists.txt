@@ -26,6 +26,7 @@ scanshade_add_test(test_facing test_facing.cpp LIBS scanshade_reference scanshad
 scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
 # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
 set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
+scanshade_add_test(test_kernels test_kernels.cpp LIBS scanshade_core)
 scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)

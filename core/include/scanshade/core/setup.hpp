@@ -349,7 +349,7 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
   detail::triangle_frame f{};
   bool ok = detail::frame_of(a, b, c, f) && f.cross != 0;
   const attribute_set& s = ps.attributes;
-  for (int k = 0; k < max_attributes; ++k) ts.c[k] = ts.gx[k] = ts.gy[k] = 0;
+  // the planes past s.count are never read
   for (int k = 0; k < s.count && ok; ++k)
     ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
   if (!ok) { detail::setup_convex(ps, base, order, 3, area2, lean); return; }
