@@ -180,18 +180,36 @@ constexpr bool band_rows(const band_target& t, std::int32_t top, std::int32_t bo
 }
 
 // A triangle's edges at the band's first row: the long edge a-c, and a-b
-// above the middle vertex or b-c from it down.
+// above the middle vertex or b-c from it down (no division when the previous
+// band left them there).
 [[gnu::always_inline]] inline void triangle_edges_at(const triangle_setup& ts, std::int64_t row0, edge_cover& lng,
                                                      edge_cover& sht) {
   lng = ts.lng;
-  cover_jump(lng, row0 - ts.row_top);
+  cover_jump(lng, row0 - ts.lng_row);
   if (row0 <= ts.row_b) {
     sht = ts.upper;
-    cover_jump(sht, row0 - ts.row_top);
+    cover_jump(sht, row0 - ts.upper_row);
   } else {
     sht = ts.lower;
-    cover_jump(sht, row0 - (ts.row_b + 1));
+    cover_jump(sht, row0 - ts.lower_row);
   }
+}
+
+// b-c at its first row, row_b + 1.
+[[gnu::always_inline]] inline edge_cover triangle_lower(const triangle_setup& ts) {
+  edge_cover e = ts.lower;
+  cover_jump(e, ts.row_b + 1 - ts.lower_row);
+  return e;
+}
+
+// Leaves the edges, stepped past the band's last row row1, for the next band.
+[[gnu::always_inline]] inline void triangle_edges_leave(triangle_setup& ts, std::int64_t row1, const edge_cover& lng,
+                                                        const edge_cover& sht) {
+  const auto next = static_cast<std::int32_t>(row1 + 1);
+  ts.lng = lng;
+  ts.lng_row = next;
+  if (row1 <= ts.row_b) { ts.upper = sht; ts.upper_row = next; }
+  else { ts.lower = sht; ts.lower_row = next; }
 }
 
 constexpr std::uint16_t flat_pixel_of(const polygon_record& pr) {
@@ -206,7 +224,7 @@ constexpr std::uint16_t flat_pixel_of(const polygon_record& pr) {
 // flat (the depth plane and one packed pixel), every value a named scalar so
 // that it stays in registers.
 template <features F, bool Gouraud>
-inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_record& pr, const triangle_setup& ts) {
+inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_record& pr, triangle_setup& ts) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -335,7 +353,7 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
     }
     if (row > row1) return;
     if (row != row0) {
-      sht = ts.lower;  // positioned at row_b + 1, this row
+      sht = detail::triangle_lower(ts);  // at row_b + 1, this row
       if constexpr (!LongLeft) left_from(sht, row);
     }
     for (; row <= row1; ++row) {
@@ -343,6 +361,7 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
     }
   };
   if (ts.long_left) walk.template operator()<true>(); else walk.template operator()<false>();
+  detail::triangle_edges_leave(ts, row1, lng, sht);
   if constexpr (F.span_lanes > 1) written += lane_count.sum();
   ctx.stats->pixels_shaded += written;
   return cov;
@@ -353,7 +372,7 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
 // triangle (nothing accumulates down an edge), and the span steps gx.
 template <features F, int K>
 inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                   const triangle_setup& ts) {
+                                   triangle_setup& ts) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -367,7 +386,7 @@ inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_reco
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   for (std::int64_t row = row0; row <= row1; ++row) {
-    if (row == ts.row_b + 1 && row != row0) sht = ts.lower;
+    if (row == ts.row_b + 1 && row != row0) sht = detail::triangle_lower(ts);
     const std::int64_t il = le.q, ir = re.q - 1;
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;
@@ -384,6 +403,7 @@ inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_reco
     cover_step(le);
     cover_step(re);
   }
+  detail::triangle_edges_leave(ts, row1, lng, sht);
   return covered;
 }
 
@@ -414,6 +434,7 @@ inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const scre
   if (moved) {
     const std::int32_t from = first_row(vert(ch.cur).y), start = start_row(cs.row_top);
     ch.row = from > start ? from : start;
+    ch.y_end = vert(ch.next).y;
     edge_start(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
   }
   edge_jump<K>(ch.e, row - ch.row);
@@ -445,8 +466,12 @@ inline std::uint64_t draw_convex(const raster_context& ctx, const polygon_record
   [[maybe_unused]] lanes::steps ls;
   [[maybe_unused]] lanes::span_start lss{};
   [[maybe_unused]] std::uint64_t written = 0;
+  // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
+  if (!detail::chain_to<K>(left, ldir, cs, base, s, row0) || !detail::chain_to<K>(right, -ldir, cs, base, s, row0)) return 0;
   for (std::int64_t row = row0; row <= row1; ++row) {
-    if (!detail::chain_to<K>(left, ldir, cs, base, s, row) || !detail::chain_to<K>(right, -ldir, cs, base, s, row)) break;
+    const std::int32_t yc = sample_line(row);
+    if (yc >= left.y_end && !detail::chain_to<K>(left, ldir, cs, base, s, row)) break;
+    if (yc >= right.y_end && !detail::chain_to<K>(right, -ldir, cs, base, s, row)) break;
     const std::int64_t il = left.e.c.q;
     const std::int64_t ir = right.e.c.q - 1;
     std::int64_t x0 = il < 0 ? 0 : il;

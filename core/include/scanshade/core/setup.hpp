@@ -240,12 +240,14 @@ enum class kernel : std::uint8_t {
 
 // A triangle sorted by y (a top, b middle, c bottom): rows row_top..row_bottom
 // have sample lines in [a.y, c.y), rows up to row_b are above b. The long edge
-// a-c and the short chain's edges a-b (from row_top) and b-c (from row_b + 1),
-// positioned at those rows; the planes of the attributes.
+// a-c and the short chain's edges a-b and b-c, each positioned at a row (set
+// up at the edge's first row; a band leaves them where the next band starts);
+// the planes of the attributes.
 struct triangle_setup {
   std::int32_t row_top, row_b, row_bottom;
   bool long_left;  // b is right of a-c: the long edge is the left one
   edge_cover lng, upper, lower;
+  std::int32_t lng_row, upper_row, lower_row;
   std::int64_t c[max_attributes], gx[max_attributes], gy[max_attributes];
   span_steps steps;
 };
@@ -257,7 +259,8 @@ struct triangle_setup {
 // the first row whose sample line reaches it, as a whole-frame walk would.
 struct edge_chain {
   std::uint8_t cur, next;
-  std::int32_t row;  // the row e is positioned at
+  std::int32_t row;    // the row e is positioned at
+  std::int32_t y_end;  // the edge's lower end (1/16 px): a row whose sample line reaches it moves the chain on
   edge_walk e;
 };
 struct convex_setup {
@@ -317,8 +320,8 @@ inline void setup_convex(polygon_setup& ps, const screen_vertex* base, const std
   cs.forward_is_right = area2 > 0;
   if (cs.row_top > cs.row_bottom) { ps.k = kernel::none; return; }
   // the chains start on no edge (next == cur): the walker positions them
-  cs.left = edge_chain{cs.top, cs.top, 0, {}};
-  cs.right = edge_chain{cs.top, cs.top, 0, {}};
+  cs.left = edge_chain{cs.top, cs.top, 0, 0, {}};
+  cs.right = edge_chain{cs.top, cs.top, 0, 0, {}};
   ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;
 }
 
@@ -361,6 +364,8 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
   ts.upper = ts.lower = edge_cover{};
   if (ts.row_top <= ts.row_b) cover_start(ts.upper, a, b, sample_line(ts.row_top));
   if (ts.row_b < ts.row_bottom) cover_start(ts.lower, b, c, sample_line(ts.row_b + 1));
+  ts.lng_row = ts.upper_row = ts.row_top;
+  ts.lower_row = ts.row_b + 1;
   if (lean && s.rgb) ps.k = kernel::triangle_565;
   else if (lean && pr.mode == shading::flat) ps.k = kernel::triangle_565_flat;
   else ps.k = kernel::triangle;

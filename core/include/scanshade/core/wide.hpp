@@ -20,20 +20,13 @@ constexpr bool product_fits(std::int64_t a, std::int64_t b, std::int64_t& p) {
 __extension__ typedef __int128 int128_native;
 
 // round(a * b / 2^s), ties away from zero, saturated; 0 <= s < 127.
+// One 128-bit product, no branch on its size or sign: a negative product
+// adds one less than the half, which rounds its magnitude the same way.
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
-  if (std::int64_t q = 0; detail::product_fits(a, b, q)) {
-    if (s <= 0) return q;
-    if (s >= 63) return 0;  // |q| < 2^62 <= 2^(s-1): below one half
-    const std::int64_t half = std::int64_t{1} << (s - 1);
-    return (q + half + (q >> 63)) >> s;  // ties away from zero, no branch on the sign
-  }
   int128_native p = static_cast<int128_native>(a) * b;
-  const bool neg = p < 0;
-  if (neg) p = -p;
-  if (s > 0) p = (p + (static_cast<int128_native>(1) << (s - 1))) >> s;
-  if (p > static_cast<int128_native>(INT64_MAX)) return neg ? -INT64_MAX : INT64_MAX;
-  const auto r = static_cast<std::int64_t>(p);
-  return neg ? -r : r;
+  if (s > 0) p = (p + (static_cast<int128_native>(1) << (s - 1)) + (p >> 127)) >> s;
+  constexpr int128_native lim = INT64_MAX;
+  return static_cast<std::int64_t>(p > lim ? lim : (p < -lim ? -lim : p));
 }
 
 // round(a * b / c) for c > 0, ties away from zero, saturated.
