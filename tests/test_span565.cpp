@@ -1,4 +1,4 @@
-// The RGB565 fast path (raster_triangle_565 and the eight-lane spans of
+// The RGB565 fast path (the triangle_565 and convex_565 kernels and the eight-lane spans of
 // span_lanes.hpp) against the general path. Every example scene at several
 // frames, and fields of random overlapping screen triangles (spans clipped
 // at both screen edges, spans longer than a block, depth ties, pixels the

@@ -120,7 +120,8 @@ std::int64_t cross3(const ref_vertex& a, const ref_vertex& b, const ref_vertex& 
   return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
 
-// The same cut as the core's raster_polygon: consecutive repeats removed,
+// The same cut as the core's set-up and concave kernel (setup_polygon,
+// draw_concave): consecutive repeats removed,
 // convex polygons whole, others by ear clipping.
 std::vector<std::vector<ref_vertex>> convex_pieces(const std::vector<ref_vertex>& in) {
   std::vector<ref_vertex> v;
