@@ -343,7 +343,7 @@ mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options
       for (const glm::dvec2& q : flat) g.push_back({std::llround(q.x * scale), std::llround(q.y * scale)});
       if (planar && !is_simple_outline(g)) {
         const even_odd_parts eo = partition_even_odd(g, core::max_polygon_vertices);
-        if (!eo.ok) throw std::invalid_argument("face " + std::to_string(sf.source + 1) + ": " + eo.problem);
+        if (!eo.ok) throw input_error("", 0, "face " + std::to_string(sf.source + 1) + ": " + eo.problem);  // the loader names the file
         // Corner k of the parts: an outline corner, or a new vertex where two
         // edges cross (the mean of the points and normals along both edges).
         std::vector<std::uint32_t> vertex_of_point(eo.points.size());

@@ -466,7 +466,8 @@ object_desc read_object(const toml::table& t, const std::string& file, const fs:
   mesh_build_stats stats;
   try {
     o.mesh = build_mesh(soup, build, &stats);
-  } catch (const std::invalid_argument& e) {  // a face the even-odd split could not cut
+  } catch (const input_error& e) {  // a face the even-odd split could not cut
+    if (!e.file().empty()) throw;
     if (mesh_node) throw input_error((dir / *r.string("mesh")).string(), 0, e.what());
     r.fail(r.line(), e.what());
   }

@@ -49,7 +49,8 @@ std::vector<std::vector<std::uint32_t>> convex_partition_2d(const std::vector<gl
 // allowed) and winds once around its inside.
 bool is_convex_2d(const std::vector<glm::dvec2>& pts);
 
-// Builds the mesh (see docs/scene-format.md, "Mesh building").
+// Builds the mesh (see docs/scene-format.md, "Mesh building"). A face the
+// even-odd split refuses throws input_error without a file ("face N: ...").
 mesh_desc build_mesh(const polygon_soup& soup, const mesh_build_options& options,
                      mesh_build_stats* stats = nullptr);
 
