@@ -416,4 +416,11 @@ TEST(EvenOddMesh, FigureEightFacesOneWay) {
     }
   }
   EXPECT_DOUBLE_EQ(area, 4.0 + 8.0);  // the right lobe (4, clockwise as written) and the left one (8)
+  // a symmetric bowtie's windings cancel: no front, dropped like a face without area
+  polygon_soup bowtie;
+  bowtie.positions = {{0, 0, 0}, {4, 4, 0}, {4, 0, 0}, {0, 4, 0}};
+  bowtie.polygons = {{0, 1, 2, 3}};
+  mesh_build_stats st;
+  EXPECT_TRUE(build_mesh(bowtie, {}, &st).faces.empty());
+  EXPECT_EQ(st.dropped_degenerate, 1u);
 }
