@@ -3,7 +3,9 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobjloader-dev
       libcli11-dev libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev
-      clang libclang-rt-14-dev valgrind)
+      clang libclang-rt-14-dev valgrind
+      # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
+      libsdl2-dev xvfb xdotool x11-apps)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

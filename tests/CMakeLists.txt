@@ -80,3 +80,9 @@ scanshade_add_test(test_span565 test_span565.cpp LIBS scanshade_render scanshade
 scanshade_add_test(test_sim_tool test_sim_tool.cpp LIBS scanshade_sim_tool scanshade_scene)
 target_compile_definitions(test_sim_tool PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
 add_dependencies(test_sim_tool scanshade-sim)
+
+# The live window (scanshade-sim view) on Xvfb, screenshots against `render`.
+scanshade_add_test(test_view_window test_view_window.cpp LIBS scanshade_png scanshade_render)
+target_compile_definitions(test_view_window PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>"
+  SCANSHADE_HAVE_SDL2=${SCANSHADE_HAVE_SDL2})
+add_dependencies(test_view_window scanshade-sim)

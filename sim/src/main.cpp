@@ -7,6 +7,7 @@
 
 #include "scanshade/sim/scene_desc.hpp"
 #include "scanshade/sim/tool.hpp"
+#include "view.hpp"
 
 using namespace scanshade::sim;
 
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
   render->add_option("--error-map", ra.error_map, "heat map of the per-pixel error against the reference (PNG)");
   report_args rpa;
   CLI::App* report = add_report_command(app, rpa);
+  view_args va;
+  CLI::App* view = add_view_command(app, va);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
       (void)run_render(ra, std::cout);
       return 0;
     }
+    if (*view) return run_view(va);
     if (*report) {
       std::string command_line = "scanshade-sim";
       for (int i = 1; i < argc; ++i) command_line += " " + shell_quote(argv[i]);
