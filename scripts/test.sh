@@ -16,6 +16,11 @@ t=$(date +%s)
 lap() { times+=("$1 $(($(date +%s) - t)) s"); t=$(date +%s); }
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
+# The web page (emscripten, chromium: installed by the script when missing),
+# for tests/test_web_page.cpp; SCANSHADE_SKIP_WEB=1 leaves it out (that test then skips).
+if [ "${SCANSHADE_SKIP_WEB:-0}" != 1 ]; then
+  bash scripts/build-web.sh
+fi
 ctest --preset ci -j"$jobs"
 # The libgpiod v2 backend, which Debian 12 cannot build, against the 2.x header.
 bash scripts/check-gpiod-v2.sh

@@ -86,3 +86,8 @@ scanshade_add_test(test_view_window test_view_window.cpp LIBS scanshade_png scan
 target_compile_definitions(test_view_window PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>"
   SCANSHADE_HAVE_SDL2=${SCANSHADE_HAVE_SDL2})
 add_dependencies(test_view_window scanshade-sim)
+
+# The web page (scripts/build-web.sh) in headless Chromium, canvases against `render`.
+scanshade_add_test(test_web_page test_web_page.cpp LIBS scanshade_png scanshade_render)
+target_compile_definitions(test_web_page PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
+add_dependencies(test_web_page scanshade-sim)
