@@ -1,6 +1,6 @@
 // The web page (scripts/build-web.sh: the core in WebAssembly) in headless
 // Chromium: its three canvases hold exactly the pixels `scanshade-sim render`
-// writes for scenes/web-sphere.toml in flat, Gouraud and Phong; moving the
+// writes for web/web-sphere.toml in flat, Gouraud and Phong; moving the
 // shininess slider by script changes the Phong canvas to the render of the
 // scene with that shininess; the error-map toggle shows render --error-map.
 #include <gtest/gtest.h>
@@ -30,7 +30,7 @@ const std::string source = SCANSHADE_SOURCE_DIR;
 const std::string sim_tool = SCANSHADE_SIM;
 const std::string web_dir = source + "/build/web";
 const std::string tools_dir = source + "/build/web-tools/node_modules";
-const std::string scene = source + "/scenes/web-sphere.toml";
+const std::string scene = source + "/web/web-sphere.toml";
 constexpr int frame = 5;
 
 sim::rgb_image png(const std::string& path) {

@@ -1,4 +1,4 @@
-// The web page's entry: the built-in scene of scenes/web-sphere.toml, made in
+// The web page's entry: the built-in scene of web/web-sphere.toml, made in
 // code with the page's slider values (no TOML or OBJ loader in the browser),
 // rendered by the same host facade and fixed-point core as scanshade-sim, and
 // handed to JavaScript as RGBA pixels: RGB565 expanded exactly as the
@@ -27,7 +27,7 @@ struct page_settings {
   int segments = 16;                      // rings = segments / 2
 };
 
-// scenes/web-sphere.toml with the sliders' values.
+// web/web-sphere.toml with the sliders' values.
 scene_desc web_scene(const page_settings& p, shading_mode mode) {
   scene_desc s;
   s.path = "web-sphere (built in)";
