@@ -12,9 +12,9 @@ target_link_libraries(scanshade_fw_config
   PUBLIC scanshade_hal
   PRIVATE tomlplusplus::tomlplusplus scanshade_warnings)
 
-add_executable(scanshade-fw src/main.cpp)
+add_executable(scanshade-fw src/main.cpp src/display_window.cpp)
 target_link_libraries(scanshade-fw PRIVATE
-  scanshade_fw_config scanshade_hal_linux scanshade_panel_sim CLI11::CLI11 scanshade_warnings)
+  scanshade_fw_config scanshade_hal_linux scanshade_panel_sim scanshade_view_window CLI11::CLI11 scanshade_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(scanshade-fw PRIVATE Threads::Threads)
 if(TARGET scanshade_render AND TARGET scanshade_scene)

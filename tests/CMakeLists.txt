@@ -81,11 +81,12 @@ scanshade_add_test(test_sim_tool test_sim_tool.cpp LIBS scanshade_sim_tool scans
 target_compile_definitions(test_sim_tool PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
 add_dependencies(test_sim_tool scanshade-sim)
 
-# The live window (scanshade-sim view) on Xvfb, screenshots against `render`.
+# The live windows (scanshade-sim view, scanshade-fw --display window) on Xvfb,
+# screenshots against `render` and --display sim.
 scanshade_add_test(test_view_window test_view_window.cpp LIBS scanshade_png scanshade_render)
 target_compile_definitions(test_view_window PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>"
-  SCANSHADE_HAVE_SDL2=${SCANSHADE_HAVE_SDL2})
-add_dependencies(test_view_window scanshade-sim)
+  SCANSHADE_FW="$<TARGET_FILE:scanshade-fw>" SCANSHADE_HAVE_SDL2=${SCANSHADE_HAVE_SDL2})
+add_dependencies(test_view_window scanshade-sim scanshade-fw)
 
 # The web page (scripts/build-web.sh) in headless Chromium, canvases against `render`.
 scanshade_add_test(test_web_page test_web_page.cpp LIBS scanshade_png scanshade_render)

@@ -163,3 +163,52 @@ TEST_F(view_window_test, KeysChangeTheModeTheFrameAndTheErrorMap) {
   ASSERT_TRUE(status.has_value()) << "view still running after q";
   EXPECT_EQ(*status, 0) << log();
 }
+
+// scanshade-fw --display window: the glass of the simulated ST7735 module
+// (GRAM offset, BGR colour order, rotated 90 degrees) as --display sim writes
+// it, in a window at the panel's size, with the SPI time in the title.
+TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
+  SKIP_WITHOUT_X();
+  const std::string fw = SCANSHADE_FW;
+  const std::string preset = std::string(SCANSHADE_SOURCE_DIR) + "/firmware/presets/st7735-1.8-tab.toml";
+  const std::string common = " --config " + preset + " --rotation 90 --scene " + scene + " --frames 1 --frame 3";
+  const std::string frames_dir = scratch_dir() + "/fw-frames";
+  const test::command_result r = test::run_command(fw + common + " --display sim --out-dir " + frames_dir, scratch_dir());
+  ASSERT_EQ(r.status, 0) << r.err;
+  sim::rgb_image glass;
+  glass.rgb = sim::read_png_rgb8(frames_dir + "/frame-0000.png", glass.width, glass.height);
+  EXPECT_EQ(glass.width, 160);  // rotated: 160 x 128
+  EXPECT_EQ(glass.height, 128);
+
+  session.emplace(scratch_dir());
+  ASSERT_TRUE(session->ok()) << "Xvfb did not start";
+  std::vector<std::string> argv{fw, "--config", preset, "--rotation", "90", "--scene", scene, "--frames", "1",
+                                "--frame", "3", "--display", "window", "--json"};
+  view = test::child_process(argv, {"DISPLAY=" + session->display()}, -1, scratch_dir() + "/view.log");
+  win = session->wait_window("scanshade-fw window");
+  ASSERT_FALSE(win.empty()) << "no window appeared; log: " << log();
+  const std::string title = session->wait_title(win, "done");
+  EXPECT_NE(title.find("frame 3"), std::string::npos) << title;
+  EXPECT_NE(title.find("SPI "), std::string::npos) << title;
+  EXPECT_EQ(screenshot_difference(*session, win, glass), 0);
+
+  ASSERT_TRUE(session->key(win, "q"));
+  std::optional<int> status;
+  for (int i = 0; i < 100 && !status; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    status = view.exited();
+  }
+  ASSERT_TRUE(status.has_value()) << "scanshade-fw still running after q";
+  EXPECT_EQ(*status, 0) << log();
+  EXPECT_NE(log().find("\"frames\": 1"), std::string::npos) << log();
+}
+
+TEST(FirmwareWindow, NoDisplayIsOneErrorLineAndExitTwo) {
+  const test::command_result r = test::run_command(
+      "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER " + std::string(SCANSHADE_FW) + " --display window --scene " +
+          scene + " --frames 1",
+      scratch_dir());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}

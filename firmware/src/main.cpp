@@ -19,6 +19,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "display_window.hpp"
 #include "fw_config.hpp"
 #include "scanshade/hal/dirty.hpp"
 #include "scanshade/hal/gpio.hpp"
@@ -217,6 +218,7 @@ class band_pipeline {
 
 struct run_options {
   bool json = false;
+  bool window = false;  // --display window: the simulated panel's glass in a window
   std::string out_dir, spi_log;
 };
 
@@ -323,6 +325,17 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
   };
   if (hal::status s = panel.init(); !s) throw device_error(s);
   hal::band_flusher flusher(panel, cfg.dirty, cfg.transfer_overhead);
+  std::optional<fw::display_window> window;
+  if (opt.window) {
+    try {
+      window.emplace(*simulated, cfg.panel.rotation,
+                     std::string(hal::describe(cfg.panel.model).name) + " " + std::to_string(panel.width()) + "x" +
+                         std::to_string(panel.height()));
+    } catch (const sim::view_unavailable& e) {
+      throw exit_with{exit_bad_input, e.what()};
+    }
+  }
+  double spi_seconds_before = bus.counters().seconds(clocks);
 
   const bool overlap = cfg.overlap == fw::overlap_mode::on ||
                        (cfg.overlap == fw::overlap_mode::automatic &&
@@ -355,7 +368,8 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
       waited += ms_since(tw);
     });
     if (pipeline && failure.ok()) failure = pipeline->drain();
-    render_ms += ms_since(t0) - waited;
+    const double frame_render_ms = ms_since(t0) - waited;
+    render_ms += frame_render_ms;
     if (!failure.ok()) break;
     if (g_stop) {
       flusher.invalidate();
@@ -365,6 +379,11 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
       if (hal::status s = link->set_backlight(true); !s) failure = s;  // lit once there is a picture
     ++frames;
     if (frames == 1) rss_first = rss_kb();
+    if (window) {
+      const double spi_seconds = bus.counters().seconds(clocks);
+      if (!window->show_frame(n, (spi_seconds - spi_seconds_before) * 1000.0, frame_render_ms)) g_stop = 1;
+      spi_seconds_before = spi_seconds;
+    }
     if (simulated && !opt.out_dir.empty()) {
       char name[32];
       // named by the animation frame, as scanshade-sim names them
@@ -380,6 +399,7 @@ int run(const fw::fw_config& cfg, const run_options& opt) {
   if (progress) std::fprintf(stderr, "\n");
   pipeline.reset();
   const double wall_ms = ms_since(start);
+  if (window && failure.ok()) window->hold(g_stop);  // not counted in fps
 
   // Shutdown: dark first, then sleep, then let go of the lines.
   (void)link->set_backlight(false);
@@ -445,8 +465,8 @@ int main(int argc, char** argv) {
   run_options opt;
   app.add_option("--config", config_path, "configuration file (TOML)");
   app.add_option("--preset", preset, "a module preset by name (see firmware/presets)");
-  app.add_option("--display", display, "st7789|ili9341|st7735|sim")
-      ->check(CLI::IsMember({"st7789", "ili9341", "st7735", "sim"}));
+  app.add_option("--display", display, "st7789|ili9341|st7735|sim|window (sim, with the glass in a window)")
+      ->check(CLI::IsMember({"st7789", "ili9341", "st7735", "sim", "window"}));
   app.add_option("--spi", spi, "SPI device, /dev/spidevB.C");
   app.add_option("--speed", speed, "SPI pixel clock in Hz");
   app.add_option("--scene", scene, "scene file, or \"pattern\" for the bring-up picture");
@@ -475,7 +495,8 @@ int main(int argc, char** argv) {
       throw exit_with{exit_bad_input, "give --config or --preset, not both"};
     if (!preset.empty()) config_path = find_preset(preset);
     fw::fw_config cfg = config_path.empty() ? fw::default_config() : fw::load_config(config_path);
-    if (display == "sim") cfg.simulate = true;
+    opt.window = display == "window";
+    if (display == "sim" || display == "window") cfg.simulate = true;
     else if (!display.empty()) {
       hal::controller c{};
       hal::parse_controller(display, c);

@@ -9,7 +9,7 @@ struct view_window::impl {};
 
 view_window::view_window(const std::string&, int, int, int) {
   throw view_unavailable(
-      "view: this build has no window support (SDL2 was not found): install libsdl2-dev "
+      "window: this build has no window support (SDL2 was not found): install libsdl2-dev "
       "(scripts/deps.sh does), reconfigure and rebuild");
 }
 

@@ -22,8 +22,8 @@ struct view_window::impl {
 namespace {
 
 std::string no_display_message(const char* what) {
-  return std::string("view: ") + what + ": " + SDL_GetError() +
-         " (is the display running? or use Xvfb: xvfb-run -a scanshade-sim view ...)";
+  return std::string("window: ") + what + ": " + SDL_GetError() +
+         " (is the display running? or use Xvfb: xvfb-run -a followed by the command)";
 }
 
 }  // namespace
@@ -39,8 +39,8 @@ view_window::view_window(const std::string& title, int width, int height, int sc
     if (!x11 && !wayland) {
       delete impl_;
       throw view_unavailable(
-          "view: no display: neither DISPLAY nor WAYLAND_DISPLAY is set (run it on a desktop, or under Xvfb: "
-          "xvfb-run -a scanshade-sim view ...)");
+          "window: no display: neither DISPLAY nor WAYLAND_DISPLAY is set (run it on a desktop, or under "
+          "Xvfb: xvfb-run -a followed by the command)");
     }
     SDL_SetHint(SDL_HINT_VIDEODRIVER, x11 ? "x11" : "wayland");
   }
