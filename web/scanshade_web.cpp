@@ -92,7 +92,7 @@ extern "C" {
 
 // Rebuilds the three scenes (flat, Gouraud, Phong) for new slider values.
 EMSCRIPTEN_KEEPALIVE void scanshade_configure(double light_x, double light_y, double shininess, int segments) {
-  settings = {light_x, light_y, shininess, segments < 3 ? 3 : segments > 128 ? 128 : segments};
+  settings = {light_x, light_y, shininess, segments < 4 ? 4 : segments > 128 ? 128 : segments};  // rings >= 2
   for (int i = 0; i < 3; ++i) {
     canvases[i].renderer.reset();
     canvases[i].scene = web_scene(settings, static_cast<shading_mode>(i));
