@@ -26,6 +26,11 @@ std::string scratch_dir() {
 }
 
 const std::string sim_tool = SCANSHADE_SIM;
+// For the sanitize preset: SDL2's start-up leaves a D-Bus connection that
+// libdbus keeps until exit, and libdbus has no frame pointers, so LeakSanitizer
+// can neither attribute nor suppress it; leak checking is off for the windowed
+// children only (ASan's memory checks stay on, and every other test keeps it).
+const std::string leak_check_off = "ASAN_OPTIONS=detect_leaks=0";
 const std::string scene = std::string(SCANSHADE_SOURCE_DIR) + "/scenes/highlight.toml";
 
 // `scanshade-sim render` of the scene with these options, as the PNG reads back.
@@ -76,7 +81,7 @@ struct view_window_test : testing::Test {
     ASSERT_TRUE(session->ok()) << "Xvfb did not start";
     std::vector<std::string> argv{sim_tool, "view", scene};
     argv.insert(argv.end(), args.begin(), args.end());
-    view = test::child_process(argv, {"DISPLAY=" + session->display()}, -1, scratch_dir() + "/view.log");
+    view = test::child_process(argv, {"DISPLAY=" + session->display(), leak_check_off}, -1, scratch_dir() + "/view.log");
     win = session->wait_window("scanshade-sim view");
     ASSERT_FALSE(win.empty()) << "no window appeared; view.log: " << log();
   }
@@ -184,7 +189,7 @@ TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
   ASSERT_TRUE(session->ok()) << "Xvfb did not start";
   std::vector<std::string> argv{fw, "--config", preset, "--rotation", "90", "--scene", scene, "--frames", "1",
                                 "--frame", "3", "--display", "window", "--json"};
-  view = test::child_process(argv, {"DISPLAY=" + session->display()}, -1, scratch_dir() + "/view.log");
+  view = test::child_process(argv, {"DISPLAY=" + session->display(), leak_check_off}, -1, scratch_dir() + "/view.log");
   win = session->wait_window("scanshade-fw window");
   ASSERT_FALSE(win.empty()) << "no window appeared; log: " << log();
   const std::string title = session->wait_title(win, "done");
