@@ -181,7 +181,7 @@ TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
   const test::command_result r = test::run_command(fw + common + " --display sim --out-dir " + frames_dir, scratch_dir());
   ASSERT_EQ(r.status, 0) << r.err;
   sim::rgb_image glass;
-  glass.rgb = sim::read_png_rgb8(frames_dir + "/frame-0000.png", glass.width, glass.height);
+  glass.rgb = sim::read_png_rgb8(frames_dir + "/frame-0003.png", glass.width, glass.height);
   EXPECT_EQ(glass.width, 160);  // rotated: 160 x 128
   EXPECT_EQ(glass.height, 128);
 
