@@ -33,7 +33,7 @@ mkdir -p "$out/include"
 # glm is header-only: the Debian headers, without the rest of /usr/include
 ln -sfn /usr/include/glm "$out/include/glm"
 sources=(web/scanshade_web.cpp sim/src/frame_renderer.cpp sim/src/quantise.cpp sim/src/frame_image.cpp
-         sim/src/primitives.cpp sim/src/mesh_build.cpp sim/src/reference.cpp)
+         sim/src/primitives.cpp sim/src/mesh_build.cpp sim/src/polygon_split.cpp sim/src/reference.cpp)
 emcc -std=c++20 -O2 -Wall -Wextra -Werror -Icore/include -Isim/include -I"$out/include" \
   "${sources[@]}" -o "$out/scanshade.js" \
   -sMODULARIZE=1 -sEXPORT_NAME=createScanshade -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web \
