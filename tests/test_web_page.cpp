@@ -5,9 +5,9 @@
 // scene with that shininess; the error-map toggle shows render --error-map.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "scanshade/sim/png_io.hpp"
 #include "x11_session.hpp"
@@ -51,11 +51,15 @@ sim::rgb_image rendered(const std::string& scene_file, const std::string& option
 sim::rgb_image canvas(const std::string& name) {
   std::ifstream js(scratch_dir() + "/sizes.json");
   const std::string sizes{std::istreambuf_iterator<char>(js), {}};
-  std::smatch m;
   sim::rgb_image im;
-  if (!std::regex_search(sizes, m, std::regex("\"" + name + "\":\\[(\\d+),(\\d+)\\]"))) return im;
-  im.width = std::stoi(m[1]);
-  im.height = std::stoi(m[2]);
+  // "NAME":[W,H]
+  const std::string key = "\"" + name + "\":[";
+  const std::size_t at = sizes.find(key);
+  if (at == std::string::npos) return im;
+  int w = 0, h = 0;
+  if (std::sscanf(sizes.c_str() + at + key.size(), "%d,%d]", &w, &h) != 2) return im;
+  im.width = w;
+  im.height = h;
   std::ifstream f(scratch_dir() + "/" + name + ".rgb", std::ios::binary);
   im.rgb.assign(std::istreambuf_iterator<char>(f), {});
   return im;
