@@ -10,7 +10,8 @@ endif()
 target_include_directories(scanshade_fw_config PUBLIC src)
 target_link_libraries(scanshade_fw_config
   PUBLIC scanshade_hal
-  PRIVATE tomlplusplus::tomlplusplus scanshade_warnings)
+  # scanshade_scene for its TOML source-text helper (toml_source.hpp)
+  PRIVATE scanshade_scene tomlplusplus::tomlplusplus scanshade_warnings)
 
 add_executable(scanshade-fw src/main.cpp src/display_window.cpp)
 target_link_libraries(scanshade-fw PRIVATE
