@@ -378,6 +378,31 @@ TEST(ObjErrors, BrokenIndex) {
   expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", 4, "not an integer");
 }
 
+// A face of n corners on a circle (a disc), after one comment line.
+std::string disc_obj(int n) {
+  std::string obj = "# disc\n";
+  for (int i = 0; i < n; ++i) {
+    const double a = 6.283185307179586 * i / n;
+    obj += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  obj += "f";
+  for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+  return obj + "\n";
+}
+
+TEST(ObjErrors, FaceCornersBeyondTheReaderAreRefusedNotTruncated) {
+  // tinyobjloader counts a face's corners in 8 bits: 301 corners came back
+  // as 45 and a different polygon was drawn, silently.
+  {
+    scratch dir;
+    const polygon_soup soup = load_obj_polygons(dir.write("disc.obj", disc_obj(255)), false);
+    ASSERT_EQ(soup.polygons.size(), 1u);
+    EXPECT_EQ(soup.polygons[0].size(), 255u);
+  }
+  expect_obj_error(disc_obj(256), 258, "face has 256 vertices, at most 255 are supported");
+  expect_obj_error(disc_obj(301), 303, "face has 301 vertices, at most 255 are supported");
+}
+
 TEST(ObjErrors, NonFiniteAndAbsurd) {
   try {
     load_obj_polygons(data_dir + "/meshes/nan.obj", false);

@@ -17,6 +17,7 @@ namespace scanshade::sim {
 namespace {
 
 constexpr double max_coordinate = 1e6;
+constexpr std::size_t max_face_corners = 255;
 
 struct index_ref {
   long value;
@@ -24,7 +25,8 @@ struct index_ref {
 };
 
 struct scan_result {
-  std::vector<int> face_lines;  // the line of each face, in file order
+  std::vector<int> face_lines;            // the line of each face, in file order
+  std::vector<std::size_t> face_corners;  // and its corner count
   long vertex_count = 0;
   long normal_count = 0;
 };
@@ -77,6 +79,12 @@ scan_result scan_obj(const std::string& path) {
     } else if (kind == "f") {
       const std::size_t corners = tokens.size() - 1;
       if (corners < 3) fail("face has " + std::to_string(corners) + " vertices, needs at least 3");
+      // tinyobjloader keeps a face's corner count in 8 bits: 301 corners would
+      // come back as 45 and draw a different polygon without a word.
+      if (corners > max_face_corners) {
+        fail("face has " + std::to_string(corners) + " vertices, at most " + std::to_string(max_face_corners) +
+             " are supported (split the face)");
+      }
       for (std::size_t i = 1; i < tokens.size(); ++i) {
         // v, v/vt, v//vn or v/vt/vn
         const std::string& t = tokens[i];
@@ -101,6 +109,7 @@ scan_result scan_obj(const std::string& path) {
         if (!ns.empty()) check(ns, r.normal_count, positive_vn, "normal");
       }
       r.face_lines.push_back(line_no);
+      r.face_corners.push_back(corners);
     }
   }
   for (const auto& ref : positive_v) {
@@ -183,6 +192,10 @@ polygon_soup load_obj_polygons(const std::string& path, bool use_file_normals) {
         }
       }
       offset += count;
+      if (face < scan.face_corners.size() && scan.face_corners[face] != count) {
+        throw input_error(path, line, "face: the OBJ reader saw " + std::to_string(count) + " of its " +
+                                          std::to_string(scan.face_corners[face]) + " vertices");
+      }
       soup.polygons.push_back(std::move(poly));
       if (with_normals) soup.corner_normals.push_back(std::move(normals));
       ++face;
