@@ -32,9 +32,14 @@ export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH}
 mkdir -p "$out/include"
 # glm is header-only: the Debian headers, without the rest of /usr/include
 ln -sfn /usr/include/glm "$out/include/glm"
-sources=(web/scanshade_web.cpp sim/src/frame_renderer.cpp sim/src/quantise.cpp sim/src/frame_image.cpp
-         sim/src/primitives.cpp sim/src/mesh_build.cpp sim/src/polygon_split.cpp sim/src/reference.cpp)
-emcc -std=c++20 -O2 -Wall -Wextra -Werror -Icore/include -Isim/include -I"$out/include" \
+# the parts of the sim libraries the page needs (no TOML/OBJ loading, no report)
+sources=(web/scanshade_web.cpp sim/render/src/frame_renderer.cpp sim/quantise/src/quantise.cpp
+         sim/render/src/frame_image.cpp sim/scene/src/primitives.cpp sim/scene/src/mesh_build.cpp
+         sim/scene/src/polygon_split.cpp sim/reference/src/reference.cpp)
+# every sim library's headers (one include/ per folder, as in sim/CMakeLists.txt)
+includes=(-Icore/include)
+for d in sim/*/include; do includes+=("-I$d"); done
+emcc -std=c++20 -O2 -Wall -Wextra -Werror "${includes[@]}" -I"$out/include" \
   "${sources[@]}" -o "$out/scanshade.js" \
   -sMODULARIZE=1 -sEXPORT_NAME=createScanshade -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web \
   -sEXPORTED_FUNCTIONS=_scanshade_configure,_scanshade_render,_scanshade_pixels,_scanshade_width,_scanshade_height \
