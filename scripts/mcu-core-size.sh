@@ -14,7 +14,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 verbose=0
 if [ "${1:-}" = "-v" ]; then verbose=1; shift; fi
 sets=("$@")
-[ ${#sets[@]} -gt 0 ] || sets=(flat_only gouraud_only phong_blinn)
+[ ${#sets[@]} -gt 0 ] || sets=(flat_only gouraud_only phong_blinn flat_triangles gouraud_triangles)
 for tool in arm-none-eabi-g++ arm-none-eabi-size arm-none-eabi-nm; do
   command -v "$tool" >/dev/null || { echo "error: $tool not found: run scripts/deps.sh (gcc-arm-none-eabi)" >&2; exit 3; }
 done
@@ -22,7 +22,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 flags=(-std=c++20 -mcpu=cortex-m0plus -mthumb -Os -ffunction-sections -fdata-sections
        -fno-exceptions -fno-rtti -ffreestanding -I"$root/core/include" -I"$root/tests/feature_sets")
-printf '%-14s %8s %8s %8s\n' "feature set" ".text" "helpers" "core"
+printf '%-18s %8s %8s %8s\n' "feature set" ".text" "helpers" "core"
 for set in "${sets[@]}"; do
   elf="$work/$set.elf"
   arm-none-eabi-g++ "${flags[@]}" -DSCANSHADE_SIZE_SET="$set" -c "$root/tests/feature_sets/mcu_core_size.cpp" -o "$work/$set.o"
@@ -33,7 +33,7 @@ for set in "${sets[@]}"; do
   arm-none-eabi-nm --defined-only "$work/$set.o" | awk '{ print $3 }' | sort -u > "$work/own"
   helpers=$(arm-none-eabi-nm -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/ { print $4, $2 + 0 }' |
             sort -k1,1 | join -v1 - "$work/own" | awk '{ s += $2 } END { print s + 0 }')
-  printf '%-14s %8d %8d %8d\n' "$set" "$text" "$helpers" "$((text - helpers))"
+  printf '%-18s %8d %8d %8d\n' "$set" "$text" "$helpers" "$((text - helpers))"
   if [ "$verbose" = 1 ]; then
     arm-none-eabi-nm -C -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/' | tail -12 |
       awk '{ size = $2 + 0; $1 = $2 = $3 = ""; printf "    %6d %s\n", size, substr($0, 4) }'

@@ -92,3 +92,16 @@ add_dependencies(test_view_window scanshade-sim scanshade-fw)
 scanshade_add_test(test_web_page test_web_page.cpp LIBS scanshade_png scanshade_render)
 target_compile_definitions(test_web_page PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
 add_dependencies(test_web_page scanshade-sim)
+
+# A scene's features decide the code: the frame functions of a flat-only, a
+# Gouraud-only, a Phong and a flat triangles-only feature set
+# (tests/feature_sets), each an object of its own at -O2 with its kernels out
+# of line; the test reads their symbols (nm -C) and fails when a set compiles
+# a kernel that it excludes, or lacks one of its own.
+add_library(feature_kernels OBJECT feature_sets/flat_only.cpp feature_sets/gouraud_only.cpp feature_sets/phong_blinn.cpp
+                                   feature_sets/flat_triangles.cpp)
+target_link_libraries(feature_kernels PRIVATE scanshade_core scanshade_warnings)
+target_compile_options(feature_kernels PRIVATE -O2 -fno-exceptions -fno-rtti)
+add_test(NAME FeatureKernels.ExcludedKernelsAbsent
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:feature_kernels>,:>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_sets/check_feature_kernels.cmake)

@@ -143,9 +143,20 @@ TEST(Kernels, SetUpChoosesByPolygon) {
 
 // The RGB565 kernels against the general loops on the same set-up: the
 // triangle's planes drawn by triangle_565 and by triangle, the quad's chains
-// by convex_565 and by convex.
+// by convex_565 and by convex. A set without dither compiles no general loop
+// for a flat or Gouraud triangle or a Gouraud convex polygon (set-up never
+// gives it one), so those are drawn by the same set with dither allowed:
+// the scene does not dither, so its general loops draw what F's would.
+template <core::features F>
+constexpr core::features with_general_loops() {
+  core::features g = F;
+  g.dither = true;
+  return g;
+}
+
 template <core::features F>
 void lean_equals_general() {
+  constexpr core::features G = with_general_loops<F>();
   std::mt19937 rng(20261215);
   for (int trial = 0; trial < 400; ++trial) {
     const int n = trial % 2 == 0 ? 3 : 4 + trial % 5;
@@ -160,7 +171,7 @@ void lean_equals_general() {
     else ASSERT_EQ(lean.k, kernel::convex) << trial;
     image a, b;
     draw<F>(a, pr, lean, v, 0, H);
-    draw<F>(b, pr, general, v, 0, H);
+    draw<G>(b, pr, general, v, 0, H);
     expect_same(a, b, "lean against general", trial);
   }
 }

@@ -1,7 +1,8 @@
 // The feature sets whose code the symbol test (test_feature_kernels) and the
 // Cortex-M0+ size measurement (scripts/mcu-core-size.sh) compile: one
 // shading mode each, directional lights, RGB565 with depth test, no dither,
-// no screen polygons.
+// no screen polygons; polygons of any vertex count and clipping, unless
+// triangles() says otherwise.
 #pragma once
 
 #include "scanshade/core/features.hpp"
@@ -42,5 +43,15 @@ constexpr core::features phong_blinn = [] {
   f.specular = f.blinn = true;
   return f;
 }();
+
+// Triangles that no frame clips (a triangulated mesh well inside the view, as
+// the scene loader proves it): no n-gon set-up, no ear cutting, no clipper.
+constexpr core::features triangles(core::features f) {
+  f.clipping = false;
+  f.polygon_vertices = 3;
+  return f;
+}
+constexpr core::features flat_triangles = triangles(flat_only);
+constexpr core::features gouraud_triangles = triangles(gouraud_only);
 
 }  // namespace scanshade::feature_sets

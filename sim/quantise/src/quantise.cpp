@@ -284,6 +284,41 @@ std::uint32_t quantised_scene::total_polygons() const {
   return n;
 }
 
+// Whether object ob may cross a clip plane (near, far, a guard-band side) in
+// some frame. It turns about its own origin, so every frame's vertices lie in
+// one sphere: centre the eye-space origin of the object, radius its farthest
+// scaled vertex. The sphere is widened by a margin far above the fixed-point
+// rounding of the pose (Q30 matrices, Q24 positions), so "no" is certain.
+bool quantised_scene::may_clip(const core::object& ob) const {
+  const core::camera& cam = scene_.cam;
+  const double q24 = std::ldexp(1.0, -24), q30 = std::ldexp(1.0, -30);
+  double r2 = 0;
+  const double unit = std::ldexp(1.0, ob.matrix_exponent) * q30 * q30;  // scale * position -> eye units
+  for (const core::mesh_vertex& v : mesh_vertices_[ob.mesh]) {
+    double d2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double a = static_cast<double>(ob.scale[i]) * v.position[i] * unit;
+      d2 += a * a;
+    }
+    r2 = std::max(r2, d2);
+  }
+  double c[3];
+  for (int i = 0; i < 3; ++i) {
+    double t = 0;
+    for (int k = 0; k < 3; ++k) t += static_cast<double>(cam.view[i][k]) * q30 * static_cast<double>(ob.translate[k]) * q24;
+    c[i] = t + static_cast<double>(cam.view_translate[i]) * q24;
+  }
+  const double margin = 1e-3 * (1.0 + std::sqrt(r2) + std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]));
+  const double r = std::sqrt(r2) + margin;
+  const double w_min = -c[2] - r, w_max = -c[2] + r;
+  if (w_min < static_cast<double>(cam.near_q24) * q24 + margin || w_max > static_cast<double>(cam.far_q24) * q24 - margin)
+    return true;
+  const double px_per_unit = static_cast<double>(cam.scale_q8) / 256.0;  // at w = 1 (perspective)
+  const double reach = std::max(std::abs(c[0]), std::abs(c[1])) + r;      // |x|, |y| of any point of the sphere
+  const double guard = core::guard_band_px;
+  return cam.perspective ? px_per_unit * reach > guard * w_min : px_per_unit * reach > guard;
+}
+
 core::features quantised_scene::needed_features(core::pixel_format format) const {
   core::features f{};
   f.flat = f.gouraud = f.phong = false;
@@ -320,6 +355,14 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   f.format = format;
   f.dither = format == core::pixel_format::rgb565 && scene_.out.dither;
   f.screen_polygons = !polygons_.empty();
+  f.clipping = false;
+  for (const auto& o : objects_) f.clipping = f.clipping || may_clip(o);
+  // clipping a convex polygon adds at most one vertex per plane
+  std::uint32_t most = 3;
+  for (const auto& o : objects_)
+    for (const auto& fc : mesh_faces_[o.mesh]) most = std::max(most, fc.count + (f.clipping ? core::clip_planes : 0));
+  for (const auto& p : polygons_) most = std::max(most, p.count);
+  f.polygon_vertices = static_cast<int>(std::min(most, core::max_polygon_vertices));
   return f;
 }
 

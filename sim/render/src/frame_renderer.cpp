@@ -1,6 +1,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "scanshade/core/render.hpp"
@@ -102,20 +103,31 @@ constexpr bool covers(const core::features& have, const core::features& need) {
          ok(have.specular, need.specular) && ok(have.blinn, need.blinn) && ok(have.phong_specular, need.phong_specular) &&
          ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
          ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
-         ok(have.screen_polygons, need.screen_polygons) && have.format == need.format;
+         ok(have.screen_polygons, need.screen_polygons) && ok(have.clipping, need.clipping) &&
+         have.polygon_vertices >= need.polygon_vertices && have.format == need.format;
 }
 
 using run_ptr = frame_stats (frame_renderer::impl::*)(std::uint64_t, const std::function<void(const band_view&)>&);
+
+// The instantiation for set F, which must cover the scene's needs: the core
+// compiles no code for what F excludes and drops such polygons (counting
+// them in frame_stats::dropped), so pairing them would lose pixels silently.
+template <core::features F>
+run_ptr instantiation(const core::features& need, const char* label, const char*& name) {
+  if (!covers(F, need))
+    throw std::logic_error(std::string("internal error: feature set ") + label + " does not cover the scene's features");
+  name = label;
+  return &frame_renderer::impl::run<F>;
+}
 
 template <core::pixel_format Fmt, int SpanBits, int Newton>
 run_ptr pick(const core::features& need, bool specialise, const char*& name) {
   constexpr core::features g = with(core::features{}, Fmt, SpanBits, Newton);
   constexpr core::features gd = with(gouraud_directional, Fmt, SpanBits, Newton);
   constexpr core::features pd = with(phong_directional, Fmt, SpanBits, Newton);
-  if (specialise && covers(gd, need)) { name = "gouraud-directional"; return &frame_renderer::impl::run<gd>; }
-  if (specialise && covers(pd, need)) { name = "phong-directional"; return &frame_renderer::impl::run<pd>; }
-  name = "generic";
-  return &frame_renderer::impl::run<g>;
+  if (specialise && covers(gd, need)) return instantiation<gd>(need, "gouraud-directional", name);
+  if (specialise && covers(pd, need)) return instantiation<pd>(need, "phong-directional", name);
+  return instantiation<g>(need, "generic", name);
 }
 
 template <core::pixel_format Fmt>

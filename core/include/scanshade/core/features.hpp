@@ -1,6 +1,10 @@
 // What a scene needs, as a compile-time value. Every per-frame function takes
-// it as a template argument and `if constexpr` removes what is not needed; the
-// `generic` set serves any scene.
+// it as a template argument and `if constexpr` removes what is not needed: a
+// path that a set excludes is absent from the binary (test_feature_kernels
+// checks by symbol). The `generic` sets serve any scene. A polygon whose
+// shading mode its set excludes is drawn by no code: the vertex stage drops
+// it and counts it in frame_stats::dropped (the scene loader never pairs such
+// a scene with such a set: sim/src/frame_renderer.cpp checks it).
 #pragma once
 
 #include <cstdint>
@@ -15,6 +19,18 @@
 #endif
 #endif
 
+// Forced inlining of the small steps that set-up and the walkers repeat
+// (edge steps, plane set-up, row loops): where the build optimises for speed.
+// A build for size (-Os, a Cortex-M0+) lets the compiler call them instead,
+// one copy each. The values are the same either way.
+#if defined(__OPTIMIZE_SIZE__)
+#define SCANSHADE_HOT
+#define SCANSHADE_HOT_LAMBDA
+#else
+#define SCANSHADE_HOT [[gnu::always_inline]]
+#define SCANSHADE_HOT_LAMBDA __attribute__((always_inline))
+#endif
+
 namespace scanshade::core {
 
 // rgb565: 16-bit values in host order (R in bits 15..11); rgb565_be: the
@@ -25,9 +41,9 @@ enum class pixel_format : std::uint8_t { rgb565, rgb565_be, rgb888 };
 constexpr bool is_rgb565(pixel_format f) { return f == pixel_format::rgb565 || f == pixel_format::rgb565_be; }
 
 struct features {
-  bool flat = true;
-  bool gouraud = true;
-  bool phong = true;
+  bool flat = true;           // any flat polygon
+  bool gouraud = true;        // any Gouraud polygon (or unlit Phong screen polygon: intensities interpolated)
+  bool phong = true;          // any lit Phong polygon
   bool specular = true;       // any material with ks > 0
   bool blinn = true;          // any material with N.H specular
   bool phong_specular = true; // any material with R.V specular
@@ -38,6 +54,8 @@ struct features {
   bool depth_test = true;
   bool dither = true;         // dither may be on (rgb565)
   bool screen_polygons = true;
+  bool clipping = true;       // a polygon may cross a clip plane in some frame (false: no clipper)
+  int polygon_vertices = 64;  // the most vertices of any polygon, after clipping (3: triangles only)
   pixel_format format = pixel_format::rgb565;
   // Numeric configuration (the error-against-run-time report varies these).
   int span_bits = 16;         // fraction bits of intensities stepped along spans (8..20)

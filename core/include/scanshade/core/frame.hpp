@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "scanshade/core/features.hpp"
 #include "scanshade/core/illumination.hpp"
 #include "scanshade/core/math.hpp"
 #include "scanshade/core/scene.hpp"
@@ -41,6 +42,18 @@ struct polygon_record {
   bool drawn;                  // set by the raster stage when a pixel was covered
 };
 
+// Whether feature set f draws polygons of this mode (lit: lighting applies;
+// an unlit Phong polygon interpolates given intensities, as Gouraud does).
+constexpr bool draws(const features& f, shading mode, bool lit) {
+  switch (mode) {
+    case shading::flat: return f.flat;
+    case shading::gouraud: return f.gouraud;
+    case shading::phong: return lit ? f.phong : f.gouraud;
+  }
+  return false;
+}
+constexpr bool draws(const features& f, const polygon_record& pr) { return draws(f, pr.mode, pr.lit); }
+
 struct polygon_setup;  // setup.hpp
 
 // Per mesh vertex, per frame.
@@ -74,7 +87,8 @@ struct frame_stats {
   std::uint32_t polygons_drawn = 0;    // with at least one covered pixel
   std::uint64_t pixels_shaded = 0;     // written (passed the depth test)
   std::uint32_t clipped = 0;           // polygons that needed clipping
-  std::uint32_t dropped = 0;           // polygons dropped for lack of frame memory (should be 0)
+  std::uint32_t dropped = 0;           // polygons dropped for lack of frame memory, or of a shading
+                                       // mode the feature set excludes (should be 0)
 };
 
 // The output of the vertex and binning stages for one frame.

@@ -102,7 +102,9 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
     vec3_q30 l{};
     std::int64_t att_q30 = q30_one;
     bool directional = true;
-    if constexpr (F.point) {
+    if constexpr (!F.point) {
+      if (lt.kind == light_kind::point) continue;  // the scene loader never pairs such a scene with such a set
+    } else {
       if (lt.kind == light_kind::point) {
         directional = false;
         const std::int64_t d[3] = {lt.position[0] - p[0], lt.position[1] - p[1], lt.position[2] - p[2]};

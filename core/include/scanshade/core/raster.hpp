@@ -18,6 +18,13 @@
 #include "scanshade/core/vertex.hpp"
 #include "scanshade/core/wide.hpp"
 
+// The kernels (walkers and span loops) are inline; a translation unit may
+// define SCANSHADE_KERNEL first to keep them out of line, so that its symbols
+// name the kernels a feature set compiles (tests/feature_sets).
+#ifndef SCANSHADE_KERNEL
+#define SCANSHADE_KERNEL inline
+#endif
+
 namespace scanshade::core {
 
 struct raster_context {
@@ -35,8 +42,8 @@ namespace detail {
 // 2^-16 LSB per pixel, far below the half LSB of headroom the rounding
 // offset leaves); a single-pixel span is clamped by the caller.
 template <features F>
-inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int64_t z, std::int32_t r,
-                                      std::int32_t g, std::int32_t b, const span_steps& st) {
+SCANSHADE_KERNEL std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int xb, std::int64_t z,
+                                                std::int32_t r, std::int32_t g, std::int32_t b, const span_steps& st) {
   constexpr int sb = F.span_bits;
   auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
   std::uint16_t* zrow = t.depth + row * t.stride;
@@ -58,105 +65,137 @@ inline std::uint64_t gouraud_span_565(const band_target& t, int row, int xa, int
   return written;
 }
 
+// The depth test of the general span loops: z Q15, in 64 bits (Q15 of
+// 0..65535 nearly fills 31 bits, and the step after the last pixel, or a
+// value just past far, must not overflow).
 template <features F>
-inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
-                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da,
-                       const span_steps& steps) {
+SCANSHADE_HOT inline bool depth_pass(std::uint16_t* zrow, int x, std::int64_t z) {
+  if constexpr (F.depth_test) {
+    const auto z16 = static_cast<int>(clamp_i64((z + (1 << (depth_span_bits - 1))) >> depth_span_bits, 0, 65535));
+    if (z16 >= zrow[x]) return false;  // nearer wins; ties keep what was drawn first
+    zrow[x] = static_cast<std::uint16_t>(z16);
+  }
+  return true;
+}
+
+// The general span loops, one per shading mode: flat (one colour), Gouraud
+// (intensities, clamped unless the span stays in range) and Phong (normals,
+// and positions when K = 7, lit per pixel). Each returns the pixels written.
+template <features F>
+SCANSHADE_KERNEL std::uint64_t flat_span(const band_target& t, const polygon_record& pr, bool dither, int row, int xa,
+                                         int xb, std::int64_t z, std::int64_t dz) {
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint64_t written = 0;
+  const int r = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits)));
+  const int g = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits)));
+  const int b = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)));
+  for (int x = xa; x <= xb; ++x, z += dz) {
+    if (!depth_pass<F>(zrow, x, z)) continue;
+    store_pixel<F>(t, x, row, r, g, b, dither);
+    ++written;
+  }
+  return written;
+}
+
+template <features F>
+SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, int row, int xa, int xb, std::int64_t z,
+                                            std::int64_t dz, const std::int64_t* a_first, const span_steps& steps) {
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint64_t written = 0;
+  constexpr int sb = F.span_bits;
+  constexpr int down = edge_extra_bits + intensity_bits - sb;
+  std::int32_t c[3];
+  const std::int32_t* dc = steps.dc;
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
+  constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
+  // Fast path: when both ends of the span are inside 0..255 (and depth in
+  // range), every value between is too, so the loop needs no clamping.
+  const std::int64_t last = xb - xa;
+  bool in_range = is_rgb565(F.format) && !(F.dither && dither);
+  for (int k = 0; k < 3 && in_range; ++k) {
+    const std::int64_t e = std::int64_t{c[k]} + last * dc[k];
+    constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
+    in_range = c[k] >= -half && c[k] <= hi && e >= -half && e <= hi;
+  }
+  if constexpr (F.depth_test) {
+    const std::int64_t ze = std::int64_t{z} + last * dz;
+    constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
+    in_range = in_range && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
+  }
+  if constexpr (is_rgb565(F.format)) {
+    if (in_range)
+      return gouraud_span_565<F>(t, row, xa, xb, z + (1 << (depth_span_bits - 1)), c[0] + half, c[1] + half,
+                                 c[2] + half, steps);
+  }
+  for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {  // clamping path
+    if (!depth_pass<F>(zrow, x, z)) continue;
+    store_pixel<F>(t, x, row, clamp_u8((c[0] + half) >> sb), clamp_u8((c[1] + half) >> sb),
+                   clamp_u8((c[2] + half) >> sb), dither);
+    ++written;
+  }
+  return written;
+}
+
+template <features F, int K>
+SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polygon_record& pr, int row, int xa, int xb,
+                                          std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
+                                          const std::int64_t* da) {
   const band_target& t = ctx.target;
   std::uint16_t* zrow = t.depth + row * t.stride;
   const bool dither = ctx.sc->out.dither;
   std::uint64_t written = 0;
-  const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
-  // depth along the span in 64 bits: Q15 of 0..65535 nearly fills 31 bits, and
-  // the step after the last pixel (or a value just past far) must not overflow
-  std::int64_t z = shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits);
-  const std::int64_t dz = steps.dz;
-  auto depth_pass = [&](int x) -> bool {
-    if constexpr (F.depth_test) {
-      const auto z16 = static_cast<int>(clamp_i64((z + (1 << (depth_span_bits - 1))) >> depth_span_bits, 0, 65535));
-      if (z16 >= zrow[x]) return false;  // nearer wins; ties keep what was drawn first
-      zrow[x] = static_cast<std::uint16_t>(z16);
-    }
-    return true;
-  };
-  if (pr.mode == shading::flat || (!F.gouraud && !F.phong)) {
-    const int r = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits)));
-    const int g = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits)));
-    const int b = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[2], intensity_bits)));
-    for (int x = xa; x <= xb; ++x, z += dz) {
-      if (!depth_pass(x)) continue;
-      store_pixel<F>(t, x, row, r, g, b, dither);
+  const scene& sc = *ctx.sc;
+  const material& mat = sc.materials[pr.material];
+  std::int64_t n[3] = {a_first[1], a_first[2], a_first[3]};
+  std::int64_t p[3] = {0, 0, 0};
+  constexpr bool pos = K == 7;  // attributes_for: positions are attributes 4..6
+  if (pos) for (int k = 0; k < 3; ++k) p[k] = a_first[4 + k];
+  const int sign = pr.back_face ? -1 : 1;
+  for (int x = xa; x <= xb; ++x, z += dz) {
+    if (depth_pass<F>(zrow, x, z)) {
+      // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
+      const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
+                       static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
+                       static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
+      const std::int64_t l2 = dot_q60(m, m);
+      const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
+      const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(m.x * inv, 30)),
+                       static_cast<std::int32_t>(sign * shift_right_round(m.y * inv, 30)),
+                       static_cast<std::int32_t>(sign * shift_right_round(m.z * inv, 30))};
+      std::int64_t pq[3];
+      for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
+      const bool poly = pr.object >= sc.object_count;
+      const rgb_q16 c = illuminate<F>(sc, poly ? sc.polygon_lights : sc.lights, sc.light_count, mat, u, pq);
+      store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(shift_right_round(c.c[0], intensity_bits))),
+                     clamp_u8(static_cast<int>(shift_right_round(c.c[1], intensity_bits))),
+                     clamp_u8(static_cast<int>(shift_right_round(c.c[2], intensity_bits))), dither);
       ++written;
     }
+    n[0] += da[1]; n[1] += da[2]; n[2] += da[3];
+    if (pos) { p[0] += da[4]; p[1] += da[5]; p[2] += da[6]; }
+  }
+  return written;
+}
+
+// The general span of a polygon with K attributes: flat (K = 1: a flat
+// polygon, attributes_for), intensities (K = 4, rgb) or normals (K = 4 or
+// 7); each loop only where F has its mode.
+template <features F, int K>
+inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
+                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da,
+                       const span_steps& steps) {
+  const band_target& t = ctx.target;
+  const bool dither = ctx.sc->out.dither;
+  const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
+  const std::int64_t z = shift_right_round(a_first[0], edge_extra_bits + 16 - depth_span_bits);
+  const std::int64_t dz = steps.dz;
+  std::uint64_t written = 0;
+  if constexpr (K == 1) {
+    if constexpr (F.flat) written = flat_span<F>(t, pr, dither, row, xa, xb, z, dz);
   } else if (s.rgb) {
-    if constexpr (F.gouraud || F.screen_polygons || F.phong) {
-      constexpr int sb = F.span_bits;
-      constexpr int down = edge_extra_bits + intensity_bits - sb;
-      std::int32_t c[3];
-      const std::int32_t* dc = steps.dc;
-      for (int k = 0; k < 3; ++k) c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
-      constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
-      // Fast path: when both ends of the span are inside 0..255 (and depth in
-      // range), every value between is too, so the loop needs no clamping.
-      const std::int64_t last = xb - xa;
-      bool in_range = is_rgb565(F.format) && !(F.dither && dither);
-      for (int k = 0; k < 3 && in_range; ++k) {
-        const std::int64_t e = std::int64_t{c[k]} + last * dc[k];
-        constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
-        in_range = c[k] >= -half && c[k] <= hi && e >= -half && e <= hi;
-      }
-      if constexpr (F.depth_test) {
-        const std::int64_t ze = std::int64_t{z} + last * dz;
-        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
-        in_range = in_range && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
-      }
-      if constexpr (is_rgb565(F.format)) {
-        if (in_range) {
-          ctx.stats->pixels_shaded += gouraud_span_565<F>(t, row, xa, xb, z + (1 << (depth_span_bits - 1)), c[0] + half,
-                                                          c[1] + half, c[2] + half, steps);
-          return;
-        }
-      }
-      for (int x = xa; x <= xb; ++x, z += dz, c[0] += dc[0], c[1] += dc[1], c[2] += dc[2]) {  // clamping path
-        if (!depth_pass(x)) continue;
-        store_pixel<F>(t, x, row, clamp_u8((c[0] + half) >> sb), clamp_u8((c[1] + half) >> sb),
-                       clamp_u8((c[2] + half) >> sb), dither);
-        ++written;
-      }
-    }
+    if constexpr (F.gouraud) written = gouraud_span<F>(t, dither, row, xa, xb, z, dz, a_first, steps);
   } else {
-    if constexpr (F.phong) {
-      const scene& sc = *ctx.sc;
-      const material& mat = sc.materials[pr.material];
-      std::int64_t n[3] = {a_first[1], a_first[2], a_first[3]};
-      std::int64_t p[3] = {0, 0, 0};
-      const bool pos = s.position;
-      if (pos) for (int k = 0; k < 3; ++k) p[k] = a_first[4 + k];
-      const int sign = pr.back_face ? -1 : 1;
-      for (int x = xa; x <= xb; ++x, z += dz) {
-        if (depth_pass(x)) {
-          // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
-          const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
-                           static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
-                           static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
-          const std::int64_t l2 = dot_q60(m, m);
-          const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
-          const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(m.x * inv, 30)),
-                           static_cast<std::int32_t>(sign * shift_right_round(m.y * inv, 30)),
-                           static_cast<std::int32_t>(sign * shift_right_round(m.z * inv, 30))};
-          std::int64_t pq[3];
-          for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
-          const bool poly = pr.object >= sc.object_count;
-          const rgb_q16 c = illuminate<F>(sc, poly ? sc.polygon_lights : sc.lights, sc.light_count, mat, u, pq);
-          store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(shift_right_round(c.c[0], intensity_bits))),
-                         clamp_u8(static_cast<int>(shift_right_round(c.c[1], intensity_bits))),
-                         clamp_u8(static_cast<int>(shift_right_round(c.c[2], intensity_bits))), dither);
-          ++written;
-        }
-        n[0] += da[1]; n[1] += da[2]; n[2] += da[3];
-        if (pos) { p[0] += da[4]; p[1] += da[5]; p[2] += da[6]; }
-      }
-    }
+    if constexpr (F.phong) written = phong_span<F, K>(ctx, pr, row, xa, xb, z, dz, a_first, da);
   }
   ctx.stats->pixels_shaded += written;
 }
@@ -182,7 +221,7 @@ constexpr bool band_rows(const band_target& t, std::int32_t top, std::int32_t bo
 // A triangle's edges at the band's first row: the long edge a-c, and a-b
 // above the middle vertex or b-c from it down (no division when the previous
 // band left them there).
-[[gnu::always_inline]] inline void triangle_edges_at(const triangle_setup& ts, std::int64_t row0, edge_cover& lng,
+SCANSHADE_HOT inline void triangle_edges_at(const triangle_setup& ts, std::int64_t row0, edge_cover& lng,
                                                      edge_cover& sht) {
   lng = ts.lng;
   cover_jump(lng, row0 - ts.lng_row);
@@ -196,14 +235,14 @@ constexpr bool band_rows(const band_target& t, std::int32_t top, std::int32_t bo
 }
 
 // b-c at its first row, row_b + 1.
-[[gnu::always_inline]] inline edge_cover triangle_lower(const triangle_setup& ts) {
+SCANSHADE_HOT inline edge_cover triangle_lower(const triangle_setup& ts) {
   edge_cover e = ts.lower;
   cover_jump(e, ts.row_b + 1 - ts.lower_row);
   return e;
 }
 
 // Leaves the edges, stepped past the band's last row row1, for the next band.
-[[gnu::always_inline]] inline void triangle_edges_leave(triangle_setup& ts, std::int64_t row1, const edge_cover& lng,
+SCANSHADE_HOT inline void triangle_edges_leave(triangle_setup& ts, std::int64_t row1, const edge_cover& lng,
                                                         const edge_cover& sht) {
   const auto next = static_cast<std::int32_t>(row1 + 1);
   ts.lng = lng;
@@ -224,7 +263,8 @@ constexpr std::uint16_t flat_pixel_of(const polygon_record& pr) {
 // flat (the depth plane and one packed pixel), every value a named scalar so
 // that it stays in registers.
 template <features F, bool Gouraud>
-inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_record& pr, triangle_setup& ts) {
+SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_record& pr,
+                                                 triangle_setup& ts) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -267,7 +307,7 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
     lss.bias = lanes::u64x4{zbias, cbias, cbias, cbias};
     lss.down = lanes::u64x4{zdown, cdown, cdown, cdown};
   }
-  auto left_from = [&](const edge_cover& e, std::int64_t row) __attribute__((always_inline)) {
+  auto left_from = [&](const edge_cover& e, std::int64_t row) SCANSHADE_HOT_LAMBDA {
     if constexpr (F.span_lanes > 1) {
       const lanes::u64x4 at0 = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
       lv_left = at0 + lv_gy * u(row) + lv_gx * u(e.q);
@@ -295,7 +335,7 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
   std::uint64_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
   std::uint16_t* depth = t.depth + (row0 - t.y0) * stride;
-  auto one_row = [&](edge_cover& le, edge_cover& re) __attribute__((always_inline)) {
+  auto one_row = [&](edge_cover& le, edge_cover& re) SCANSHADE_HOT_LAMBDA {
     const std::int64_t lq = le.q, rq = re.q;
     const std::int64_t x0 = lq < 0 ? 0 : lq;
     const std::int64_t x1 = rq - 1 > x_max ? x_max : rq - 1;
@@ -345,22 +385,34 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
       if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
     }
   };
-  auto walk = [&]<bool LongLeft>() __attribute__((always_inline)) {
-    std::int64_t row = row0;
-    left_from(LongLeft ? lng : sht, row0);
-    for (const std::int64_t upper_end = row_b < row1 ? row_b : row1; row <= upper_end; ++row) {
-      if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
+  if constexpr (F.span_lanes > 1) {
+    auto walk = [&]<bool LongLeft>() SCANSHADE_HOT_LAMBDA {
+      std::int64_t row = row0;
+      left_from(LongLeft ? lng : sht, row0);
+      for (const std::int64_t upper_end = row_b < row1 ? row_b : row1; row <= upper_end; ++row) {
+        if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
+      }
+      if (row > row1) return;
+      if (row != row0) {
+        sht = detail::triangle_lower(ts);  // at row_b + 1, this row
+        if constexpr (!LongLeft) left_from(sht, row);
+      }
+      for (; row <= row1; ++row) {
+        if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
+      }
+    };
+    if (ts.long_left) walk.template operator()<true>(); else walk.template operator()<false>();
+  } else {
+    // The scalar form (targets without SIMD, where code size counts: a
+    // Cortex-M0+): one copy of the row loop, the edges by reference, the
+    // same rows and values as the walk above.
+    edge_cover& le = ts.long_left ? lng : sht;
+    edge_cover& re = ts.long_left ? sht : lng;
+    for (std::int64_t row = row0; row <= row1; ++row) {
+      if (row == row_b + 1 && row != row0) sht = detail::triangle_lower(ts);  // b-c from the row after b
+      one_row(le, re);
     }
-    if (row > row1) return;
-    if (row != row0) {
-      sht = detail::triangle_lower(ts);  // at row_b + 1, this row
-      if constexpr (!LongLeft) left_from(sht, row);
-    }
-    for (; row <= row1; ++row) {
-      if constexpr (LongLeft) one_row(lng, sht); else one_row(sht, lng);
-    }
-  };
-  if (ts.long_left) walk.template operator()<true>(); else walk.template operator()<false>();
+  }
   detail::triangle_edges_leave(ts, row1, lng, sht);
   if constexpr (F.span_lanes > 1) written += lane_count.sum();
   ctx.stats->pixels_shaded += written;
@@ -371,8 +423,8 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
 // gx x0, exact to the plane's rounding at every row however long the
 // triangle (nothing accumulates down an edge), and the span steps gx.
 template <features F, int K>
-inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                   triangle_setup& ts) {
+SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const polygon_record& pr,
+                                             const attribute_set& s, triangle_setup& ts) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -394,7 +446,7 @@ inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_reco
       // shade_span reads the slots its attribute set names, up to max_attributes
       std::int64_t first[max_attributes] = {};
       for (int k = 0; k < K; ++k) first[k] = rowv[k] + ts.gx[k] * x0;
-      detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx, ts.steps);
+      detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx, ts.steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     for (int k = 0; k < K; ++k) rowv[k] += ts.gy[k];
@@ -450,8 +502,8 @@ inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const scre
 // whose values stay in range goes to the RGB565 + depth loops (8 lanes
 // where the target has them); the others to shade_span.
 template <features F, int K, bool Lean565>
-inline std::uint64_t draw_convex(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                 convex_setup& cs, const screen_vertex* base) {
+SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const polygon_record& pr,
+                                           const attribute_set& s, convex_setup& cs, const screen_vertex* base) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, cs.row_top, cs.row_bottom, row0, row1)) return 0;
@@ -532,7 +584,7 @@ inline std::uint64_t draw_convex(const raster_context& ctx, const polygon_record
           }
         }
       }
-      if (!fast) detail::shade_span<F>(ctx, pr, s, r, x0, x1, a_first, span_grad, steps);
+      if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad, steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     edge_step<K>(left.e);
@@ -556,8 +608,8 @@ namespace detail {
 // A polygon that snapping made concave, cut into triangles by ear clipping
 // (the reference cuts it the same way); each ear is set up as it is drawn.
 template <features F>
-inline std::uint64_t draw_concave(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                  const screen_vertex* sv) {
+SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const polygon_record& pr,
+                                            const attribute_set& s, const screen_vertex* sv) {
   const screen_vertex* base = sv + pr.first_vertex;
   std::uint8_t order[max_polygon_vertices];
   std::uint32_t n = 0;
@@ -615,33 +667,52 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
                                   const screen_vertex* sv) {
   const attribute_set& s = ps.attributes;
   const screen_vertex* base = sv + pr.first_vertex;
-  constexpr bool seven = F.phong && (F.point || F.local_viewer);  // positions interpolated
+  // Which attribute counts reach the general loops (attributes_for: 1 flat,
+  // 4 intensities or normals, 7 positions too). Where every scene of the set
+  // takes the RGB565 kernels (lean_565: no dither), set-up gives those a flat
+  // or Gouraud triangle and a Gouraud convex polygon, so the general loops
+  // see no flat triangle and no intensities.
+  constexpr bool always_lean = lean_target<F>() && !F.dither;
+  constexpr bool seven = F.phong && (F.point || F.local_viewer);
+  constexpr bool four = F.phong || (F.gouraud && !always_lean);
+  constexpr bool flat_triangle = F.flat && !always_lean;
   switch (ps.k) {
     case kernel::none:
       return 0;
     case kernel::triangle_565:
-      if constexpr (lean_target<F>()) return draw_triangle_565<F, true>(ctx, pr, ps.tri);
+      if constexpr (lean_target<F>() && F.gouraud) return draw_triangle_565<F, true>(ctx, pr, ps.tri);
       return 0;
     case kernel::triangle_565_flat:
-      if constexpr (lean_target<F>()) return draw_triangle_565<F, false>(ctx, pr, ps.tri);
+      if constexpr (lean_target<F>() && F.flat) return draw_triangle_565<F, false>(ctx, pr, ps.tri);
       return 0;
     case kernel::triangle:
-      if (s.count == 1) return draw_triangle<F, 1>(ctx, pr, s, ps.tri);
+      if constexpr (flat_triangle) {
+        if (s.count == 1) return draw_triangle<F, 1>(ctx, pr, s, ps.tri);
+      }
       if constexpr (seven) {
         if (s.count == 7) return draw_triangle<F, 7>(ctx, pr, s, ps.tri);
       }
-      return draw_triangle<F, 4>(ctx, pr, s, ps.tri);
+      if constexpr (four) {
+        if (s.count == 4) return draw_triangle<F, 4>(ctx, pr, s, ps.tri);
+      }
+      return 0;
     case kernel::convex_565:
-      if constexpr (lean_target<F>()) return draw_convex<F, 4, true>(ctx, pr, s, ps.poly, base);
+      if constexpr (lean_target<F>() && F.gouraud) return draw_convex<F, 4, true>(ctx, pr, s, ps.poly, base);
       return 0;
     case kernel::convex:
-      if (s.count == 1) return draw_convex<F, 1, false>(ctx, pr, s, ps.poly, base);
+      if constexpr (F.flat) {
+        if (s.count == 1) return draw_convex<F, 1, false>(ctx, pr, s, ps.poly, base);
+      }
       if constexpr (seven) {
         if (s.count == 7) return draw_convex<F, 7, false>(ctx, pr, s, ps.poly, base);
       }
-      return draw_convex<F, 4, false>(ctx, pr, s, ps.poly, base);
+      if constexpr (four) {
+        if (s.count == 4) return draw_convex<F, 4, false>(ctx, pr, s, ps.poly, base);
+      }
+      return 0;
     case kernel::concave:
-      return detail::draw_concave<F>(ctx, pr, s, sv);
+      if constexpr (F.polygon_vertices > 3) return detail::draw_concave<F>(ctx, pr, s, sv);
+      return 0;
   }
   return 0;
 }

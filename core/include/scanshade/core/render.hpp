@@ -36,7 +36,7 @@ struct emitter {
   // has succeeded): a record built elsewhere and copied in costs more than
   // the rest of a small triangle's emission.
   polygon_record& slot() { return mem->polygons[geo->polygon_count]; }
-  [[gnu::always_inline]] void commit(std::uint32_t n) {
+  SCANSHADE_HOT void commit(std::uint32_t n) {
     polygon_record& r = slot();
     r.first_vertex = geo->screen_vertex_count;
     r.count = n;
@@ -56,6 +56,11 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const object_pose pose = pose_at_frame(sc, ob, frame);
   const std::uint32_t nv = me.vertex_count <= mem.vertex_capacity ? me.vertex_count : mem.vertex_capacity;
   const shading mode = ob.mode;
+  if (!draws(F, mode, true)) {  // no code of this build draws it (the scene loader never asks)
+    em.stats->polygons += me.face_count;
+    em.stats->dropped += me.face_count;
+    return;
+  }
   // A negative determinant (an odd number of negative scale components)
   // mirrors the mesh: its front faces then wind clockwise as seen, so the
   // snapped winding is read the other way round. (Normals need nothing: the
@@ -65,9 +70,11 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   for (std::uint32_t i = 0; i < nv; ++i) {
     transformed_vertex& tv = mem.vertices[i];
     transform_position(pose, me.vertices[i].position, tv.p);
-    if (mode != shading::flat) {
-      tv.n = mat_apply(pose.normal, me.vertices[i].normal);
-      if (!pose.uniform) tv.n = renormalise(tv.n);
+    if constexpr (F.gouraud || F.phong) {
+      if (mode != shading::flat) {
+        tv.n = mat_apply(pose.normal, me.vertices[i].normal);
+        if (!pose.uniform) tv.n = renormalise(tv.n);
+      }
     }
     tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
     if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
@@ -86,6 +93,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     const mesh_face& face = me.faces[fi];
     const std::uint32_t* idx = me.indices + face.first_index;
     const std::uint32_t cn = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+    if constexpr (F.polygon_vertices < static_cast<int>(max_polygon_vertices)) {
+      if (cn > static_cast<std::uint32_t>(F.polygon_vertices)) { ++em.stats->dropped; continue; }  // no code for it
+    }
     if constexpr (F.gouraud) {
       // The common case first, in few instructions: a Gouraud triangle inside
       // every clip plane of an object that is not mirrored. Culled here when
@@ -150,6 +160,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         s.source = idx[k];
       }
       n = cn;
+    } else if constexpr (!F.clipping) {
+      ++em.stats->dropped;  // the set has no clipper (the scene loader proved no polygon needs it)
+      continue;
     } else {
       // facing from the eye-space plane, then clip, project, snap
       ++em.stats->clipped;
@@ -194,29 +207,35 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     if (back) ++em.geo->back_faces;
 
     if (mode == shading::flat) {
-      vec3_q30 fn = mat_apply(pose.normal, face.normal);
-      if (!pose.uniform) fn = renormalise(fn);
-      if (back) fn = negate(fn);
-      std::int64_t centroid[3] = {0, 0, 0};
-      transform_position(pose, face.centroid, centroid);
-      rec.flat = illuminate<F>(sc, sc.lights, sc.light_count, mat, fn, centroid);
+      if constexpr (F.flat) {
+        vec3_q30 fn = mat_apply(pose.normal, face.normal);
+        if (!pose.uniform) fn = renormalise(fn);
+        if (back) fn = negate(fn);
+        std::int64_t centroid[3] = {0, 0, 0};
+        transform_position(pose, face.centroid, centroid);
+        rec.flat = illuminate<F>(sc, sc.lights, sc.light_count, mat, fn, centroid);
+      }
     } else if (any == 0) {
-      for (std::uint32_t k = 0; k < n; ++k) {
-        transformed_vertex& tv = mem.vertices[idx[k]];
-        screen_vertex& s = out[k];
-        if (mode == shading::gouraud) {
-          if constexpr (F.gouraud) {
-            if (back) {
-              const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
-              for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
-            } else {
-              if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
-              for (int j = 0; j < 3; ++j) s.rgb[j] = tv.rgb.c[j];
+      if constexpr (F.gouraud || F.phong) {
+        for (std::uint32_t k = 0; k < n; ++k) {
+          transformed_vertex& tv = mem.vertices[idx[k]];
+          screen_vertex& s = out[k];
+          if (mode == shading::gouraud) {
+            if constexpr (F.gouraud) {
+              if (back) {
+                const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+                for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+              } else {
+                if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
+                for (int j = 0; j < 3; ++j) s.rgb[j] = tv.rgb.c[j];
+              }
+            }
+          } else {
+            if constexpr (F.phong) {
+              s.n = tv.n;
+              for (int j = 0; j < 3; ++j) s.p[j] = tv.p[j];
             }
           }
-        } else {
-          s.n = tv.n;
-          for (int j = 0; j < 3; ++j) s.p[j] = tv.p[j];
         }
       }
     }
@@ -230,6 +249,10 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
   for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) {
     const screen_polygon& sp = sc.polygons[pi];
     ++em.stats->polygons;
+    if (!draws(F, sp.mode, sp.lit) || sp.count > static_cast<std::uint32_t>(F.polygon_vertices)) {
+      ++em.stats->dropped;  // no code of this build draws it
+      continue;
+    }
     const std::uint32_t n = sp.count < max_polygon_vertices ? sp.count : max_polygon_vertices;
     screen_vertex* out = em.reserve(n);
     if (out == nullptr) { ++em.stats->dropped; continue; }
@@ -247,14 +270,18 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
       s.n = pv.normal;
       for (int j = 0; j < 3; ++j) { s.p[j] = 0; s.rgb[j] = pv.rgb[j]; }
       s.source = sp.first_vertex + k;
-      if (sp.lit && sp.mode == shading::gouraud) {
-        const rgb_q16 l = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], pv.normal, origin);
-        for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+      if constexpr (F.gouraud) {
+        if (sp.lit && sp.mode == shading::gouraud) {
+          const rgb_q16 l = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], pv.normal, origin);
+          for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+        }
       }
     }
-    if (sp.mode == shading::flat) {
-      if (sp.lit) rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], sp.flat_normal, origin);
-      else for (int j = 0; j < 3; ++j) rec.flat.c[j] = sp.flat_rgb[j];
+    if constexpr (F.flat) {
+      if (sp.mode == shading::flat) {
+        if (sp.lit) rec.flat = illuminate<F>(sc, sc.polygon_lights, sc.light_count, sc.materials[sp.material], sp.flat_normal, origin);
+        else for (int j = 0; j < 3; ++j) rec.flat.c[j] = sp.flat_rgb[j];
+      }
     }
     em.commit(n);
   }
@@ -301,7 +328,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // order, then screen polygons). A tie keeps what was drawn first, so a
   // front face wins it against a back face. A frame without back faces
   // (single-sided objects) takes one pass.
-  auto in_order = [&](auto&& visit) __attribute__((always_inline)) {
+  auto in_order = [&](auto&& visit) SCANSHADE_HOT_LAMBDA {
     if (geo.back_faces == 0) {
       for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);
       return;
@@ -314,7 +341,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   if (geo.band_count == 1 && geo.polygon_count <= mem.bin_entry_capacity) {
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
-    in_order([&](std::uint32_t i) __attribute__((always_inline)) {
+    in_order([&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
       std::int64_t b0, b1;
       band_range(mem.polygons[i], b0, b1);
       if (b0 <= b1) mem.bin_entries[k++] = i;
@@ -337,7 +364,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     return geo;
   }
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
-  in_order([&](std::uint32_t i) __attribute__((always_inline)) {
+  in_order([&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
     std::int64_t b0, b1;
     band_range(mem.polygons[i], b0, b1);
     for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;

@@ -50,10 +50,12 @@ constexpr std::int64_t attribute(const screen_vertex& v, const attribute_set& s,
   return v.p[k - 4];
 }
 
+// (A mode that f excludes gets depth only: no kernel of f reads more.)
 constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc, const features& f) {
   attribute_set s{1, false, false};
-  if (pr.mode == shading::gouraud || (pr.mode == shading::phong && !pr.lit)) { s.rgb = true; s.count = 4; }
-  else if (pr.mode == shading::phong) {
+  if (pr.mode == shading::gouraud || (pr.mode == shading::phong && !pr.lit)) {
+    if (f.gouraud) { s.rgb = true; s.count = 4; }
+  } else if (pr.mode == shading::phong && f.phong) {
     s.count = 4;  // [1..3] normal (Q30)
     bool need_pos = false;
     if (f.local_viewer && sc.cam.local_viewer) need_pos = true;
@@ -71,7 +73,7 @@ struct edge_cover {
   std::int64_t q, r, den, sq, sr;
 };
 
-[[gnu::always_inline]] inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
+SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
                                                std::int32_t yc) {
   const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
   const std::int64_t dxs = std::int64_t{vb.x} - va.x;
@@ -87,7 +89,7 @@ struct edge_cover {
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-[[gnu::always_inline]] inline std::int64_t cover_step(edge_cover& e) {
+SCANSHADE_HOT inline std::int64_t cover_step(edge_cover& e) {
   e.r += e.sr;
   const std::int64_t c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
@@ -97,7 +99,7 @@ struct edge_cover {
 
 // k rows down (or up, k < 0) at once: the same integers as k cover_steps
 // (the numerator of q grows by k (sq den + sr)), one division when k != 0.
-[[gnu::always_inline]] inline void cover_jump(edge_cover& e, std::int64_t k) {
+SCANSHADE_HOT inline void cover_jump(edge_cover& e, std::int64_t k) {
   if (k == 0) return;
   const std::int64_t r = e.r + k * e.sr;  // |k| < 2^14, sr < den < 2^22
   const std::int64_t c = div_floor(r, e.den);
@@ -130,7 +132,7 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
 }
 
 template <int K>
-[[gnu::always_inline]] inline void edge_step(edge_walk& e) {
+SCANSHADE_HOT inline void edge_step(edge_walk& e) {
   cover_step(e.c);
   e.x += e.dx;
   for (int k = 0; k < K; ++k) e.a[k] += e.da[k];
@@ -138,7 +140,7 @@ template <int K>
 
 // k edge_steps at once (the attributes only add, so exactly).
 template <int K>
-[[gnu::always_inline]] inline void edge_jump(edge_walk& e, std::int64_t k) {
+SCANSHADE_HOT inline void edge_jump(edge_walk& e, std::int64_t k) {
   if (k == 0) return;
   cover_jump(e.c, k);
   e.x += k * e.dx;
@@ -186,7 +188,7 @@ struct triangle_frame {
 // bits; a gradient's relative error 2^-27 over the triangle moves a value by
 // less than 2^-8 of its unit, and the values at covered pixel centres, convex
 // combinations of the vertex values, stay in range.
-[[gnu::always_inline]] constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
+SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
   constexpr std::int32_t lim = std::int32_t{1} << 16;
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
   if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
@@ -209,7 +211,7 @@ constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
 
 // One attribute's plane: c, gx, gy at edge precision; false when a gradient
 // is outside the bounds above.
-[[gnu::always_inline]] constexpr bool plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc,
+SCANSHADE_HOT constexpr bool plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc,
                                               std::int64_t& c, std::int64_t& gx, std::int64_t& gy) {
   constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
   const std::int64_t d1 = vb - va, d2 = vc - va;
@@ -322,7 +324,7 @@ inline void setup_convex(polygon_setup& ps, const screen_vertex* base, const std
   // the chains start on no edge (next == cur): the walker positions them
   cs.left = edge_chain{cs.top, cs.top, 0, 0, {}};
   cs.right = edge_chain{cs.top, cs.top, 0, 0, {}};
-  ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;
+  ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;  // rgb: the set has Gouraud
 }
 
 }  // namespace detail
@@ -366,8 +368,8 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
   if (ts.row_b < ts.row_bottom) cover_start(ts.lower, b, c, sample_line(ts.row_b + 1));
   ts.lng_row = ts.upper_row = ts.row_top;
   ts.lower_row = ts.row_b + 1;
-  if (lean && s.rgb) ps.k = kernel::triangle_565;
-  else if (lean && pr.mode == shading::flat) ps.k = kernel::triangle_565_flat;
+  if (F.gouraud && lean && s.rgb) ps.k = kernel::triangle_565;
+  else if (F.flat && lean && pr.mode == shading::flat) ps.k = kernel::triangle_565_flat;
   else ps.k = kernel::triangle;
 }
 
@@ -377,6 +379,7 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
 template <features F>
 inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
   ps.k = kernel::none;
+  if (!draws(F, pr)) return;  // the vertex stage drops these; nothing in this build draws them
   ps.attributes = attributes_for(pr, sc, F);
   const screen_vertex* base = sv + pr.first_vertex;
   const bool lean = lean_565<F>(sc);
@@ -388,33 +391,36 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
     if (a2 != 0) setup_triangle<F>(ps, pr, base, order, a2, lean);
     return;
   }
-  std::uint32_t n = 0;
-  for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
-    const screen_vertex& p = base[i];
-    if (n > 0 && p.x == base[order[n - 1]].x && p.y == base[order[n - 1]].y) continue;
-    order[n++] = static_cast<std::uint8_t>(i);
+  // more than three vertices: only a set with polygons (or a clipper) has this code
+  if constexpr (F.polygon_vertices > 3) {
+    std::uint32_t n = 0;
+    for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
+      const screen_vertex& p = base[i];
+      if (n > 0 && p.x == base[order[n - 1]].x && p.y == base[order[n - 1]].y) continue;
+      order[n++] = static_cast<std::uint8_t>(i);
+    }
+    while (n > 1 && base[order[0]].x == base[order[n - 1]].x && base[order[0]].y == base[order[n - 1]].y) --n;
+    if (n < 3) return;
+    std::int64_t area2 = 0;
+    for (std::uint32_t i = 0, j = n - 1; i < n; j = i++) {
+      const screen_vertex& p = base[order[j]];
+      const screen_vertex& q = base[order[i]];
+      area2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+    }
+    if (area2 == 0) return;
+    bool convex = true;
+    for (std::uint32_t i = 0; i < n && convex; ++i) {
+      const std::uint32_t i1 = i + 1 < n ? i + 1 : i + 1 - n, i2 = i + 2 < n ? i + 2 : i + 2 - n;
+      const std::int64_t c = cross3(base[order[i]], base[order[i1]], base[order[i2]]);
+      if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
+    }
+    if (!convex) {
+      ps.k = kernel::concave;
+      return;
+    }
+    if (n == 3) setup_triangle<F>(ps, pr, base, order, area2, lean);
+    else detail::setup_convex(ps, base, order, n, area2, lean);
   }
-  while (n > 1 && base[order[0]].x == base[order[n - 1]].x && base[order[0]].y == base[order[n - 1]].y) --n;
-  if (n < 3) return;
-  std::int64_t area2 = 0;
-  for (std::uint32_t i = 0, j = n - 1; i < n; j = i++) {
-    const screen_vertex& p = base[order[j]];
-    const screen_vertex& q = base[order[i]];
-    area2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
-  }
-  if (area2 == 0) return;
-  bool convex = true;
-  for (std::uint32_t i = 0; i < n && convex; ++i) {
-    const std::uint32_t i1 = i + 1 < n ? i + 1 : i + 1 - n, i2 = i + 2 < n ? i + 2 : i + 2 - n;
-    const std::int64_t c = cross3(base[order[i]], base[order[i1]], base[order[i2]]);
-    if ((area2 > 0 && c < 0) || (area2 < 0 && c > 0)) convex = false;
-  }
-  if (!convex) {
-    ps.k = kernel::concave;
-    return;
-  }
-  if (n == 3) setup_triangle<F>(ps, pr, base, order, area2, lean);
-  else detail::setup_convex(ps, base, order, n, area2, lean);
 }
 
 }  // namespace scanshade::core

@@ -34,6 +34,7 @@ class quantised_scene {
 
  private:
   void link();
+  bool may_clip(const core::object& ob) const;
 
   core::scene scene_{};
   std::vector<core::material> materials_;

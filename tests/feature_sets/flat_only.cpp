@@ -1,0 +1,2 @@
+#define SCANSHADE_KERNEL_SET flat_only
+#include "feature_kernels.inc"

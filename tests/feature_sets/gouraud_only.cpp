@@ -1,0 +1,2 @@
+#define SCANSHADE_KERNEL_SET gouraud_only
+#include "feature_kernels.inc"

@@ -1,0 +1,2 @@
+#define SCANSHADE_KERNEL_SET phong_blinn
+#include "feature_kernels.inc"
