@@ -6,7 +6,7 @@
 # it that is compiler run-time helpers (libgcc: 64-bit division, shifts) and
 # libc (memcpy, memset) is printed beside it.
 #
-#   scripts/mcu-core-size.sh [-v] [SET...]   (-v: the 12 largest functions per set)
+#   scripts/mcu-core-size.sh [-v] [SET...]   (-v: the 16 largest functions per set)
 #
 # Needs gcc-arm-none-eabi and libstdc++-arm-none-eabi-newlib (scripts/deps.sh).
 set -euo pipefail
@@ -35,7 +35,7 @@ for set in "${sets[@]}"; do
             sort -k1,1 | join -v1 - "$work/own" | awk '{ s += $2 } END { print s + 0 }')
   printf '%-18s %8d %8d %8d\n' "$set" "$text" "$helpers" "$((text - helpers))"
   if [ "$verbose" = 1 ]; then
-    arm-none-eabi-nm -C -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/' | tail -12 |
+    arm-none-eabi-nm -C -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/' | tail -16 |
       awk '{ size = $2 + 0; $1 = $2 = $3 = ""; printf "    %6d %s\n", size, substr($0, 4) }'
   fi
 done

@@ -1,8 +1,8 @@
 // The feature sets whose code the symbol test (test_feature_kernels) and the
 // Cortex-M0+ size measurement (scripts/mcu-core-size.sh) compile: one
 // shading mode each, directional lights, RGB565 with depth test, no dither,
-// no screen polygons; polygons of any vertex count and clipping, unless
-// triangles() says otherwise.
+// no screen polygons, single-sided objects scaled uniformly; polygons of
+// any vertex count and clipping, unless triangles() says otherwise.
 #pragma once
 
 #include "scanshade/core/features.hpp"
@@ -20,6 +20,8 @@ constexpr core::features none_of_them = [] {
   f.depth_test = true;
   f.dither = false;
   f.screen_polygons = false;
+  f.two_sided = false;
+  f.non_uniform_scale = false;
   f.format = core::pixel_format::rgb565;
   return f;
 }();

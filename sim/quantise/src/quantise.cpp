@@ -355,8 +355,12 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   f.format = format;
   f.dither = format == core::pixel_format::rgb565 && scene_.out.dither;
   f.screen_polygons = !polygons_.empty();
-  f.clipping = false;
-  for (const auto& o : objects_) f.clipping = f.clipping || may_clip(o);
+  f.two_sided = f.non_uniform_scale = f.clipping = false;
+  for (const auto& o : objects_) {
+    f.two_sided = f.two_sided || o.two_sided;
+    f.non_uniform_scale = f.non_uniform_scale || !o.uniform_scale;
+    f.clipping = f.clipping || may_clip(o);
+  }
   // clipping a convex polygon adds at most one vertex per plane
   std::uint32_t most = 3;
   for (const auto& o : objects_)

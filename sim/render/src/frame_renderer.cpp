@@ -104,6 +104,7 @@ constexpr bool covers(const core::features& have, const core::features& need) {
          ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
          ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
          ok(have.screen_polygons, need.screen_polygons) && ok(have.clipping, need.clipping) &&
+         ok(have.two_sided, need.two_sided) && ok(have.non_uniform_scale, need.non_uniform_scale) &&
          have.polygon_vertices >= need.polygon_vertices && have.format == need.format;
 }
 

@@ -54,6 +54,8 @@ struct features {
   bool depth_test = true;
   bool dither = true;         // dither may be on (rgb565)
   bool screen_polygons = true;
+  bool two_sided = true;          // an object drawn from both sides (back faces lit with flipped normals)
+  bool non_uniform_scale = true;  // an object scaled unequally along its axes (normals renormalised)
   bool clipping = true;       // a polygon may cross a clip plane in some frame (false: no clipper)
   int polygon_vertices = 64;  // the most vertices of any polygon, after clipping (3: triangles only)
   pixel_format format = pixel_format::rgb565;

@@ -56,7 +56,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const object_pose pose = pose_at_frame(sc, ob, frame);
   const std::uint32_t nv = me.vertex_count <= mem.vertex_capacity ? me.vertex_count : mem.vertex_capacity;
   const shading mode = ob.mode;
-  if (!draws(F, mode, true)) {  // no code of this build draws it (the scene loader never asks)
+  // an object that needs code this build does not have is not drawn (the scene loader never asks)
+  if (!draws(F, mode, true) || (ob.two_sided && !F.two_sided) || (!ob.uniform_scale && !F.non_uniform_scale)) {
     em.stats->polygons += me.face_count;
     em.stats->dropped += me.face_count;
     return;
@@ -66,6 +67,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   // snapped winding is read the other way round. (Normals need nothing: the
   // inverse transpose keeps them pointing out of the mirrored surface.)
   const bool mirrored = ((ob.scale[0] < 0) != (ob.scale[1] < 0)) != (ob.scale[2] < 0);
+  const bool two_sided = F.two_sided && ob.two_sided;
+  const bool uniform = !F.non_uniform_scale || pose.uniform;
   const bool fast_gouraud = mode == shading::gouraud && !mirrored;
   for (std::uint32_t i = 0; i < nv; ++i) {
     transformed_vertex& tv = mem.vertices[i];
@@ -73,7 +76,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     if constexpr (F.gouraud || F.phong) {
       if (mode != shading::flat) {
         tv.n = mat_apply(pose.normal, me.vertices[i].normal);
-        if (!pose.uniform) tv.n = renormalise(tv.n);
+        if (!uniform) tv.n = renormalise(tv.n);
       }
     }
     tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
@@ -107,7 +110,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         transformed_vertex& v2 = mem.vertices[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
           const std::int64_t a2 = cross3(v0, v1, v2);
-          if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
+          if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
           if (a2 < 0) {
             screen_vertex* out = em.reserve(3);
             if (out == nullptr) { ++em.stats->dropped; continue; }
@@ -151,7 +154,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
       }
       if (mirrored) a2 = -a2;
-      if (a2 == 0 || (a2 > 0 && !ob.two_sided)) continue;
+      if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
       back = a2 > 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
         const transformed_vertex& tv = mem.vertices[idx[k]];
@@ -171,7 +174,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       const transformed_vertex& t0 = mem.vertices[idx[0]];
       const std::int64_t facing = mul_shift_round(fnormal.x, t0.p[0], 30) + mul_shift_round(fnormal.y, t0.p[1], 30) +
                                   mul_shift_round(fnormal.z, t0.p[2], 30);
-      if (facing >= 0 && !ob.two_sided) continue;
+      if (facing >= 0 && !two_sided) continue;
       back = facing >= 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
         transformed_vertex& tv = mem.vertices[idx[k]];
@@ -209,7 +212,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     if (mode == shading::flat) {
       if constexpr (F.flat) {
         vec3_q30 fn = mat_apply(pose.normal, face.normal);
-        if (!pose.uniform) fn = renormalise(fn);
+        if (!uniform) fn = renormalise(fn);
         if (back) fn = negate(fn);
         std::int64_t centroid[3] = {0, 0, 0};
         transform_position(pose, face.centroid, centroid);
@@ -329,7 +332,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // front face wins it against a back face. A frame without back faces
   // (single-sided objects) takes one pass.
   auto in_order = [&](auto&& visit) SCANSHADE_HOT_LAMBDA {
-    if (geo.back_faces == 0) {
+    if (!F.two_sided || geo.back_faces == 0) {
       for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);
       return;
     }

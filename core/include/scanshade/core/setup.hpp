@@ -66,6 +66,11 @@ constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc
   return s;
 }
 
+// The most attributes a polygon of set f interpolates (attributes_for).
+constexpr int max_attributes_of(const features& f) {
+  return f.phong && (f.point || f.local_viewer) ? 7 : (f.gouraud || f.phong ? 4 : 1);
+}
+
 // An edge's exact crossing, stepped row by row: q = ceil((X - 8) / 16), X
 // the crossing in 1/16 px, tracked as a floor with remainder r so that each
 // row adds sq or sq + 1 to the first pixel.
@@ -354,11 +359,12 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
   detail::triangle_frame f{};
   bool ok = detail::frame_of(a, b, c, f) && f.cross != 0;
   const attribute_set& s = ps.attributes;
-  // the planes past s.count are never read
-  for (int k = 0; k < s.count && ok; ++k)
+  // the planes past s.count are never read (and s.count is at most kmax)
+  constexpr int kmax = max_attributes_of(F);
+  for (int k = 0; k < s.count && k < kmax && ok; ++k)
     ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
   if (!ok) { detail::setup_convex(ps, base, order, 3, area2, lean); return; }
-  ts.steps = inner_steps<F, max_attributes>(ts.gx, s.rgb);
+  ts.steps = inner_steps<F, kmax>(ts.gx, s.rgb);
   ts.long_left = f.cross > 0;
   ts.row_b = last_row(b.y);
   cover_start(ts.lng, a, c, sample_line(ts.row_top));
