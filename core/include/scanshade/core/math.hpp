@@ -136,7 +136,10 @@ constexpr std::int64_t reduce_angle(std::int64_t udeg) {
 // frame number (rate is reduced first; products stay below 2^63).
 constexpr std::int64_t angle_at_frame(std::int64_t base_udeg, std::int64_t rate_udeg, std::uint64_t frame) {
   const std::int64_t rate = reduce_angle(rate_udeg);
-  const std::int64_t f = static_cast<std::int64_t>(frame % static_cast<std::uint64_t>(micro_degrees_per_turn));
+  // frame mod one turn by a signed division (frame = 2 h + b, h < 2^63): no
+  // unsigned 64-bit divider (a Cortex-M0+ links one library routine less)
+  std::int64_t f = 2 * (static_cast<std::int64_t>(frame >> 1) % micro_degrees_per_turn) + static_cast<std::int64_t>(frame & 1);
+  if (f >= micro_degrees_per_turn) f -= micro_degrees_per_turn;
   // rate < 3.6e8 and f < 3.6e8: the product < 1.3e17
   return reduce_angle(reduce_angle(base_udeg) + rate * f % micro_degrees_per_turn);
 }

@@ -317,7 +317,8 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
   // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
   // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
-  const std::uint64_t band_m = ((std::uint64_t{1} << 32) + geo.band_lines - 1) / geo.band_lines;
+  // (ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider)
+  const std::uint64_t band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
   auto band_of = [band_m](std::int64_t row) { return static_cast<std::int64_t>((static_cast<std::uint64_t>(row) * band_m) >> 32); };
   auto band_range = [&](const polygon_record& r, std::int64_t& b0, std::int64_t& b1) {
     std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
