@@ -23,6 +23,7 @@ scanshade_add_test(test_firmware_config test_firmware_config.cpp LIBS scanshade_
 scanshade_add_test(test_firmware_run test_firmware_run.cpp LIBS scanshade_panel_sim scanshade_hal scanshade_render scanshade_scene)
 scanshade_add_test(test_panel_sim_scenes test_panel_sim_scenes.cpp LIBS scanshade_panel_sim scanshade_render scanshade_scene)
 scanshade_add_test(test_facing test_facing.cpp LIBS scanshade_reference scanshade_render scanshade_scene)
+scanshade_add_test(test_features test_features.cpp LIBS scanshade_render scanshade_scene)
 # test_fixed and test_math check against exact 128-bit references
 # (wide_reference.hpp), which a 32-bit target (armhf) has no __int128 for.
 include(CheckCXXSourceCompiles)

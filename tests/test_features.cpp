@@ -1,0 +1,147 @@
+// A scene's features (issue 9, item 2): what the scene loader derives from a
+// scene, that the derivation is sound in every frame (a scene said to need no
+// clipper is never clipped, no polygon has more vertices than said), and what
+// the core does with a polygon whose mode its feature set excludes (draws
+// nothing, counts it as dropped).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scanshade/core/render.hpp"
+#include "scanshade/sim/quantise.hpp"
+#include "scanshade/sim/scene_desc.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace scanshade;
+
+const fs::path scenes_dir = fs::path(SCANSHADE_SOURCE_DIR) / "scenes";
+
+// Frame memory for a whole-frame band, sized as sim/src/frame_renderer.cpp sizes it.
+struct frame_buffers {
+  std::vector<core::transformed_vertex> vertices;
+  std::vector<core::screen_vertex> screen_vertices;
+  std::vector<core::polygon_record> polygons;
+  std::vector<core::polygon_setup> setups;
+  std::vector<std::uint32_t> bin_entries, bin_starts;
+  std::vector<std::uint16_t> color, depth;
+  core::frame_memory mem{};
+
+  explicit frame_buffers(const sim::quantised_scene& q) {
+    vertices.resize(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+    screen_vertices.resize(q.total_face_vertices());
+    polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
+    setups.resize(polygons.size());
+    bin_entries.resize(polygons.size());
+    bin_starts.resize(2);
+    const auto pixels = static_cast<std::size_t>(q.scene().out.width) * static_cast<std::size_t>(q.scene().out.height);
+    color.resize(pixels);
+    depth.resize(pixels);
+    mem = {vertices.data(), static_cast<std::uint32_t>(vertices.size()), screen_vertices.data(),
+           static_cast<std::uint32_t>(screen_vertices.size()), polygons.data(), static_cast<std::uint32_t>(polygons.size()),
+           setups.data(), bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()), bin_starts.data(), 1};
+  }
+};
+
+struct frame_result {
+  core::frame_stats stats;
+  std::uint32_t most_vertices = 0;  // of the polygon records emitted
+};
+
+template <core::features F>
+frame_result render(const sim::quantised_scene& q, frame_buffers& b, std::uint64_t frame) {
+  const core::scene& s = q.scene();
+  frame_result r;
+  const core::frame_geometry geo = core::build_frame<F>(s, frame, b.mem, 0, r.stats);
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) r.most_vertices = std::max(r.most_vertices, b.polygons[i].count);
+  const core::band_target t{b.color.data(), b.depth.data(), s.out.width, s.out.width, 0, s.out.height};
+  core::render_band<F>(s, b.mem, geo, 0, t, r.stats);
+  return r;
+}
+
+sim::scene_desc bench_sphere() { return sim::load_scene((scenes_dir / "bench-sphere.toml").string()); }
+
+}  // namespace
+
+TEST(Features, BenchSphereNeedsGouraudTrianglesAndNoClipper) {
+  const sim::quantised_scene q(bench_sphere());
+  const core::features f = q.needed_features(core::pixel_format::rgb565);
+  EXPECT_FALSE(f.flat);
+  EXPECT_TRUE(f.gouraud);
+  EXPECT_FALSE(f.phong);
+  EXPECT_FALSE(f.two_sided);
+  EXPECT_FALSE(f.non_uniform_scale);
+  EXPECT_FALSE(f.clipping);  // a unit sphere 4 units in front of the eye, turning in place
+  EXPECT_EQ(f.polygon_vertices, 3);
+}
+
+// Moved to straddle the eye, the sphere crosses the near plane: the clipper
+// is needed, and clipping a triangle by six planes can give nine vertices.
+TEST(Features, AnObjectThroughTheNearPlaneNeedsTheClipper) {
+  sim::scene_desc d = bench_sphere();
+  d.objects.at(0).translate.z = 3.5;
+  const sim::quantised_scene q(d);
+  const core::features f = q.needed_features(core::pixel_format::rgb565);
+  EXPECT_TRUE(f.clipping);
+  EXPECT_EQ(f.polygon_vertices, 3 + static_cast<int>(core::clip_planes));
+  frame_buffers b(q);
+  const frame_result r = render<core::generic_rgb565>(q, b, 0);
+  EXPECT_GT(r.stats.clipped, 0u);  // and the core does clip it
+}
+
+TEST(Features, NonUniformScaleAndTwoSidedAreDerived) {
+  sim::scene_desc d = bench_sphere();
+  d.objects.at(0).scale = {1.0, 0.5, 1.0};
+  d.objects.at(0).two_sided = true;
+  const sim::quantised_scene q(d);
+  const core::features f = q.needed_features(core::pixel_format::rgb565);
+  EXPECT_TRUE(f.non_uniform_scale);
+  EXPECT_TRUE(f.two_sided);
+}
+
+// Every example scene, over frames spread across a turn: what the loader
+// derived holds in each frame the generic core draws.
+TEST(Features, DerivedFeaturesHoldInEveryFrame) {
+  int scenes = 0;
+  for (const auto& entry : fs::directory_iterator(scenes_dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    ++scenes;
+    const sim::quantised_scene q(sim::load_scene(entry.path().string()));
+    const core::features f = q.needed_features(core::pixel_format::rgb565);
+    frame_buffers b(q);
+    for (const std::uint64_t frame : {0, 1, 17, 45, 90, 135, 180, 225, 270, 359}) {
+      const frame_result r = render<core::generic_rgb565>(q, b, frame);
+      const std::string what = entry.path().filename().string() + " frame " + std::to_string(frame);
+      if (!f.clipping) {
+        EXPECT_EQ(r.stats.clipped, 0u) << what;
+      }
+      EXPECT_LE(r.most_vertices, static_cast<std::uint32_t>(f.polygon_vertices)) << what;
+      EXPECT_EQ(r.stats.dropped, 0u) << what;
+    }
+  }
+  EXPECT_GE(scenes, 5);
+}
+
+// A feature set without Gouraud has no code for the Gouraud sphere: the
+// vertex stage drops every face (counted), and nothing is drawn.
+TEST(Features, ASetDrawsNothingOfAModeItExcludes) {
+  constexpr core::features flat_only = [] {
+    core::features f = core::generic_rgb565;
+    f.gouraud = f.phong = false;
+    return f;
+  }();
+  const sim::quantised_scene q(bench_sphere());
+  frame_buffers b(q);
+  const frame_result none = render<flat_only>(q, b, 0);
+  EXPECT_GT(none.stats.polygons, 0u);
+  EXPECT_EQ(none.stats.dropped, none.stats.polygons);
+  EXPECT_EQ(none.stats.polygons_emitted, 0u);
+  EXPECT_EQ(none.stats.pixels_shaded, 0u);
+  const frame_result all = render<core::generic_rgb565>(q, b, 0);
+  EXPECT_EQ(all.stats.dropped, 0u);
+  EXPECT_GT(all.stats.pixels_shaded, 0u);
+}
