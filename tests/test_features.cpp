@@ -21,7 +21,7 @@ using namespace scanshade;
 
 const fs::path scenes_dir = fs::path(SCANSHADE_SOURCE_DIR) / "scenes";
 
-// Frame memory for a whole-frame band, sized as sim/src/frame_renderer.cpp sizes it.
+// Frame memory for a whole-frame band, sized as sim/render/src/frame_renderer.cpp sizes it.
 struct frame_buffers {
   std::vector<core::transformed_vertex> vertices;
   std::vector<core::screen_vertex> screen_vertices;

@@ -4,7 +4,7 @@
 // checks by symbol). The `generic` sets serve any scene. A polygon whose
 // shading mode its set excludes is drawn by no code: the vertex stage drops
 // it and counts it in frame_stats::dropped (the scene loader never pairs such
-// a scene with such a set: sim/src/frame_renderer.cpp checks it).
+// a scene with such a set: sim/render/src/frame_renderer.cpp checks it).
 #pragma once
 
 #include <cstdint>
