@@ -40,6 +40,7 @@ scanshade_add_test(test_kernels test_kernels.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)
 scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference scanshade_scene)
+scanshade_add_test(test_phong_fast test_phong_fast.cpp LIBS scanshade_reference scanshade_render scanshade_scene)
 scanshade_add_test(test_render_golden test_render_golden.cpp LIBS scanshade_render scanshade_scene scanshade_png)
 scanshade_add_test(test_vertex test_vertex.cpp LIBS scanshade_core)
 

@@ -238,6 +238,10 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     }
     polygons_.push_back(sp);
   }
+  {
+    const double tol = options.phong_tolerance >= 0.0 ? options.phong_tolerance : d.render.phong_tolerance;
+    scene_.fast_phong_tolerance_q16 = static_cast<std::int32_t>(std::llround(std::min(tol, 255.0) * 65536.0));
+  }
   link();
 }
 
@@ -320,6 +324,7 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   f.format = format;
   f.dither = format == core::pixel_format::rgb565 && scene_.out.dither;
   f.screen_polygons = !polygons_.empty();
+  f.fast_phong = f.phong && scene_.fast_phong_tolerance_q16 > 0;
   return f;
 }
 

@@ -48,6 +48,7 @@ std::vector<report_config> report_configs() {
   for (int nw : {0, 1}) c.push_back({"newton=" + std::to_string(nw), {16, nw, 1024}, 0});
   for (std::uint32_t t : {64u, 256u}) c.push_back({"specular_table=" + std::to_string(t), {16, 2, t}, 0});
   c.push_back({"default@frame100000", {16, 2, 1024}, 100000});
+  for (int tol : {1, 2, 4, 8}) c.push_back({"fast_tolerance=" + std::to_string(tol), {16, 2, 1024, double(tol)}, 0, true});
   return c;
 }
 

@@ -25,7 +25,7 @@ struct frame_renderer::impl {
   const char* name = "generic";
   frame_stats (impl::*run_fn)(std::uint64_t, const std::function<void(const band_view&)>&) = nullptr;
 
-  impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table}), options(o) {
+  impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table, o.numeric.phong_tolerance}), options(o) {
     const core::scene& s = q.scene();
     band_lines = o.band_lines <= 0 || o.band_lines > s.out.height ? s.out.height : o.band_lines;
     const auto bands = static_cast<std::uint32_t>((s.out.height + band_lines - 1) / band_lines);
@@ -84,6 +84,7 @@ constexpr core::features gouraud_directional = [] {
   f.local_viewer = false;
   f.dither = false;
   f.screen_polygons = false;
+  f.fast_phong = false;
   return f;
 }();
 constexpr core::features phong_directional = [] {
@@ -102,7 +103,7 @@ constexpr bool covers(const core::features& have, const core::features& need) {
          ok(have.specular, need.specular) && ok(have.blinn, need.blinn) && ok(have.phong_specular, need.phong_specular) &&
          ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
          ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
-         ok(have.screen_polygons, need.screen_polygons) && have.format == need.format;
+         ok(have.screen_polygons, need.screen_polygons) && ok(have.fast_phong, need.fast_phong) && have.format == need.format;
 }
 
 using run_ptr = frame_stats (frame_renderer::impl::*)(std::uint64_t, const std::function<void(const band_view&)>&);

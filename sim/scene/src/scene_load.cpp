@@ -651,6 +651,12 @@ scene_desc load_scene(const std::string& path) {
   table_reader r(root, path, "");
   if (const toml::table* t = r.table("output")) read_output(table_reader(*t, path, "[output]"), scene.output);
   if (const toml::table* t = r.table("camera")) read_camera(table_reader(*t, path, "[camera]"), scene.camera);
+  if (const toml::table* t = r.table("render")) {
+    table_reader rr(*t, path, "[render]");
+    // 0: exact Phong everywhere; else at least 0.6 (the final rounding and the exact path's own error take 0.55)
+    scene.render.phong_tolerance = rr.number("phong_tolerance", {0.0, 255.0}, scene.render.phong_tolerance);
+    rr.finish();
+  }
   if (const toml::table* t = r.table("ambient")) read_ambient(table_reader(*t, path, "[ambient]"), scene.ambient);
   int index = 1;
   for (const toml::table* t : r.tables("light")) {

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   render->add_option("--span-bits", ra.numeric.span_bits, "fraction bits of intensities along spans")->check(CLI::IsMember({8, 12, 16, 20}));
   render->add_option("--newton-steps", ra.numeric.newton_steps, "Newton steps of the per-pixel 1/sqrt (0, 1, 2; with 16 span bits)")->check(CLI::Range(0, 2));
   render->add_option("--specular-table", ra.numeric.specular_table, "entries of the specular power table")->check(CLI::Range(2u, 65536u));
+  render->add_option("--phong-tolerance", ra.numeric.phong_tolerance,
+                     "fast Phong: the largest error against per-pixel Phong in LSB (0: exact Phong; default: the scene's [render] phong_tolerance)")
+      ->check(CLI::Range(0.0, 255.0));
   render->add_flag("--reference", ra.reference, "also render the double-precision reference and compare (rgb888 intensities)");
   render->add_option("--error-map", ra.error_map, "heat map of the per-pixel error against the reference (PNG)");
   report_args rpa;

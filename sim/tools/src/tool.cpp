@@ -173,13 +173,16 @@ int run_report(const report_args& a, const std::string& command_line, std::ostre
   const std::vector<report_config> configs = report_configs();
   const std::pair<const char*, shading_mode> modes[] = {
       {"flat", shading_mode::flat}, {"gouraud", shading_mode::gouraud}, {"phong", shading_mode::phong}};
-  const std::size_t total = scenes.size() * 3 * configs.size();
+  std::size_t phong_only = 0;
+  for (const report_config& c : configs) phong_only += c.phong_only ? 1 : 0;
+  const std::size_t total = scenes.size() * (3 * configs.size() - 2 * phong_only);
   std::vector<report_row> rows;
   for (std::size_t si = 0; si < scenes.size(); ++si)
     for (const auto& [name, mode] : modes) {
       scene_desc s = scenes[si];
       override_shading(s, mode);
       for (const report_config& c : configs) {
+        if (c.phong_only && mode != shading_mode::phong) continue;
         if (progress)
           std::fprintf(stderr, "\r\033[Kreport %zu/%zu: %s %s %s", rows.size() + 1, total, a.scenes[si].c_str(), name, c.name.c_str());
         rows.push_back(measure_row(s, a.scenes[si], name, c, a.timed_frames));

@@ -38,6 +38,7 @@ struct features {
   bool depth_test = true;
   bool dither = true;         // dither may be on (rgb565)
   bool screen_polygons = true;
+  bool fast_phong = true;     // the scene may set a Phong tolerance (span_phong_fast.hpp)
   pixel_format format = pixel_format::rgb565;
   // Numeric configuration (the error-against-run-time report varies these).
   int span_bits = 16;         // fraction bits of intensities stepped along spans (8..20)

@@ -370,9 +370,10 @@ inline std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_
 // Any other triangle: its K planes, the first pixel's values c + gy row +
 // gx x0, exact to the plane's rounding at every row however long the
 // triangle (nothing accumulates down an edge), and the span steps gx.
+// With `fast` (kernel::triangle_phong_fast) the spans are fast Phong's.
 template <features F, int K>
 inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_record& pr, const attribute_set& s,
-                                   triangle_setup& ts) {
+                                   triangle_setup& ts, const fast_phong_terms* fast = nullptr) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -394,7 +395,16 @@ inline std::uint64_t draw_triangle(const raster_context& ctx, const polygon_reco
       // shade_span reads the slots its attribute set names, up to max_attributes
       std::int64_t first[max_attributes] = {};
       for (int k = 0; k < K; ++k) first[k] = rowv[k] + ts.gx[k] * x0;
-      detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx, ts.steps);
+      if (fast != nullptr) {
+        if constexpr (F.fast_phong && K == 4) {
+          const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);
+          ctx.stats->pixels_shaded += detail::phong_fast_span<F, depth_span_bits>(
+              t, *fast, ctx.sc->out.dither, static_cast<int>(row - t.y0), row, static_cast<int>(x0), static_cast<int>(x1), z,
+              ts.steps.dz);
+        }
+      } else {
+        detail::shade_span<F>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx, ts.steps);
+      }
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     for (int k = 0; k < K; ++k) rowv[k] += ts.gy[k];
@@ -642,6 +652,9 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
       return draw_convex<F, 4, false>(ctx, pr, s, ps.poly, base);
     case kernel::concave:
       return detail::draw_concave<F>(ctx, pr, s, sv);
+    case kernel::triangle_phong_fast:
+      if constexpr (F.fast_phong && F.phong) return draw_triangle<F, 4>(ctx, pr, s, ps.fast.tri, &ps.fast.terms);
+      return 0;
   }
   return 0;
 }

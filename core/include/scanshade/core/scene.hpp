@@ -162,6 +162,10 @@ struct scene {
   const screen_polygon* polygons;
   std::uint32_t polygon_count;
   const screen_polygon_vertex* polygon_vertices;
+  // Fast Phong (span_phong_fast.hpp): the error against per-pixel Phong a
+  // Phong triangle may have on the fast path, Q16 LSB; 0: every Phong
+  // triangle takes the exact path.
+  std::int32_t fast_phong_tolerance_q16 = 0;
 };
 
 }  // namespace scanshade::core

@@ -27,6 +27,7 @@
 #include "scanshade/core/frame.hpp"
 #include "scanshade/core/illumination.hpp"
 #include "scanshade/core/scene.hpp"
+#include "scanshade/core/span_phong_fast.hpp"
 #include "scanshade/core/vertex.hpp"
 #include "scanshade/core/wide.hpp"
 
@@ -35,6 +36,7 @@ namespace scanshade::core {
 inline constexpr int edge_extra_bits = 16;  // attributes down edges carry 16 bits below their own format
 inline constexpr int max_attributes = 7;
 inline constexpr int depth_span_bits = 15;  // depth along spans: Q15 in int32, 0..65535
+static_assert(fast_plane_extra_bits == edge_extra_bits);
 
 // Which attributes a polygon interpolates.
 struct attribute_set {
@@ -236,6 +238,7 @@ enum class kernel : std::uint8_t {
   convex_565,        // Gouraud convex polygon, RGB565 + depth, no dither: edge-stepped attributes
   convex,            // any other convex polygon (or a triangle outside the planes' bounds)
   concave,           // made concave by snapping: cut into ears per band (rare)
+  triangle_phong_fast,  // Phong triangle within the scene's tolerance: its planes and expansions (span_phong_fast.hpp)
 };
 
 // A triangle sorted by y (a top, b middle, c bottom): rows row_top..row_bottom
@@ -271,12 +274,18 @@ struct convex_setup {
   std::uint8_t order[max_polygon_vertices];
 };
 
+struct phong_fast_setup {
+  triangle_setup tri;
+  fast_phong_terms terms;
+};
+
 struct polygon_setup {
   kernel k;
   attribute_set attributes;
   union {
     triangle_setup tri;
     convex_setup poly;
+    phong_fast_setup fast;  // kernel::triangle_phong_fast
   };
 };
 
@@ -371,6 +380,29 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const sc
   else ps.k = kernel::triangle;
 }
 
+namespace detail {
+
+// A Phong triangle on the plane kernel moves to the fast one when its bound
+// holds (only in builds with the fast_phong feature).
+template <features F>
+inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* base,
+                            const std::uint8_t* order) {
+  if constexpr (F.fast_phong && F.phong) {
+    if (ps.k != kernel::triangle || pr.mode != shading::phong || !pr.lit || ps.attributes.count != 4 ||
+        sc.fast_phong_tolerance_q16 <= 0)
+      return;
+    fast_phong_terms q{};
+    const triangle_setup& t = ps.tri;
+    if (!setup_phong_fast<F>(q, t.c, t.gx, t.gy, pr, sc, base[order[0]], base[order[1]], base[order[2]])) return;
+    const triangle_setup copy = t;
+    ps.fast.tri = copy;
+    ps.fast.terms = q;
+    ps.k = kernel::triangle_phong_fast;
+  }
+}
+
+}  // namespace detail
+
 // Sets up one polygon record: vertices that repeat their predecessor are
 // dropped, a polygon without area draws nothing, a convex one gets its
 // kernel, one that snapping made concave is cut into ears when drawn.
@@ -386,6 +418,7 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
     order[0] = 0; order[1] = 1; order[2] = 2;
     const std::int64_t a2 = cross3(base[0], base[1], base[2]);
     if (a2 != 0) setup_triangle<F>(ps, pr, base, order, a2, lean);
+    detail::phong_fast_hook<F>(ps, pr, sc, base, order);
     return;
   }
   std::uint32_t n = 0;
@@ -413,8 +446,10 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
     ps.k = kernel::concave;
     return;
   }
-  if (n == 3) setup_triangle<F>(ps, pr, base, order, area2, lean);
-  else detail::setup_convex(ps, base, order, n, area2, lean);
+  if (n == 3) {
+    setup_triangle<F>(ps, pr, base, order, area2, lean);
+    detail::phong_fast_hook<F>(ps, pr, sc, base, order);
+  } else detail::setup_convex(ps, base, order, n, area2, lean);
 }
 
 }  // namespace scanshade::core

@@ -16,6 +16,7 @@ namespace scanshade::sim {
 
 struct quantise_options {
   std::uint32_t specular_table_entries = 1024;
+  double phong_tolerance = -1.0;  // fast Phong tolerance (LSB): < 0 the scene's [render] phong_tolerance
 };
 
 // A core::scene and the arrays it points into.

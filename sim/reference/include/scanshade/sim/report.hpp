@@ -18,10 +18,12 @@ struct report_config {
   std::string name;          // "default", "span_bits=8", ..., "default@frame100000"
   numeric_config numeric{};
   std::uint64_t frame = 0;
+  bool phong_only = false;   // a configuration of Phong alone (fast Phong): not run for flat and Gouraud
 };
 
 // default (span 16, 2 Newton steps, 1024-entry table); span_bits 8/12/20;
-// Newton 0/1; specular_table 64/256; and the default at frame 100000.
+// Newton 0/1; specular_table 64/256; the default at frame 100000; and fast
+// Phong at tolerances 1, 2, 4 and 8 LSB (Phong only).
 std::vector<report_config> report_configs();
 
 struct report_row {

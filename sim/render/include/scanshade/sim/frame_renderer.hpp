@@ -19,6 +19,7 @@ struct numeric_config {
   int span_bits = 16;                 // fraction bits of intensities along spans: 8, 12, 16 or 20
   int newton_steps = 2;               // Newton steps of the per-pixel 1/sqrt: 0, 1 or 2
   std::uint32_t specular_table = 1024;  // entries of the specular power table
+  double phong_tolerance = -1.0;        // fast Phong tolerance in LSB (0: exact Phong); < 0: the scene's [render] setting
   bool operator==(const numeric_config&) const = default;
 };
 

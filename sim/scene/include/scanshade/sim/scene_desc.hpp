@@ -132,9 +132,17 @@ struct screen_polygon_desc {
   std::shared_ptr<const std::vector<glm::dvec2>> outline;
 };
 
+// [render]: how the core may shade.
+struct render_desc {
+  // Fast Phong: the largest error against per-pixel Phong (LSB) a Phong
+  // triangle may have on the fast path; 0 = exact Phong everywhere.
+  double phong_tolerance = 0.0;
+};
+
 struct scene_desc {
   std::string path;  // the scene file as given
   output_desc output;
+  render_desc render;
   camera_desc camera;
   glm::dvec3 ambient{0.2, 0.2, 0.2};
   std::vector<light_desc> lights;
