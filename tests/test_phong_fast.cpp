@@ -19,20 +19,50 @@
 
 #include <glm/geometric.hpp>
 
+#include "scanshade/core/render.hpp"
 #include "scanshade/sim/frame_image.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
+#include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/reference.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
 namespace fs = std::filesystem;
 using namespace scanshade::sim;
+namespace core = scanshade::core;
 
 namespace {
+
+// How many of the frame's polygons the set-up gave each path: (fast, exact
+// Phong triangles and other polygons), from the core's own set-up records.
+struct path_counts {
+  std::uint32_t fast = 0, other = 0;
+};
+path_counts count_paths(const scene_desc& d, double tol) {
+  quantised_scene q(d, quantise_options{1024, tol});
+  const core::scene& sc = q.scene();
+  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+  std::vector<core::screen_vertex> sv(q.total_face_vertices());
+  std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
+  std::vector<core::polygon_setup> setups(polygons.size());
+  std::vector<std::uint32_t> bins(polygons.size()), starts(2);
+  core::frame_memory mem{vertices.data(), static_cast<std::uint32_t>(vertices.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
+                         polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(), bins.data(),
+                         static_cast<std::uint32_t>(bins.size()), starts.data(), 1};
+  core::frame_stats st{};
+  const core::frame_geometry geo = core::build_frame<core::generic_rgb888>(sc, 0, mem, 0, st);
+  path_counts c;
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
+    if (setups[i].k == core::kernel::triangle_phong_fast) ++c.fast;
+    else if (setups[i].k != core::kernel::none) ++c.other;
+  }
+  return c;
+}
 
 struct outcome {
   double vs_reference = 0.0;  // max_abs_err against the same-model (per-pixel Phong) reference
   int vs_exact = 0;           // largest channel difference against the exact path
   std::uint64_t changed = 0;  // pixels that differ from the exact path
+  std::uint32_t fast = 0;     // polygons on the fast path
 };
 
 // Renders `s` exactly and with tolerance `tol`, compares both ways, asserts.
@@ -44,6 +74,8 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
   const reference_comparison c = compare_with_reference(s, fast, 0);
   const reference_comparison e = compare_with_reference(s, exact, 0);
   outcome o;
+  const path_counts paths = count_paths(s, tol);
+  o.fast = paths.fast;
   o.vs_reference = c.same_model.max_abs_err;
   EXPECT_EQ(c.core.rgb.size(), e.core.rgb.size());
   for (std::size_t i = 0; i + 2 < c.core.rgb.size() && i + 2 < e.core.rgb.size(); i += 3) {
@@ -53,9 +85,10 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
     if (d > 0) ++o.changed;
   }
   std::printf("[ measured ] %s tolerance %g: max_abs_err vs per-pixel Phong %.4f (exact path %.4f), vs exact path %d LSB, "
-              "%llu pixels changed, coverage_mismatch %llu\n",
+              "%llu pixels changed, coverage_mismatch %llu; polygons fast %u, other %u\n",
               name.c_str(), tol, o.vs_reference, e.same_model.max_abs_err, o.vs_exact,
-              static_cast<unsigned long long>(o.changed), static_cast<unsigned long long>(c.same_model.coverage_mismatch));
+              static_cast<unsigned long long>(o.changed), static_cast<unsigned long long>(c.same_model.coverage_mismatch),
+              paths.fast, paths.other);
   EXPECT_LE(o.vs_reference, tol) << name;
   EXPECT_LE(o.vs_exact, static_cast<int>(std::floor(tol))) << name;
   EXPECT_EQ(c.same_model.coverage_mismatch, e.same_model.coverage_mismatch) << name;
@@ -122,18 +155,18 @@ void add_quad(scene_desc& s, double x0, double y0, double w, double h, double sp
 }  // namespace
 
 TEST(PhongFast, ProjectScenes) {
-  std::uint64_t changed_on_bench = 0;
+  std::uint32_t fast_on_bench = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(SCANSHADE_SOURCE_DIR) / "scenes")) {
     if (entry.path().extension() != ".toml") continue;
     scene_desc s = load_scene(entry.path().string());
     override_shading(s, shading_mode::phong);
     for (double tol : {1.0, 2.0, 4.0}) {
       const outcome o = check(s, tol, entry.path().filename().string());
-      if (entry.path().filename() == "bench-sphere.toml" && tol == 1.0) changed_on_bench = o.changed;
+      if (entry.path().filename() == "bench-sphere.toml" && tol == 1.0) fast_on_bench = o.fast;
     }
   }
   // the fast path must have drawn something on the triangulated sphere (else nothing above was tested)
-  EXPECT_GT(changed_on_bench, 0u);
+  EXPECT_GT(fast_on_bench, 0u);
 }
 
 TEST(PhongFast, Shininess1To10000) {
@@ -178,7 +211,7 @@ TEST(PhongFast, GrazingLight) {
 TEST(PhongFast, RandomTriangles) {
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::uint64_t changed = 0;
+  std::uint32_t fast = 0;
   for (int trial = 0; trial < 24; ++trial) {
     scene_desc s = screen_scene(160, 160);
     const int lights = 1 + trial % 2;
@@ -198,7 +231,7 @@ TEST(PhongFast, RandomTriangles) {
       add_triangle(s, p, n, mi, 0.1 + 0.8 * u(rng));
     }
     const double tol = trial % 4 == 0 ? 1.0 : (trial % 4 == 1 ? 2.0 : (trial % 4 == 2 ? 4.0 : 0.75));
-    changed += check(s, tol, "random " + std::to_string(trial) + " shininess " + std::to_string(ns)).changed;
+    fast += check(s, tol, "random " + std::to_string(trial) + " shininess " + std::to_string(ns)).fast;
   }
-  EXPECT_GT(changed, 0u);
+  EXPECT_GT(fast, 0u);
 }

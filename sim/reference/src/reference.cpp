@@ -569,7 +569,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
 error_stats compare_images(const rgb_image& core, const std::vector<std::uint8_t>& core_covered,
                            const std::vector<double>& reference, const std::vector<std::uint8_t>& reference_covered) {
   error_stats s;
-  double sum2 = 0.0;
+  double sum2 = 0.0, sum1 = 0.0;
   const std::size_t npix = core_covered.size();
   for (std::size_t i = 0; i < npix; ++i) {
     const bool a = core_covered[i] != 0, b = reference_covered[i] != 0;
@@ -579,10 +579,12 @@ error_stats compare_images(const rgb_image& core, const std::vector<std::uint8_t
     for (std::size_t c = 0; c < 3; ++c) {
       const double e = std::abs(static_cast<double>(core.rgb[3 * i + c]) - reference[3 * i + c]);
       s.max_abs_err = std::max(s.max_abs_err, e);
+      sum1 += e;
       sum2 += e * e;
     }
   }
   s.rmse = s.compared_pixels > 0 ? std::sqrt(sum2 / (3.0 * static_cast<double>(s.compared_pixels))) : 0.0;
+  s.mean_abs_err = s.compared_pixels > 0 ? sum1 / (3.0 * static_cast<double>(s.compared_pixels)) : 0.0;
   s.psnr_db = s.rmse > 0.0 ? 20.0 * std::log10(255.0 / s.rmse) : std::numeric_limits<double>::infinity();
   return s;
 }

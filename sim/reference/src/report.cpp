@@ -89,7 +89,8 @@ std::string report_json(const std::vector<report_row>& rows) {
       << json_escape(r.config) << "\", \"ms_per_frame\": " << num(r.ms_per_frame) << ", \"max_abs_err\": " << num(r.same_model.max_abs_err)
       << ", \"rmse\": " << num(r.same_model.rmse) << ", \"psnr_db\": " << num(r.same_model.psnr_db)
       << ", \"coverage_mismatch\": " << r.same_model.coverage_mismatch << ", \"model_max_abs_err\": " << num(r.model.max_abs_err)
-      << ", \"model_rmse\": " << num(r.model.rmse) << ", \"compared_pixels\": " << r.same_model.compared_pixels
+      << ", \"model_rmse\": " << num(r.model.rmse) << ", \"mean_abs_err\": " << num(r.same_model.mean_abs_err)
+      << ", \"model_mean_abs_err\": " << num(r.model.mean_abs_err) << ", \"compared_pixels\": " << r.same_model.compared_pixels
       << ", \"timed_frames\": " << r.timed_frames << ", \"instantiation\": \"" << r.instantiation << "\"}";
   }
   o << "\n]}";

@@ -18,12 +18,13 @@ std::string scene_path(const char* name) {
 }
 
 void render_frames(benchmark::State& state, const char* scene, scanshade::sim::shading_mode mode,
-                   scanshade::sim::pixel_format format, int band_lines) {
+                   scanshade::sim::pixel_format format, int band_lines, double phong_tolerance = -1.0) {
   scanshade::sim::scene_desc desc = scanshade::sim::load_scene(scene_path(scene));
   scanshade::sim::override_shading(desc, mode);
   scanshade::sim::render_options opt;
   opt.format = format;
   opt.band_lines = band_lines;
+  opt.numeric.phong_tolerance = phong_tolerance;
   scanshade::sim::frame_renderer r(desc, opt);
   std::uint64_t frame = 0;
   std::uint64_t pixels = 0;
@@ -44,6 +45,9 @@ using scanshade::sim::shading_mode;
 BENCHMARK_CAPTURE(render_frames, bench_sphere_flat, "bench-sphere.toml", shading_mode::flat, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(render_frames, bench_sphere_gouraud, "bench-sphere.toml", shading_mode::gouraud, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(render_frames, bench_sphere_phong, "bench-sphere.toml", shading_mode::phong, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
+// fast Phong (span_phong_fast.hpp) at 1 and 2 LSB against per-pixel Phong
+BENCHMARK_CAPTURE(render_frames, bench_sphere_phong_fast1, "bench-sphere.toml", shading_mode::phong, pixel_format::rgb565, 0, 1.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(render_frames, bench_sphere_phong_fast2, "bench-sphere.toml", shading_mode::phong, pixel_format::rgb565, 0, 2.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(render_frames, bench_sphere_gouraud_band24, "bench-sphere.toml", shading_mode::gouraud, pixel_format::rgb565, 24)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(render_frames, bench_sphere_gouraud_band16, "bench-sphere.toml", shading_mode::gouraud, pixel_format::rgb565, 16)->Unit(benchmark::kMicrosecond);
 // the same sphere as quads (triangulate = false), against bench_sphere_gouraud

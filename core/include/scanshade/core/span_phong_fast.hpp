@@ -22,9 +22,11 @@
 //   dX <= [9 (c0 R^3/6 + R^4/24) / h + beta f2 R^3 / 2] / h^3,  f2 = 1 (c <= 0.8) else 2.
 //
 // R.V = 2 (N.L)(N.V) - L.V is a product: its remainder is bounded with the
-// first three derivative bounds of both factors (Leibniz). A light whose N.L
-// has both signs on the triangle (the gate of the specular term) sends the
-// triangle to the exact path; one dark everywhere contributes nothing. The
+// first three derivative bounds of both factors (Leibniz). N.L has the sign
+// of the linearly interpolated n.L, so its sign over the triangle is read at
+// the vertices: a light whose N.L changes sign on the triangle (the gate of
+// the specular term) sends it to the exact path; one dark everywhere
+// contributes nothing. The
 // specular power is the material's table: its slope at the top of the
 // triangle's S range (the table is convex, so that is its largest) times dS
 // bounds the specular error. With the fixed-point margin (the coefficients'
@@ -121,10 +123,9 @@ struct dot_bounds {
   std::int64_t d1, d2, d3, rem;
 };
 
-// beta: |V x k|; c0, R, h as above (Q30); r3 = R^3 (Q30).
-constexpr dot_bounds bounds_of(std::int64_t beta, std::int64_t c0, std::int64_t r, std::int64_t h, std::int64_t r3) {
+// beta: |V x k|; c0, R as above, ih = 1/h, r3 = R^3 (Q30).
+constexpr dot_bounds bounds_of(std::int64_t beta, std::int64_t c0, std::int64_t r, std::int64_t ih, std::int64_t r3) {
   constexpr std::int64_t one = q30_one;
-  const std::int64_t ih = reciprocal_fixed<30, 30>(static_cast<std::uint64_t>(h));  // 1/h
   const std::int64_t ih2 = m30(ih, ih), ih3 = m30(ih2, ih);
   std::int64_t cm = m30(c0 + r, ih);
   if (cm > one) cm = one;
@@ -248,6 +249,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     if (one - rr > h) h = one - rr;  // both bound |n| from below: the larger one
   }
   if (h < one / 2) return false;
+  std::int64_t ih = reciprocal_fixed<30, 30>(static_cast<std::uint64_t>(h));  // 1/h, relative error below 2^-29
+  ih += (ih >> 20) + 1;                                                       // rounded up
   auto beta_of = [&](const vec3_q30& v) -> std::int64_t {
     if (!have_k) return one;
     const std::int64_t x = m30(v.y, kk.z) - m30(v.z, kk.y), y = m30(v.z, kk.x) - m30(v.x, kk.z), z = m30(v.x, kk.y) - m30(v.y, kk.x);
@@ -256,7 +259,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   };
   const v48 view48{0, 0, std::int64_t{1} << fast_phong_bits};
   const vec3_q30 view{0, 0, q30_one};
-  const dot_bounds bz = bounds_of(beta_of(view), c0, rr, h, r3);
+  const dot_bounds bz = bounds_of(beta_of(view), c0, rr, ih, r3);
   const std::int64_t fp_margin = (8 * (1 + 2 * ext) * (1 + 2 * ext)) >> 18;  // 2^-48 per unit of s^2 terms, in Q30, rounded up
   const std::int64_t fixed_margin = (one >> 26) + fp_margin + 1;
 
@@ -275,11 +278,15 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const light& lt = lights[li];
     const v48 l48{std::int64_t{lt.direction.x} << 18, std::int64_t{lt.direction.y} << 18, std::int64_t{lt.direction.z} << 18};
     const quad_poly x = expand_unit_dot(fr, l48);
-    const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, h, r3);
-    const std::int64_t x0 = shift_right_round(x.c0, 18);  // Q30
-    const std::int64_t spread = m30(bx.d1, rr) + bx.rem + fixed_margin + (one >> 20);
-    if (x0 + spread <= 0) continue;   // dark on the whole triangle (as the exact path sees it)
-    if (x0 - spread <= 0) return false;  // the gate N.L > 0 changes inside
+    const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, ih, r3);
+    // N.L has the sign of n.L, linear over the triangle: its extremes are at the vertices
+    int lit = 0;
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t d = nv[i][0] * lt.direction.x + nv[i][1] * lt.direction.y + nv[i][2] * lt.direction.z;  // Q60
+      lit += d > (std::int64_t{1} << 40) ? 1 : (d < -(std::int64_t{1} << 40) ? -1 : 0);
+    }
+    if (lit == -3) continue;          // dark on the whole triangle (as the exact path sees it)
+    if (lit != 3) return false;       // the gate N.L > 0 changes inside (or nearly)
     const std::int64_t dx = bx.rem + fixed_margin;
     for (int c = 0; c < channels; ++c) {
       const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[c]} * lt.intensity[c], 16);  // Q16 LSB
@@ -301,7 +308,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     if (blinn) {
       const v48 h48{std::int64_t{lt.half_vector.x} << 18, std::int64_t{lt.half_vector.y} << 18, std::int64_t{lt.half_vector.z} << 18};
       sp = expand_unit_dot(fr, h48);
-      const dot_bounds bh = bounds_of(beta_of(lt.half_vector), c0, rr, h, r3);
+      const dot_bounds bh = bounds_of(beta_of(lt.half_vector), c0, rr, ih, r3);
       ds = bh.rem + fixed_margin;
       s_hi = shift_right_round(sp.c0, 18) + m30(bh.d1, rr) + ds;
     } else {
@@ -341,51 +348,52 @@ namespace detail {
 // pixel and their first and second differences along the row, exact
 // integers from there on (forward differences of a polynomial with integer
 // coefficients do not drift).
+// Lanes: the three channels and the first specular light's S, stepped
+// together (two vector additions a pixel; SIMD where the target has it).
+typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
+
 template <features F, int DepthBits>
 inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
                                      int xa, int xb, std::int64_t z, std::int64_t dz) {
   std::uint16_t* zrow = t.depth + row * t.stride;
   const std::int64_t s0 = xa - q.xc, tt = frame_row - q.yc;
-  std::int64_t cv[3], cd[3], cdd[3];
-  for (int c = 0; c < 3; ++c) {
-    const quad_poly& p = q.channel[c];
-    cv[c] = poly_at(p, s0, tt);
-    cd[c] = p.cs + p.css * (2 * s0 + 1) + p.cst * tt;
-    cdd[c] = 2 * p.css;
-  }
-  std::int64_t sv[fast_phong_max_specular], sd[fast_phong_max_specular], sdd[fast_phong_max_specular];
   const std::uint32_t ns = q.specular_lights;
-  for (std::uint32_t i = 0; i < ns; ++i) {
-    const quad_poly& p = q.s[i];
-    sv[i] = poly_at(p, s0, tt);
-    sd[i] = p.cs + p.css * (2 * s0 + 1) + p.cst * tt;
-    sdd[i] = 2 * p.css;
-  }
+  auto first = [&](const quad_poly& p) { return poly_at(p, s0, tt); };
+  auto diff = [&](const quad_poly& p) { return p.cs + p.css * (2 * s0 + 1) + p.cst * tt; };
+  const quad_poly& s_0 = q.s[0];
+  const quad_poly& s_1 = q.s[1];
+  fast_i64x4 v{first(q.channel[0]), first(q.channel[1]), first(q.channel[2]), ns > 0 ? first(s_0) : 0};
+  fast_i64x4 d{diff(q.channel[0]), diff(q.channel[1]), diff(q.channel[2]), ns > 0 ? diff(s_0) : 0};
+  const fast_i64x4 dd{2 * q.channel[0].css, 2 * q.channel[1].css, 2 * q.channel[2].css, ns > 0 ? 2 * s_0.css : 0};
+  // a second specular light, scalar
+  std::int64_t v1 = ns > 1 ? first(s_1) : 0, d1 = ns > 1 ? diff(s_1) : 0;
+  const std::int64_t dd1 = ns > 1 ? 2 * s_1.css : 0;
+  const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
+  const specular_table& table = *q.table;
   constexpr int down = fast_phong_lsb_bits - intensity_bits;
+  constexpr int sdown = fast_phong_bits - 30;
   std::uint64_t written = 0;
-  for (int x = xa; x <= xb; ++x, z += dz) {
-    bool pass = true;
+  for (int x = xa; x <= xb; ++x, z += dz, v += d, d += dd, v1 += d1, d1 += dd1) {
     if constexpr (F.depth_test) {
       const auto z16 = static_cast<int>(clamp_i64((z + (1 << (DepthBits - 1))) >> DepthBits, 0, 65535));
-      pass = z16 < zrow[x];
-      if (pass) zrow[x] = static_cast<std::uint16_t>(z16);
+      if (z16 >= zrow[x]) continue;
+      zrow[x] = static_cast<std::uint16_t>(z16);
     }
-    if (pass) {
-      std::int64_t v[3] = {cv[0] >> down, cv[1] >> down, cv[2] >> down};  // Q16 LSB
-      if constexpr (F.specular) {
-        for (std::uint32_t i = 0; i < ns; ++i) {
-          const std::int64_t s = clamp_i64(sv[i] >> (fast_phong_bits - 30), -q30_one, q30_one);
-          const std::int64_t g = specular_factor_q30(*q.table, static_cast<std::int32_t>(s));
-          for (int c = 0; c < 3; ++c) v[c] += (q.weight[i][c] * g) >> 30;
+    // Q16 LSB; every term is below 64 * 255 LSB, so the sums fit int32 after the shift
+    std::int64_t r = v[0] >> down, g = v[1] >> down, b = v[2] >> down;
+    if constexpr (F.specular) {
+      if (ns > 0) {
+        const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+        r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
+        if (ns > 1) {
+          const std::int64_t f1 = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+          r += (q.weight[1][0] * f1) >> 30; g += (q.weight[1][1] * f1) >> 30; b += (q.weight[1][2] * f1) >> 30;
         }
       }
-      store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(clamp_i64((v[0] + (1 << 15)) >> 16, -1, 256))),
-                     clamp_u8(static_cast<int>(clamp_i64((v[1] + (1 << 15)) >> 16, -1, 256))),
-                     clamp_u8(static_cast<int>(clamp_i64((v[2] + (1 << 15)) >> 16, -1, 256))), dither);
-      ++written;
     }
-    for (int c = 0; c < 3; ++c) { cv[c] += cd[c]; cd[c] += cdd[c]; }
-    for (std::uint32_t i = 0; i < ns; ++i) { sv[i] += sd[i]; sd[i] += sdd[i]; }
+    store_pixel<F>(t, x, row, clamp_u8(static_cast<int>((r + (1 << 15)) >> 16)), clamp_u8(static_cast<int>((g + (1 << 15)) >> 16)),
+                   clamp_u8(static_cast<int>((b + (1 << 15)) >> 16)), dither);
+    ++written;
   }
   return written;
 }

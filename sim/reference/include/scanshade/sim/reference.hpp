@@ -87,6 +87,7 @@ glm::dvec3 illuminate_double(const material_desc& m, const glm::dvec3& ambient, 
 // 20 log10(255 / rmse) (infinite, written as null in JSON, when rmse is 0).
 struct error_stats {
   double max_abs_err = 0.0;
+  double mean_abs_err = 0.0;  // sum err / (3 * compared_pixels)
   double rmse = 0.0;
   double psnr_db = 0.0;
   std::uint64_t coverage_mismatch = 0;
