@@ -4,6 +4,8 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobjloader-dev
       libcli11-dev libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang libclang-rt-14-dev valgrind
+      # scripts/make-error-time-plot.sh: the PNG of the error-against-time plot
+      librsvg2-bin python3
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
       libsdl2-dev xvfb xdotool x11-apps)
 missing=()
