@@ -6,6 +6,8 @@ pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobj
       clang libclang-rt-14-dev valgrind
       # scripts/mcu-core-size.sh: the core built for Cortex-M0+
       gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+      # scripts/make-error-time-plot.sh: the PNG of the error-against-time plot
+      librsvg2-bin python3
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
       libsdl2-dev xvfb xdotool x11-apps)
 missing=()

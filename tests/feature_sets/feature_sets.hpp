@@ -22,6 +22,7 @@ constexpr core::features none_of_them = [] {
   f.screen_polygons = false;
   f.two_sided = false;
   f.non_uniform_scale = false;
+  f.fast_phong = false;
   f.format = core::pixel_format::rgb565;
   return f;
 }();

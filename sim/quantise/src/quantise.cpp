@@ -238,6 +238,10 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     }
     polygons_.push_back(sp);
   }
+  {
+    const double tol = options.phong_tolerance >= 0.0 ? options.phong_tolerance : d.render.phong_tolerance;
+    scene_.fast_phong_tolerance_q16 = static_cast<std::int32_t>(std::llround(std::min(tol, 255.0) * 65536.0));
+  }
   link();
 }
 
@@ -367,6 +371,7 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
     for (const auto& fc : mesh_faces_[o.mesh]) most = std::max(most, fc.count + (f.clipping ? core::clip_planes : 0));
   for (const auto& p : polygons_) most = std::max(most, p.count);
   f.polygon_vertices = static_cast<int>(std::min(most, core::max_polygon_vertices));
+  f.fast_phong = f.phong && scene_.fast_phong_tolerance_q16 > 0;
   return f;
 }
 
