@@ -28,12 +28,13 @@ struct frame_renderer::impl {
   impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table}), options(o) {
     const core::scene& s = q.scene();
     band_lines = o.band_lines <= 0 || o.band_lines > s.out.height ? s.out.height : o.band_lines;
-    const auto bands = static_cast<std::uint32_t>((s.out.height + band_lines - 1) / band_lines);
-    vertices.resize(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
-    screen_vertices.resize(q.total_face_vertices());
-    polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
+    const std::uint32_t bands = frame_capacity::bands(s.out.height, band_lines);
+    const frame_capacity cap = q.capacity();
+    vertices.resize(cap.vertices);
+    screen_vertices.resize(cap.screen_vertices);
+    polygons.resize(cap.polygons);
     setups.resize(polygons.size());
-    bin_entries.resize(static_cast<std::size_t>(polygons.size()) * bands);
+    bin_entries.resize(cap.bin_entries(bands));
     bin_starts.resize(bands + 1);
     const auto pixels = static_cast<std::size_t>(s.out.width) * static_cast<std::size_t>(band_lines);
     depth.resize(pixels);
