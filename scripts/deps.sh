@@ -5,7 +5,9 @@ pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobj
       libcli11-dev libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang libclang-rt-14-dev valgrind
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
-      libsdl2-dev xvfb xdotool x11-apps)
+      libsdl2-dev xvfb xdotool x11-apps
+      # the bare-metal Cortex-M builds (cmake --workflow --preset mcu) and the emulator that runs them
+      gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib python3-unicorn)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
