@@ -1,0 +1,64 @@
+#!/usr/bin/python3
+"""Checks a scanshade bare-metal ELF's symbols (arm-none-eabi-nm):
+
+- no floating-point code: no soft-float helper (__aeabi_f*/__aeabi_d*,
+  __addsf3 and the like, conversions) and no libm function;
+- no heap: no malloc/free/realloc/calloc, _sbrk, operator new/delete;
+- a flat-only scene's ELF (its file name contains "flat") carries no code that
+  interpolates colours or normals: none of the Gouraud kernel
+  (draw_triangle_565<F, true>, gouraud_span_565) and no raster instance with
+  more than the depth attribute (draw_triangle/draw_convex/chain_to/inner_steps
+  with K > 1); the other ELFs must have such code, so a renamed function makes
+  this check fail rather than pass for nothing.
+
+Prints what it found; exit status 0 when every check holds, 1 when one does not.
+"""
+import argparse
+import re
+import subprocess
+import sys
+
+FLOAT = re.compile(r"^(__aeabi_(f|d|[iul]+2[fd]|[fd]2)|__(add|sub|mul|div|neg|cmp|eq|ne|lt|le|gt|ge|unord)[sdt]f[23]$|"
+                   r"__(fix|fixuns|float|floatun)[a-z]*[sdt]f|__extendsfdf2|__truncdfsf2|"
+                   r"(sqrt|sin|cos|tan|pow|exp|log|floor|ceil|fabs|fmod)f?$)")
+HEAP = re.compile(r"^(_?malloc|_?free|_?calloc|_?realloc|_malloc_r|_free_r|_sbrk|sbrk|_sbrk_r|__malloc_.*|"
+                  r"_Znw[jm].*|_Zna[jm].*|_Zdl.*|_Zda.*|__cxa_allocate_exception)$")
+INTERPOLATING = re.compile(r"draw_triangle_565<[^>]*, true>|gouraud_span_565|"
+                           r"(draw_triangle|draw_convex|inner_steps)<[^>]*, ([2-9]|\d\d)[,>]|chain_to<([2-9]|\d\d)>")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("elf")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    args = ap.parse_args()
+    raw = subprocess.run([args.nm, args.elf], check=True, capture_output=True, text=True).stdout
+    names = [line.split()[-1] for line in raw.splitlines() if len(line.split()) >= 2]
+    code = subprocess.run([args.nm, "-C", "--defined-only", args.elf], check=True, capture_output=True, text=True).stdout
+    # the demangled names of functions (text symbols), with the feature set shortened
+    functions = [re.sub(r"features\{[^}]*\}", "F", line.split(" ", 2)[2])
+                 for line in code.splitlines() if len(line.split(" ", 2)) == 3 and line.split(" ", 2)[1] in "TtWw"]
+    ok = True
+    floats = sorted({n for n in names if FLOAT.search(n)})
+    heap = sorted({n for n in names if HEAP.search(n)})
+    if floats:
+        print("floating-point symbols: " + ", ".join(floats))
+        ok = False
+    if heap:
+        print("heap symbols: " + ", ".join(heap))
+        ok = False
+    interpolating = sorted({m.group(0) for f in functions for m in [INTERPOLATING.search(f)] if m})
+    flat_only = "flat" in args.elf.rsplit("/", 1)[-1]
+    if flat_only and interpolating:
+        print("flat-only ELF with colour/normal interpolation code: " + ", ".join(interpolating))
+        ok = False
+    if not flat_only and not interpolating:
+        print("no colour/normal interpolation code found in a Gouraud/Phong ELF: the names this check looks for changed")
+        ok = False
+    print(f"{args.elf}: {len(names)} symbols; float: {len(floats)}, heap: {len(heap)}, "
+          f"interpolation instances: {len(interpolating)} ({'flat-only' if flat_only else 'shaded'}): {'ok' if ok else 'FAILED'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
