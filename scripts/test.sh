@@ -3,9 +3,11 @@
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (trapping on signed overflow), the fuzzers briefly, the firmware against a
 # real kernel under qemu (scripts/kernel-vm-test.sh), and the amd64 package
-# installed in a clean Debian 12 root (scripts/package-test.sh); with
+# installed in a clean Debian 12 root (scripts/package-test.sh), the
+# bare-metal Cortex-M0+/M4 ELFs of scenes/mcu run in Unicorn against the host
+# render (cmake --workflow --preset mcu); with
 # SCANSHADE_CROSS=1 also the arm64/armhf cross builds (scripts/cross-test.sh).
-# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,PACKAGE,KERNEL_VM}=1
+# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,PACKAGE,KERNEL_VM,MCU}=1
 # leave a part out. Prints each part's wall time at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +27,12 @@ ctest --preset ci -j"$jobs"
 # The libgpiod v2 backend, which Debian 12 cannot build, against the 2.x header.
 bash scripts/check-gpiod-v2.sh
 lap ci
+# Every scene of scenes/mcu baked and built for Cortex-M0+ and Cortex-M4, each
+# ELF run in Unicorn and compared bit for bit with scanshade-sim render.
+if [ "${SCANSHADE_SKIP_MCU:-0}" != 1 ]; then
+  cmake --workflow --preset mcu
+  lap mcu
+fi
 if [ "${SCANSHADE_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --preset sanitize >/dev/null
   cmake --build --preset sanitize -j"$jobs"

@@ -76,6 +76,11 @@ add_dependencies(test_extreme scanshade-sim)
 scanshade_add_test(test_pixel test_pixel.cpp LIBS scanshade_render)
 # The RGB565 fast path (eight lanes and scalar) against the general path.
 scanshade_add_test(test_span565 test_span565.cpp LIBS scanshade_render scanshade_scene)
+# scanshade-bake: a baked scene (scanshade_bake at build time) against the host path; bad scenes.
+include(${PROJECT_SOURCE_DIR}/cmake/scanshade_bake.cmake)
+scanshade_add_test(test_bake test_bake.cpp LIBS scanshade_render scanshade_scene)
+scanshade_bake(test_bake ${CMAKE_CURRENT_SOURCE_DIR}/data/scene-load/full.toml)
+target_compile_definitions(test_bake PRIVATE SCANSHADE_BAKE="$<TARGET_FILE:scanshade-bake>")
 # scanshade-sim's commands, in-process (tool.hpp) and as the binary (the README's examples).
 scanshade_add_test(test_sim_tool test_sim_tool.cpp LIBS scanshade_sim_tool scanshade_scene)
 target_compile_definitions(test_sim_tool PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")
