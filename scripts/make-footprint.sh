@@ -42,7 +42,8 @@ def scene_of(name):
     return "scenes/mcu/" + re.sub(r"-cortex-m(0plus|4)$", "", name) + ".toml"
 
 def run(elf, cpu, scene):
-    r = subprocess.run(["/usr/bin/python3", "firmware/mcu/run_elf.py", elf, "--scene", scene, "--sim", sim, "--cpu", cpu],
+    r = subprocess.run(["/usr/bin/python3", "firmware/mcu/run_elf.py", elf, "--scene", scene, "--sim", sim, "--cpu", cpu,
+                        "--profile", "8"],
                        capture_output=True, text=True)
     if r.returncode not in (0, 1):
         sys.exit(f"run_elf.py {elf}: {r.stderr}")
@@ -70,7 +71,7 @@ for elf, bands in elves:
                      total=ram + r["stack_bytes"], i0=f0["instructions"], i1=f1["instructions"], f1=f1["frame"],
                      lmul=h(f0, "__aeabi_lmul"), div64=h(f0, "__aeabi_uldivmod") + h(f0, "__aeabi_ldivmod"),
                      div32=h(f0, "__aeabi_uidiv") + h(f0, "__aeabi_idiv") + h(f0, "__aeabi_uidivmod") + h(f0, "__aeabi_idivmod"),
-                     match="yes" if r["match"] else "NO"))
+                     match="yes" if r["match"] else "NO", profile=r["profile"]))
 
 with open(out + ".tmp", "w") as f:
     f.write("# Footprint of the microcontroller builds\n\n")
@@ -86,7 +87,7 @@ with open(out + ".tmp", "w") as f:
             "- **RAM**: `.data` + `.bss` (frame memory, band buffer and depth band); **stack**: the deepest\n"
             "  stack use measured; **RAM total** = both (KiB).\n"
             "- **instr.**: instructions per frame (frame 0 / the later frame), as Unicorn executes them\n"
-            "  (not cycles). **lmul**, **div64**, **div32**: calls per frame (frame 0) of `__aeabi_lmul`\n"
+            "  (not cycles; on the M4 including the IT instructions). **lmul**, **div64**, **div32**: calls per frame (frame 0) of `__aeabi_lmul`\n"
             "  (64-bit multiply), `__aeabi_uldivmod` + `__aeabi_ldivmod` (64-bit divide) and the 32-bit\n"
             "  divide helpers (the Cortex-M0+ has no divide instruction; the M4 does, and multiplies\n"
             "  32x32->64 in one instruction).\n"
@@ -109,6 +110,16 @@ with open(out + ".tmp", "w") as f:
     f.write("| array | KiB |\n| --- | ---: |\n")
     for n, size in sorted(arrays, key=lambda a: -a[1]):
         f.write(f"| {n} | {kib(size)} |\n")
+    f.write("\nWhere the instructions go on the Cortex-M0+ (16-line bands; both frames and the start-up,\n"
+            "by the function each executed block lies in: inlined code counts for its caller):\n")
+    for r in rows:
+        if r["cpu"] != "cortex-m0plus" or r["bands"] != "16":
+            continue
+        f.write(f"\n`{r['name']}`:\n\n| function | share |\n| --- | ---: |\n")
+        for p in r["profile"]:
+            fn = re.sub(r"features\{[^}]*\}", "F", p["function"])
+            fn = re.sub(r"\(.*\)$", "", re.sub(r"^(unsigned long long|void|long long|bool|scanshade::core::[a-z_0-9]+) ", "", fn))
+            f.write(f"| `{fn}` | {100 * p['share']:.1f} % |\n")
     f.write("\nCommand: `scripts/make-footprint.sh`\n")
 os.replace(out + ".tmp", out)
 print(f"wrote {out}")

@@ -116,7 +116,13 @@ def expand565(v):
 
 
 def thumb_count(mem, address, size):
-    """Instructions in a block of Thumb code: 32-bit ones start with 0b11101/0b11110/0b11111."""
+    """Instructions in a block of Thumb code: 32-bit ones start with 0b11101/0b11110/0b11111.
+
+    Counted per translated block (one hook call per block, not per
+    instruction: a per-instruction hook makes a Phong frame take minutes).
+    The same as a per-instruction hook counts on the Cortex-M0+; on the M4
+    it also counts the IT instructions, which the per-instruction hook skips
+    (checked on the bench sphere: 2 % more on the M4)."""
     n, off = 0, 0
     while off < size:
         hw = mem[off] | (mem[off + 1] << 8)
@@ -133,6 +139,8 @@ def main():
     ap.add_argument("--cpu", required=True, choices=["cortex-m0plus", "cortex-m4"])
     ap.add_argument("--nm", default="arm-none-eabi-nm")
     ap.add_argument("--no-compare", action="store_true", help="count only")
+    ap.add_argument("--profile", type=int, default=0, metavar="N",
+                    help="also list the N functions that execute the most instructions (over the whole run)")
     ap.add_argument("--keep", help="directory to keep the host PNGs and the emulator's frames (PPM) in")
     args = ap.parse_args()
     if not os.path.isfile(args.elf):
@@ -157,6 +165,8 @@ def main():
     bands = {}  # frame -> list of (y0, lines, bytes)
     cache = {}
 
+    per_block = {}
+
     def on_block(u, address, size, _):
         k = (address, size)
         n = cache.get(k)
@@ -164,6 +174,8 @@ def main():
             n = thumb_count(u.mem_read(address, size), address, size)
             cache[k] = n
         state["count"] += n
+        if args.profile:
+            per_block[address] = per_block.get(address, 0) + n
 
     def on_flush(u, *_):
         y0, lines, ptr = (u.reg_read(r) for r in (A.UC_ARM_REG_R0, A.UC_ARM_REG_R1, A.UC_ARM_REG_R2))
@@ -256,6 +268,24 @@ def main():
                 f.write(b"P6 %d %d 255\n" % (w, h) + bytes(emu))
     result["frames"] = frames
     result["match"] = ok
+    if args.profile:
+        # functions by address (text symbols, demangled), each block charged to the one it lies in
+        text = subprocess.run([args.nm, "-C", "-n", "--defined-only", args.elf], check=True, capture_output=True, text=True).stdout
+        starts = []
+        for line in text.splitlines():
+            p = line.split(" ", 2)
+            if len(p) == 3 and p[1] in "TtWw":
+                starts.append((int(p[0], 16) & ~1, p[2]))
+        import bisect
+        keys = [a for a, _ in starts]
+        per_function = {}
+        for address, n in per_block.items():
+            i = bisect.bisect_right(keys, address) - 1
+            name = starts[i][1] if i >= 0 else "?"
+            per_function[name] = per_function.get(name, 0) + n
+        total = sum(per_function.values())
+        result["profile"] = [{"function": f, "instructions": n, "share": round(n / total, 4)}
+                             for f, n in sorted(per_function.items(), key=lambda kv: -kv[1])[:args.profile]]
     print(json.dumps(result))
     return 0 if ok else 1
 
