@@ -12,14 +12,21 @@ out=${1:-docs/footprint.md}
 cmake --preset mcu >/dev/null
 cmake --build --preset mcu -j"$(nproc)" >/dev/null
 elf_dir=build/mcu/firmware/mcu/elf
+# extra builds of the target: DIR, then cache settings
+extra() {
+  local dir=$1; shift
+  cmake -S firmware/mcu/target -B "$dir" -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/toolchains/arm-none-eabi.cmake" \
+    -DCMAKE_BUILD_TYPE=MinSizeRel -DSCANSHADE_BAKE_EXECUTABLE="$PWD/build/mcu/sim/bake/scanshade-bake" "$@" >/dev/null
+  cmake --build "$dir" -j"$(nproc)" >/dev/null
+}
 b8=build/mcu-bands8
-cmake -S firmware/mcu/target -B "$b8" -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/toolchains/arm-none-eabi.cmake" \
-  -DCMAKE_BUILD_TYPE=MinSizeRel -DSCANSHADE_BAKE_EXECUTABLE="$PWD/build/mcu/sim/bake/scanshade-bake" \
-  -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-gouraud.toml" -DSCANSHADE_MCU_BAND_LINES=8 >/dev/null
-cmake --build "$b8" -j"$(nproc)" >/dev/null
-/usr/bin/python3 - "$out" "$elf_dir" "$b8" <<'PY'
+extra "$b8" -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-gouraud.toml" -DSCANSHADE_MCU_BAND_LINES=8
+generic=build/mcu-generic
+extra "$generic" -DSCANSHADE_MCU_GENERIC=ON -DSCANSHADE_MCU_CPUS=cortex-m0plus \
+  -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-flat.toml;$PWD/scenes/mcu/bench-sphere-gouraud.toml;$PWD/scenes/mcu/bench-sphere-phong.toml"
+/usr/bin/python3 - "$out" "$elf_dir" "$b8" "$generic" <<'PY'
 import json, os, re, subprocess, sys
-out, elf_dir, b8 = sys.argv[1:4]
+out, elf_dir, b8, generic = sys.argv[1:5]
 sim = "build/mcu/sim/scanshade-sim"
 
 def sections(elf):
@@ -54,9 +61,10 @@ def kib(n):
 
 rows = []
 elves = sorted(f for f in os.listdir(elf_dir) if f.endswith(".elf"))
-elves = [(os.path.join(elf_dir, f), "16") for f in elves] + [(os.path.join(b8, "bench-sphere-gouraud-cortex-m0plus.elf"), "8"),
-                                                             (os.path.join(b8, "bench-sphere-gouraud-cortex-m4.elf"), "8")]
-for elf, bands in elves:
+elves = ([(os.path.join(elf_dir, f), "16", "scene") for f in elves] +
+         [(os.path.join(b8, f"bench-sphere-gouraud-{cpu}.elf"), "8", "scene") for cpu in ("cortex-m0plus", "cortex-m4")] +
+         [(os.path.join(generic, f"bench-sphere-{m}-cortex-m0plus.elf"), "16", "generic") for m in ("flat", "gouraud", "phong")])
+for elf, bands, fset in elves:
     name = os.path.basename(elf)[:-4]
     cpu = "cortex-m0plus" if name.endswith("m0plus") else "cortex-m4"
     scene = scene_of(name)
@@ -66,7 +74,7 @@ for elf, bands in elves:
     ram = s.get(".data", 0) + s.get(".bss", 0)
     f0, f1 = r["frames"][0], r["frames"][-1]
     h = lambda fr, k: fr["helper_calls"].get(k, 0)
-    rows.append(dict(name=name, cpu=cpu, bands=bands, code=s.get(".vectors", 0) + s[".text"],
+    rows.append(dict(name=name, cpu=cpu, bands=bands, fset=fset, code=s.get(".vectors", 0) + s[".text"],
                      tables=s[".rodata"] - scene_data, scene=scene_data, ram=ram, stack=r["stack_bytes"],
                      total=ram + r["stack_bytes"], i0=f0["instructions"], i1=f1["instructions"], f1=f1["frame"],
                      lmul=h(f0, "__aeabi_lmul"), div64=h(f0, "__aeabi_uldivmod") + h(f0, "__aeabi_ldivmod"),
@@ -91,11 +99,14 @@ with open(out + ".tmp", "w") as f:
             "  (64-bit multiply), `__aeabi_uldivmod` + `__aeabi_ldivmod` (64-bit divide) and the 32-bit\n"
             "  divide helpers (the Cortex-M0+ has no divide instruction; the M4 does, and multiplies\n"
             "  32x32->64 in one instruction).\n"
+            "- **features**: *scene*, the set the bake derived (`baked::features`: only what the scene uses\n"
+            "  is compiled); *generic*, every feature (`core::generic_rgb565`, `SCANSHADE_MCU_GENERIC=ON`),\n"
+            "  the same scene: what specialising buys.\n"
             "- **match**: both frames identical to the host render, bit for bit.\n\n")
-    f.write("| ELF | CPU | band lines | code | tables | scene | RAM | stack | RAM total | instr. frame 0 | instr. later | lmul | div64 | div32 | match |\n")
-    f.write("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n")
+    f.write("| ELF | CPU | band lines | features | code | tables | scene | RAM | stack | RAM total | instr. frame 0 | instr. later | lmul | div64 | div32 | match |\n")
+    f.write("| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n")
     for r in rows:
-        f.write(f"| {r['name']} | {r['cpu']} | {r['bands']} | {kib(r['code'])} | {kib(r['tables'])} | {kib(r['scene'])} | "
+        f.write(f"| {r['name']} | {r['cpu']} | {r['bands']} | {r['fset']} | {kib(r['code'])} | {kib(r['tables'])} | {kib(r['scene'])} | "
                 f"{kib(r['ram'])} | {r['stack']} B | {kib(r['total'])} | {r['i0']/1e6:.2f} M | {r['i1']/1e6:.2f} M (frame {r['f1']}) | "
                 f"{r['lmul']} | {r['div64']} | {r['div32']} | {r['match']} |\n")
     # where the RAM goes: the static arrays of firmware/mcu/target/main.cpp
@@ -113,7 +124,7 @@ with open(out + ".tmp", "w") as f:
     f.write("\nWhere the instructions go on the Cortex-M0+ (16-line bands; both frames and the start-up,\n"
             "by the function each executed block lies in: inlined code counts for its caller):\n")
     for r in rows:
-        if r["cpu"] != "cortex-m0plus" or r["bands"] != "16":
+        if r["cpu"] != "cortex-m0plus" or r["bands"] != "16" or r["fset"] != "scene":
             continue
         f.write(f"\n`{r['name']}`:\n\n| function | share |\n| --- | ---: |\n")
         for p in r["profile"]:

@@ -27,12 +27,6 @@ ctest --preset ci -j"$jobs"
 # The libgpiod v2 backend, which Debian 12 cannot build, against the 2.x header.
 bash scripts/check-gpiod-v2.sh
 lap ci
-# Every scene of scenes/mcu baked and built for Cortex-M0+ and Cortex-M4, each
-# ELF run in Unicorn and compared bit for bit with scanshade-sim render.
-if [ "${SCANSHADE_SKIP_MCU:-0}" != 1 ]; then
-  cmake --workflow --preset mcu
-  lap mcu
-fi
 if [ "${SCANSHADE_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake --preset sanitize >/dev/null
   cmake --build --preset sanitize -j"$jobs"
@@ -61,5 +55,11 @@ fi
 if [ "${SCANSHADE_SKIP_PACKAGE:-0}" != 1 ]; then
   bash scripts/package-test.sh
   lap package
+fi
+# Every scene of scenes/mcu baked and built for Cortex-M0+ and Cortex-M4, each
+# ELF run in Unicorn and compared bit for bit with scanshade-sim render.
+if [ "${SCANSHADE_SKIP_MCU:-0}" != 1 ]; then
+  cmake --workflow --preset mcu
+  lap mcu
 fi
 (IFS=,; echo "test.sh: wall time per part: ${times[*]}" >&2)

@@ -18,6 +18,7 @@ Usage: run_elf.py ELF --scene SCENE.toml --sim SCANSHADE_SIM --cpu cortex-m0plus
 import argparse
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
@@ -271,11 +272,14 @@ def main():
     if args.profile:
         # functions by address (text symbols, demangled), each block charged to the one it lies in
         text = subprocess.run([args.nm, "-C", "-n", "--defined-only", args.elf], check=True, capture_output=True, text=True).stdout
-        starts = []
+        names = {}  # address -> name; of aliases (__muldi3 = __aeabi_lmul) the __aeabi_ one
         for line in text.splitlines():
             p = line.split(" ", 2)
             if len(p) == 3 and p[1] in "TtWw":
-                starts.append((int(p[0], 16) & ~1, p[2]))
+                a = int(p[0], 16) & ~1
+                if a not in names or p[2].startswith("__aeabi_"):
+                    names[a] = re.sub(r" \[clone [^]]*\]$", "", p[2])
+        starts = sorted(names.items())
         import bisect
         keys = [a for a, _ in starts]
         per_function = {}

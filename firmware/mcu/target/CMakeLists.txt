@@ -13,6 +13,7 @@ set(SCANSHADE_MCU_SCENES "" CACHE STRING "scene files to bake, one pair of ELFs 
 set(SCANSHADE_MCU_CPUS "cortex-m0plus;cortex-m4" CACHE STRING "CPUs (-mcpu) to build each scene for")
 set(SCANSHADE_MCU_BAND_LINES 16 CACHE STRING "rows per band")
 set(SCANSHADE_MCU_LATER_FRAME 37 CACHE STRING "the second animation frame each ELF renders")
+option(SCANSHADE_MCU_GENERIC "build with the generic feature set instead of the scene's (for comparison)" OFF)
 
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../../..)
 include(${root}/cmake/scanshade_bake.cmake)
@@ -41,7 +42,7 @@ foreach(scene IN LISTS SCANSHADE_MCU_SCENES)
     target_compile_options(${t} PRIVATE -mcpu=${cpu})
     target_link_options(${t} PRIVATE -mcpu=${cpu} -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${t}.map)
     target_compile_definitions(${t} PRIVATE SCANSHADE_MCU_BAND_LINES=${SCANSHADE_MCU_BAND_LINES}
-      SCANSHADE_MCU_LATER_FRAME=${SCANSHADE_MCU_LATER_FRAME})
+      SCANSHADE_MCU_LATER_FRAME=${SCANSHADE_MCU_LATER_FRAME} SCANSHADE_MCU_GENERIC=$<BOOL:${SCANSHADE_MCU_GENERIC}>)
     target_link_libraries(${t} PRIVATE scanshade_core mcu_options)
     scanshade_bake(${t} ${scene})
   endforeach()

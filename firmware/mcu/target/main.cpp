@@ -19,7 +19,13 @@ namespace {
 constexpr std::uint32_t band_lines = SCANSHADE_MCU_BAND_LINES;
 constexpr std::uint32_t bands = baked::band_count(band_lines);
 constexpr std::uint32_t lines_per_band = bands == 1 ? baked::height : band_lines;
+// The features the bake derived from the scene; SCANSHADE_MCU_GENERIC=1 builds
+// the generic set instead (every feature), to measure what specialising buys.
+#if SCANSHADE_MCU_GENERIC
+constexpr core::features F = core::generic_rgb565;
+#else
 constexpr core::features F = baked::features;
+#endif
 
 core::transformed_vertex vertices[baked::vertex_capacity];
 core::screen_vertex screen_vertices[baked::screen_vertex_capacity];
