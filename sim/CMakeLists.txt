@@ -8,6 +8,7 @@
 #   reference/  the double-precision references and the report (scanshade_reference)
 #   view/       the window that shows frames (scanshade_view_window)
 #   tools/      scanshade-sim (and scanshade_sim_tool), scanshade-bench
+#   bake/       scanshade-bake: a scene as const data for flash (scanshade_bake_lib)
 
 # The executables stay in <build>/sim/ (the README's and the scripts' paths).
 set(SCANSHADE_SIM_BINARY_DIR "${CMAKE_CURRENT_BINARY_DIR}")
@@ -21,3 +22,4 @@ add_subdirectory(reference)
 add_subdirectory(view)
 set(SCANSHADE_HAVE_SDL2 ${SCANSHADE_HAVE_SDL2} PARENT_SCOPE)
 add_subdirectory(tools)
+add_subdirectory(bake)
