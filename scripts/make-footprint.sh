@@ -109,6 +109,22 @@ with open(out + ".tmp", "w") as f:
         f.write(f"| {r['name']} | {r['cpu']} | {r['bands']} | {r['fset']} | {kib(r['code'])} | {kib(r['tables'])} | {kib(r['scene'])} | "
                 f"{kib(r['ram'])} | {r['stack']} B | {kib(r['total'])} | {r['i0']/1e6:.2f} M | {r['i1']/1e6:.2f} M (frame {r['f1']}) | "
                 f"{r['lmul']} | {r['div64']} | {r['div32']} | {r['match']} |\n")
+    # the numbers issue 10 asks for, against what was measured here
+    def pick(mode, bands="16", cpu="cortex-m0plus"):
+        return next(r for r in rows if r["name"] == f"bench-sphere-{mode}-{cpu}" and r["bands"] == bands and r["fset"] == "scene")
+    fl, go, ph, go8 = pick("flat"), pick("gouraud"), pick("phong"), pick("gouraud", "8")
+    f.write("\nAgainst the targets of issue 10 (Cortex-M0+, the bench sphere, the scene's features):\n\n")
+    f.write("| what | target | measured |\n| --- | ---: | ---: |\n")
+    f.write(f"| flat-only code (.text) | 8 KiB | {kib(fl['code'])} KiB |\n")
+    f.write(f"| Gouraud code (.text) | 12 KiB | {kib(go['code'])} KiB |\n")
+    f.write(f"| Phong code (.text) | 16 KiB | {kib(ph['code'])} KiB |\n")
+    f.write(f"| Gouraud RAM (.data + .bss + stack), 240x240, 16-line bands | 32 KiB | {kib(go['total'])} KiB |\n")
+    f.write(f"| Gouraud RAM, 8-line bands | - | {kib(go8['total'])} KiB |\n")
+    f.write(f"| Gouraud instructions per frame (frame 0) | 4 M | {go['i0']/1e6:.2f} M |\n")
+    f.write(f"| flat instructions per frame (frame 0) | 3 M | {fl['i0']/1e6:.2f} M |\n")
+    f.write(f"| Phong instructions per frame (frame 0) | - | {ph['i0']/1e6:.2f} M |\n")
+    f.write(f"| frames identical to the host's, every ELF | all | {sum(r['match'] == 'yes' for r in rows)} of {len(rows)} |\n")
+
     # where the RAM goes: the static arrays of firmware/mcu/target/main.cpp
     ref = os.path.join(elf_dir, "bench-sphere-gouraud-cortex-m0plus.elf")
     arrays = []
