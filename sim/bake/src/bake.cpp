@@ -1,4 +1,4 @@
-#include "bake.hpp"
+#include "scanshade/sim/bake.hpp"
 
 #include <algorithm>
 #include <cstdint>

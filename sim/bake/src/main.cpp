@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bake.hpp"
+#include "scanshade/sim/bake.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
