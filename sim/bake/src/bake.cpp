@@ -84,7 +84,7 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "  f.color = " << b(f.color) << ";\n  f.depth_test = " << b(f.depth_test) << ";\n  f.dither = " << b(f.dither) << ";\n"
     << "  f.screen_polygons = " << b(f.screen_polygons) << ";\n  f.two_sided = " << b(f.two_sided) << ";\n"
     << "  f.non_uniform_scale = " << b(f.non_uniform_scale) << ";\n  f.clipping = " << b(f.clipping) << ";\n"
-    << "  f.polygon_vertices = " << f.polygon_vertices << ";\n  f.format = " << format_name(f.format) << ";\n"
+    << "  f.polygon_vertices = " << f.polygon_vertices << ";\n  f.fast_phong = " << b(f.fast_phong) << ";\n  f.format = " << format_name(f.format) << ";\n"
     << "  f.span_bits = " << f.span_bits << ";\n  f.renormalise_newton = " << f.renormalise_newton << ";\n  return f;\n}();\n\n";
 
   // The frame memory (element counts of core::frame_memory's arrays).
@@ -193,7 +193,8 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "  .meshes = " << (s.mesh_count ? "meshes" : "nullptr") << ", .mesh_count = " << s.mesh_count << ",\n"
     << "  .objects = " << (s.object_count ? "objects" : "nullptr") << ", .object_count = " << s.object_count << ",\n"
     << "  .polygons = " << (s.polygon_count ? "polygons" : "nullptr") << ", .polygon_count = " << s.polygon_count << ",\n"
-    << "  .polygon_vertices = " << (s.polygon_count ? "polygon_vertices" : "nullptr") << ",\n};\n\n"
+    << "  .polygon_vertices = " << (s.polygon_count ? "polygon_vertices" : "nullptr") << ",\n"
+    << "  .fast_phong_tolerance_q16 = " << s.fast_phong_tolerance_q16 << ",\n};\n\n"
     << "}  // namespace " << opt.name_space << "\n";
   return o.str();
 }
