@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "scanshade/core/validate.hpp"
+
 namespace scanshade::sim {
 
 namespace {
@@ -14,6 +16,8 @@ namespace {
 constexpr double two30 = 1073741824.0;
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) { throw input_error(file, 0, what); }
+
+constexpr const char* ambient_message = "an ambient intensity above 64 is outside the fixed-point range";
 
 std::int64_t to_udeg(double deg) { return std::llround(std::fmod(deg, 360.0) * 1e6); }
 
@@ -26,7 +30,9 @@ int exponent_for(double max_abs) {
 }  // namespace
 
 std::int32_t to_q30(double v) { return static_cast<std::int32_t>(std::llround(std::clamp(v, -1.999999, 1.999999) * two30)); }
-std::int64_t to_q24(double v) { return std::llround(v * 16777216.0); }
+// Saturated far beyond any range the core takes (core::validate refuses such
+// values), so that a scene out of range is quantised without overflow.
+std::int64_t to_q24(double v) { return std::llround(std::clamp(v * 16777216.0, -4.0e18, 4.0e18)); }
 std::int32_t to_q16(double v) {
   return static_cast<std::int32_t>(std::llround(std::clamp(v * 65536.0, -2147483647.0, 2147483647.0)));
 }
@@ -60,10 +66,7 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
   // image centre at W/2, H/2 pixels: stored as pixels, so odd sizes keep the half
   const double scale = cam.perspective ? (d.output.height / 2.0) / std::tan(cd.fov_y_deg * M_PI / 360.0)
                                        : d.output.height / cd.height_world;
-  if (scale * 256.0 > static_cast<double>(1ll << 26)) fail(file, "the camera magnifies too much for the fixed-point range");
-  cam.scale_q8 = std::llround(scale * 256.0);
-  if (cd.far > static_cast<double>(core::max_world_extent))
-    fail(file, "[camera] far = " + std::to_string(cd.far) + " is beyond the fixed-point range (at most 512 world units)");
+  cam.scale_q8 = std::llround(std::min(scale * 256.0, 4.0e18));  // range: core::validate
   cam.near_q24 = to_q24(cd.near);
   cam.far_q24 = to_q24(cd.far);
   const double zf = static_cast<double>(core::depth_far_raw);
@@ -82,15 +85,12 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
       dir = glm::dvec3(glm::dot(rows[0], dir), glm::dot(rows[1], dir), glm::dot(rows[2], dir));
       pos = glm::dvec3(glm::dot(rows[0], pos - cd.eye), glm::dot(rows[1], pos - cd.eye), glm::dot(rows[2], pos - cd.eye));
     }
-    if (glm::length(pos) > static_cast<double>(core::max_world_extent))
-      fail(file, "a point light is more than 512 world units from the eye (the fixed-point range)");
     const glm::dvec3 h = glm::normalize(dir + glm::dvec3(0, 0, 1));
     l.direction = {to_q30(dir.x), to_q30(dir.y), to_q30(dir.z)};
     const bool h_ok = glm::length(dir + glm::dvec3(0, 0, 1)) > 1e-9;
     l.half_vector = h_ok ? scanshade::vec3_q30{to_q30(h.x), to_q30(h.y), to_q30(h.z)} : scanshade::vec3_q30{0, 0, 0};
     for (int i = 0; i < 3; ++i) {
       l.position[i] = to_q24(pos[i]);
-      if (ld.intensity[i] > 64.0) fail(file, "a light intensity above 64 is outside the fixed-point range");
       l.intensity[i] = to_q16(ld.intensity[i]);
       l.attenuation[i] = to_q16(ld.attenuation[i]);
     }
@@ -105,10 +105,14 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
 
   // ---- materials, each with its specular table
   const std::uint32_t entries = std::max<std::uint32_t>(2, options.specular_table_entries);
+  bool ambient_beyond = false;
   for (const material_desc& md : d.materials) {
     core::material m{};
     for (int c = 0; c < 3; ++c) {
-      if (d.ambient[c] > 64.0) fail(file, "an ambient intensity above 64 is outside the fixed-point range");
+      // The core scene holds ka * Ia * Od alone (core::validate checks that
+      // term); the scene's own ambient Ia is checked here, reported in
+      // validate's order (after the camera and the lights).
+      ambient_beyond = ambient_beyond || d.ambient[c] > 64.0;
       m.ambient[c] = to_q16(md.ka * d.ambient[c] * md.color[c]);
       m.diffuse[c] = to_q16(md.kd * md.color[c]);
     }
@@ -131,9 +135,8 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
   }
 
   // ---- meshes and objects
-  int object_number = 0;  // as the loader counts them: [[object]] 1 is the first
+  std::vector<double> reach;  // world units from the eye, per object
   for (const object_desc& od : d.objects) {
-    ++object_number;
     const mesh_desc& md = od.mesh;
     double max_abs = 0.0, radius = 0.0;
     for (const auto& v : md.vertices) {
@@ -196,13 +199,7 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
       ob.translate[i] = to_q24(od.translate[i]);
     }
     const double smax = std::max({std::abs(od.scale.x), std::abs(od.scale.y), std::abs(od.scale.z)});
-    const double extent = glm::length(od.translate - cd.eye) + smax * radius;
-    if (extent > static_cast<double>(core::max_world_extent)) {
-      char reach[64];
-      std::snprintf(reach, sizeof reach, "%.1f", extent);
-      fail(od.source, "[[object]] " + std::to_string(object_number) + ": it reaches " + reach +
-                          " world units from the eye; the fixed-point range is 512");
-    }
+    reach.push_back(glm::length(od.translate - cd.eye) + smax * radius);  // for core::validate's message
     const int ea = exponent_for(smax * std::ldexp(1.0, e));
     const double inv_max = std::max({1.0 / std::abs(od.scale.x), 1.0 / std::abs(od.scale.y), 1.0 / std::abs(od.scale.z)});
     for (int i = 0; i < 3; ++i) {
@@ -219,8 +216,6 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     core::screen_polygon sp{};
     sp.first_vertex = static_cast<std::uint32_t>(polygon_vertices_.size());
     sp.count = static_cast<std::uint32_t>(pd.vertices.size());
-    if (sp.count > core::max_polygon_vertices)
-      fail(pd.source, "a polygon has " + std::to_string(sp.count) + " vertices; at most 64");
     sp.mode = pd.shading == shading_mode::flat ? core::shading::flat
                                                : (pd.shading == shading_mode::phong ? core::shading::phong : core::shading::gouraud);
     sp.lit = pd.lit;
@@ -239,6 +234,35 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     polygons_.push_back(sp);
   }
   link();
+
+  // The range checks of the core, on the values it will read; the message
+  // names what the scene file says.
+  const core::scene_check check = core::validate(scene_);
+  const bool camera_or_light = check.problem == core::scene_problem::camera_magnification ||
+                               check.problem == core::scene_problem::camera_far ||
+                               check.problem == core::scene_problem::light_distance ||
+                               check.problem == core::scene_problem::light_intensity;
+  if (ambient_beyond && !camera_or_light) fail(file, ambient_message);
+  switch (check.problem) {
+    case core::scene_problem::none: break;
+    case core::scene_problem::camera_magnification: fail(file, "the camera magnifies too much for the fixed-point range");
+    case core::scene_problem::camera_far:
+      fail(file, "[camera] far = " + std::to_string(cd.far) + " is beyond the fixed-point range (at most 512 world units)");
+    case core::scene_problem::light_distance:
+      fail(file, "a point light is more than 512 world units from the eye (the fixed-point range)");
+    case core::scene_problem::light_intensity: fail(file, "a light intensity above 64 is outside the fixed-point range");
+    case core::scene_problem::material_ambient: fail(file, ambient_message);
+    case core::scene_problem::object_reach: {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.1f", reach[check.index]);
+      // [[object]] numbers as the loader counts them: 1 is the first
+      fail(d.objects[check.index].source, "[[object]] " + std::to_string(check.index + 1) + ": it reaches " + text +
+                                             " world units from the eye; the fixed-point range is 512");
+    }
+    case core::scene_problem::polygon_vertices:
+      fail(d.polygons[check.index].source,
+           "a polygon has " + std::to_string(polygons_[check.index].count) + " vertices; at most 64");
+  }
 }
 
 void quantised_scene::link() {

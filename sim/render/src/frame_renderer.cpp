@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "scanshade/core/render.hpp"
+#include "scanshade/core/frame_driver.hpp"
+#include "scanshade/sim/feature_sets.hpp"
 #include "scanshade/sim/quantise.hpp"
 
 namespace scanshade::sim {
@@ -17,96 +18,47 @@ struct frame_renderer::impl {
   std::vector<core::polygon_record> polygons;
   std::vector<core::polygon_setup> setups;
   std::vector<std::uint32_t> bin_entries, bin_starts;
-  std::vector<std::uint16_t> color565, depth;
-  std::vector<std::uint8_t> color888;
+  std::vector<std::uint16_t> depth;
+  std::vector<std::uint8_t> color;
   core::frame_memory mem{};
-  int band_lines = 0;
+  core::band_buffer buffer{};
 
   core::frame_geometry geo{};
   const char* name = "generic";
   frame_stats (impl::*run_fn)(std::uint64_t, const std::function<void(const band_view&)>&) = nullptr;
 
+  // Memory of the sizes the core's capacity function gives for this scene.
   impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table}), options(o) {
     const core::scene& s = q.scene();
-    band_lines = o.band_lines <= 0 || o.band_lines > s.out.height ? s.out.height : o.band_lines;
-    const auto bands = static_cast<std::uint32_t>((s.out.height + band_lines - 1) / band_lines);
-    vertices.resize(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
-    screen_vertices.resize(q.total_face_vertices());
-    polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
-    setups.resize(polygons.size());
-    bin_entries.resize(static_cast<std::size_t>(polygons.size()) * bands);
-    bin_starts.resize(bands + 1);
-    const auto pixels = static_cast<std::size_t>(s.out.width) * static_cast<std::size_t>(band_lines);
-    depth.resize(pixels);
-    if (o.format == pixel_format::rgb565) color565.resize(pixels);
-    else color888.resize(3 * pixels);
-    mem = {vertices.data(), static_cast<std::uint32_t>(vertices.size()),
-           screen_vertices.data(), static_cast<std::uint32_t>(screen_vertices.size()),
-           polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(),
-           bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()),
-           bin_starts.data(), bands};
+    const core::frame_capacity cap = core::capacity(core::limits_of(s, o.band_lines <= 0 ? 0u : static_cast<std::uint32_t>(o.band_lines)));
+    vertices.resize(cap.vertices);
+    screen_vertices.resize(cap.screen_vertices);
+    polygons.resize(cap.polygons);
+    setups.resize(cap.polygons);
+    bin_entries.resize(cap.bin_entries);
+    bin_starts.resize(cap.bands + 1);
+    depth.resize(cap.band_pixels);
+    color.resize(static_cast<std::size_t>(cap.band_pixels) * core::pixel_bytes(o.format));
+    mem = {vertices.data(), cap.vertices, screen_vertices.data(), cap.screen_vertices, polygons.data(), cap.polygons,
+           setups.data(), bin_entries.data(), cap.bin_entries, bin_starts.data(), cap.bands};
+    buffer = {{color.data(), color.data()}, 1, depth.data(), cap.band_lines, static_cast<std::uint32_t>(s.out.width)};
   }
 
   template <core::features F>
   frame_stats run(std::uint64_t frame, const std::function<void(const band_view&)>& sink) {
-    const core::scene& s = q.scene();
     core::frame_stats st{};
-    geo = core::build_frame<F>(s, frame, mem, static_cast<std::uint32_t>(band_lines), st);
-    void* color = F.format == core::pixel_format::rgb565 ? static_cast<void*>(color565.data()) : static_cast<void*>(color888.data());
-    for (std::uint32_t b = 0; b < geo.band_count; ++b) {
-      const int y0 = static_cast<int>(b) * band_lines;
-      const int lines = std::min(band_lines, s.out.height - y0);
-      const core::band_target t{color, depth.data(), s.out.width, s.out.width, y0, lines};
-      core::render_band<F>(s, mem, geo, b, t, st);
-      if (sink) sink(band_view{y0, lines, s.out.width, options.format, color});
-    }
+    geo = core::render_frame<F>(q.scene(), frame, mem, buffer, [&](const band_view& b) {
+      if (sink) sink(b);
+      return true;
+    }, st);
     return {st.polygons, st.polygons_drawn, st.pixels_shaded};
   }
 };
 
 namespace {
 
-// Features with a numeric configuration and format applied.
-constexpr core::features with(core::features f, core::pixel_format fmt, int span_bits, int newton) {
-  f.format = fmt;
-  if (fmt == core::pixel_format::rgb888) f.dither = false;
-  f.span_bits = span_bits;
-  f.renormalise_newton = newton;
-  return f;
-}
-
-// Built-in specialised feature sets: a scene whose needs fit one of these
-// runs code with everything else compiled out.
-constexpr core::features gouraud_directional = [] {
-  core::features f;
-  f.flat = f.phong = false;
-  f.blinn = false;
-  f.point = false;
-  f.local_viewer = false;
-  f.dither = false;
-  f.screen_polygons = false;
-  return f;
-}();
-constexpr core::features phong_directional = [] {
-  core::features f;
-  f.flat = f.gouraud = false;
-  f.point = false;
-  f.local_viewer = false;
-  f.dither = false;
-  f.screen_polygons = false;
-  return f;
-}();
-
-constexpr bool covers(const core::features& have, const core::features& need) {
-  auto ok = [](bool h, bool n) { return h || !n; };
-  return ok(have.flat, need.flat) && ok(have.gouraud, need.gouraud) && ok(have.phong, need.phong) &&
-         ok(have.specular, need.specular) && ok(have.blinn, need.blinn) && ok(have.phong_specular, need.phong_specular) &&
-         ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
-         ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
-         ok(have.screen_polygons, need.screen_polygons) && ok(have.clipping, need.clipping) &&
-         ok(have.two_sided, need.two_sided) && ok(have.non_uniform_scale, need.non_uniform_scale) &&
-         have.polygon_vertices >= need.polygon_vertices && have.format == need.format;
-}
+using feature_sets::covers;
+using feature_sets::with;
 
 using run_ptr = frame_stats (frame_renderer::impl::*)(std::uint64_t, const std::function<void(const band_view&)>&);
 
@@ -124,8 +76,8 @@ run_ptr instantiation(const core::features& need, const char* label, const char*
 template <core::pixel_format Fmt, int SpanBits, int Newton>
 run_ptr pick(const core::features& need, bool specialise, const char*& name) {
   constexpr core::features g = with(core::features{}, Fmt, SpanBits, Newton);
-  constexpr core::features gd = with(gouraud_directional, Fmt, SpanBits, Newton);
-  constexpr core::features pd = with(phong_directional, Fmt, SpanBits, Newton);
+  constexpr core::features gd = with(feature_sets::gouraud_directional, Fmt, SpanBits, Newton);
+  constexpr core::features pd = with(feature_sets::phong_directional, Fmt, SpanBits, Newton);
   if (specialise && covers(gd, need)) return instantiation<gd>(need, "gouraud-directional", name);
   if (specialise && covers(pd, need)) return instantiation<pd>(need, "phong-directional", name);
   return instantiation<g>(need, "generic", name);
@@ -153,7 +105,9 @@ run_ptr pick_numeric(const numeric_config& n, const core::features& need, bool s
 
 frame_renderer::frame_renderer(const scene_desc& scene, render_options options)
     : impl_(std::make_unique<impl>(scene, options)) {
-  const core::pixel_format fmt = options.format == pixel_format::rgb565 ? core::pixel_format::rgb565 : core::pixel_format::rgb888;
+  if (options.format == pixel_format::rgb565_be)
+    throw std::invalid_argument("frame_renderer renders rgb565 (host order) or rgb888; rgb565_be through core::render_frame");
+  const core::pixel_format fmt = options.format;
   const core::features need = impl_->q.needed_features(fmt);
   impl_->run_fn = fmt == core::pixel_format::rgb565
                       ? pick_numeric<core::pixel_format::rgb565>(options.numeric, need, options.specialise, impl_->name)

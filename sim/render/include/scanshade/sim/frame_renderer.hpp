@@ -7,11 +7,13 @@
 #include <functional>
 #include <memory>
 
+#include "scanshade/core/band.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
 namespace scanshade::sim {
 
-enum class pixel_format : std::uint8_t { rgb565, rgb888 };
+// The core's formats; the facade renders rgb565 (host order) and rgb888.
+using pixel_format = core::pixel_format;
 
 // The numeric configuration of the core (what the error-against-run-time
 // report varies). Defaults are the shipped configuration.
@@ -29,16 +31,10 @@ struct render_options {
   bool specialise = true;  // use an instantiation with only the features the scene needs, when one is built in
 };
 
-// One band of finished pixels. For rgb565 `pixels` holds uint16_t values in
-// host order (R in bits 15..11); for rgb888 3 bytes per pixel, R first.
-// Rows are `width` pixels apart. The memory is valid only during the call.
-struct band_view {
-  int y0 = 0;
-  int lines = 0;
-  int width = 0;
-  pixel_format format = pixel_format::rgb565;
-  const void* pixels = nullptr;
-};
+// One band of finished pixels (core/band.hpp): for rgb565 uint16_t values
+// in host order (R in bits 15..11), for rgb888 3 bytes per pixel, R first;
+// rows `stride` pixels apart. The memory is valid only during the call.
+using band_view = core::band_view;
 
 struct frame_stats {
   std::uint32_t polygons = 0;        // polygons in the scene

@@ -1,0 +1,148 @@
+// The frame driver: one frame from a scene to finished bands, in memory the
+// caller owns. A scene's limits (scene_limits) give the size of every work
+// buffer through one constexpr function (capacity); frame_work holds buffers
+// of those sizes as plain arrays, so a microcontroller build declares one
+// `static` (zero-initialised .bss, no static constructor) and a host build
+// sizes vectors with the same function. render_frame runs the vertex stage,
+// set-up and bins once (build_frame), then each band, and hands each band to
+// a flush functor as a band_view. No heap, no exceptions, no hosted headers.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "scanshade/core/band.hpp"
+#include "scanshade/core/features.hpp"
+#include "scanshade/core/frame.hpp"
+#include "scanshade/core/pixel.hpp"
+#include "scanshade/core/render.hpp"
+#include "scanshade/core/scene.hpp"
+#include "scanshade/core/setup.hpp"
+
+namespace scanshade::core {
+
+// What a scene asks of frame memory. A structural type, so a baked scene's
+// limits can be a template argument.
+struct scene_limits {
+  std::uint32_t mesh_vertices;     // the largest mesh's vertex count
+  std::uint32_t faces;             // mesh faces over all objects (as stored: a large face is cut into pieces)
+  std::uint32_t face_vertices;     // the sum of their vertex counts
+  std::uint32_t screen_polygons;
+  std::uint32_t screen_vertices;   // the sum of the screen polygons' vertex counts
+  std::uint32_t width, height;     // pixels
+  std::uint32_t band_lines;        // rows per band; 0 or more than height: the whole frame
+  constexpr bool operator==(const scene_limits&) const = default;
+};
+
+// The size of each work buffer, in elements.
+struct frame_capacity {
+  std::uint32_t vertices;         // transformed_vertex
+  std::uint32_t screen_vertices;  // screen_vertex
+  std::uint32_t polygons;         // polygon_record, and polygon_setup
+  std::uint32_t bin_entries;      // std::uint32_t
+  std::uint32_t bands;            // bin_starts holds bands + 1
+  std::uint32_t band_lines;       // rows of a band buffer
+  std::uint32_t band_pixels;      // width * band_lines: depth values, and colour pixels per buffer
+};
+
+constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t height) {
+  return band_lines == 0 || band_lines > height ? height : band_lines;
+}
+
+// Enough that no stage drops a polygon: a face inside every clip plane
+// emits its own vertices, a clipped one at most 6 more (one per plane), and a
+// polygon is only emitted where max_polygon_vertices more still fit; each
+// polygon is binned once per band it touches.
+constexpr frame_capacity capacity(const scene_limits& l) {
+  frame_capacity c{};
+  c.band_lines = band_lines_for(l.band_lines, l.height);
+  c.bands = c.band_lines == 0 ? 1 : (l.height + c.band_lines - 1) / c.band_lines;
+  c.vertices = l.mesh_vertices > 0 ? l.mesh_vertices : 1;
+  c.screen_vertices = l.face_vertices + l.faces * clip_planes + l.screen_vertices + max_polygon_vertices;
+  const std::uint32_t polygons = l.faces + l.screen_polygons;
+  c.polygons = polygons > 0 ? polygons : 1;
+  c.bin_entries = c.polygons * c.bands;
+  c.band_pixels = l.width * c.band_lines;
+  return c;
+}
+
+// The limits of a scene as it is (a baked scene can take them at compile time).
+constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
+  scene_limits l{};
+  for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
+    const mesh& me = sc.meshes[sc.objects[oi].mesh];
+    if (me.vertex_count > l.mesh_vertices) l.mesh_vertices = me.vertex_count;
+    l.faces += me.face_count;
+    for (std::uint32_t fi = 0; fi < me.face_count; ++fi) l.face_vertices += me.faces[fi].count;
+  }
+  l.screen_polygons = sc.polygon_count;
+  for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) l.screen_vertices += sc.polygons[pi].count;
+  l.width = sc.out.width > 0 ? static_cast<std::uint32_t>(sc.out.width) : 0;
+  l.height = sc.out.height > 0 ? static_cast<std::uint32_t>(sc.out.height) : 0;
+  l.band_lines = band_lines;
+  return l;
+}
+
+// Does memory sized for `have` serve a scene of limits `need`?
+constexpr bool fits(const scene_limits& have, const scene_limits& need) {
+  const frame_capacity h = capacity(have), n = capacity(need);
+  return h.vertices >= n.vertices && h.screen_vertices >= n.screen_vertices && h.polygons >= n.polygons &&
+         h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
+         have.width >= need.width;
+}
+
+// Work memory of the sizes capacity(L) gives, as bytes: a `static
+// frame_work<...>` is zero-initialised data with no constructor to run
+// (arrays of the element types would not be: vec3_q30's member initialisers
+// give screen_vertex and transformed_vertex non-trivial constructors). The
+// elements are implicit-lifetime types, which the byte arrays create.
+template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1>
+struct frame_work {
+  static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
+  static constexpr frame_capacity cap = capacity(L);
+  static constexpr std::uint32_t color_bytes = cap.band_pixels * pixel_bytes(Fmt);
+
+  alignas(transformed_vertex) unsigned char vertices[sizeof(transformed_vertex) * cap.vertices];
+  alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
+  alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
+  alignas(polygon_setup) unsigned char setups[sizeof(polygon_setup) * cap.polygons];
+  std::uint32_t bin_entries[cap.bin_entries];
+  std::uint32_t bin_starts[cap.bands + 1];
+  std::uint16_t depth[cap.band_pixels];
+  alignas(4) unsigned char color[ColorBuffers][color_bytes];
+
+  frame_memory memory() {
+    return {reinterpret_cast<transformed_vertex*>(vertices), cap.vertices,
+            reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
+            reinterpret_cast<polygon_record*>(polygons), cap.polygons,
+            reinterpret_cast<polygon_setup*>(setups), bin_entries, cap.bin_entries, bin_starts, cap.bands};
+  }
+  band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
+};
+
+// Renders animation frame `frame`: build_frame (vertex stage, set-up, bins),
+// then each band top to bottom into `buffer`, calling flush(const
+// band_view&) after each; flush returns false to end the frame there (the
+// bands below are then not drawn). `memory` and `buffer` must be sized for
+// the scene (capacity(limits_of(sc, buffer.lines))); the stages never write
+// past them and count in `stats.dropped` what did not fit. Returns the
+// frame's geometry (the polygons the vertex stage emitted).
+template <features F, class Flush>
+frame_geometry render_frame(const scene& sc, std::uint64_t frame, frame_memory& memory, const band_buffer& buffer,
+                            Flush&& flush, frame_stats& stats) {
+  const frame_geometry geo = build_frame<F>(sc, frame, memory, buffer.lines, stats);
+  const std::int32_t height = sc.out.height;
+  const auto band_lines = static_cast<std::int32_t>(geo.band_lines);
+  for (std::uint32_t b = 0; b < geo.band_count; ++b) {
+    const std::int32_t y0 = static_cast<std::int32_t>(b) * band_lines;
+    const std::int32_t lines = height - y0 < band_lines ? height - y0 : band_lines;
+    void* color = buffer.color[buffer.count == 2 ? (b & 1u) : 0u];
+    const auto stride = static_cast<std::int32_t>(buffer.stride);
+    const band_target t{color, buffer.depth, sc.out.width, stride, y0, lines};
+    render_band<F>(sc, memory, geo, b, t, stats);
+    if (!flush(band_view{y0, lines, sc.out.width, stride, F.format, color})) break;
+  }
+  return geo;
+}
+
+}  // namespace scanshade::core

@@ -1,0 +1,64 @@
+// The core instantiations the host programs build: the generic feature set
+// and two specialised ones, and the rule that picks the smallest one that
+// covers what a scene needs (quantised_scene::needed_features). Shared by the
+// host facade (frame_renderer) and the firmware.
+#pragma once
+
+#include "scanshade/core/features.hpp"
+
+namespace scanshade::sim::feature_sets {
+
+// Features with a numeric configuration and format applied.
+constexpr core::features with(core::features f, core::pixel_format fmt, int span_bits = 16, int newton = 2) {
+  f.format = fmt;
+  if (fmt == core::pixel_format::rgb888) f.dither = false;
+  f.span_bits = span_bits;
+  f.renormalise_newton = newton;
+  return f;
+}
+
+// Built-in specialised feature sets: a scene whose needs fit one of these
+// runs code with everything else compiled out.
+inline constexpr core::features gouraud_directional = [] {
+  core::features f;
+  f.flat = f.phong = false;
+  f.blinn = false;
+  f.point = false;
+  f.local_viewer = false;
+  f.dither = false;
+  f.screen_polygons = false;
+  return f;
+}();
+inline constexpr core::features phong_directional = [] {
+  core::features f;
+  f.flat = f.gouraud = false;
+  f.point = false;
+  f.local_viewer = false;
+  f.dither = false;
+  f.screen_polygons = false;
+  return f;
+}();
+
+constexpr bool covers(const core::features& have, const core::features& need) {
+  auto ok = [](bool h, bool n) { return h || !n; };
+  return ok(have.flat, need.flat) && ok(have.gouraud, need.gouraud) && ok(have.phong, need.phong) &&
+         ok(have.specular, need.specular) && ok(have.blinn, need.blinn) && ok(have.phong_specular, need.phong_specular) &&
+         ok(have.directional, need.directional) && ok(have.point, need.point) && ok(have.local_viewer, need.local_viewer) &&
+         ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
+         ok(have.screen_polygons, need.screen_polygons) && ok(have.clipping, need.clipping) &&
+         ok(have.two_sided, need.two_sided) && ok(have.non_uniform_scale, need.non_uniform_scale) &&
+         have.polygon_vertices >= need.polygon_vertices && have.format == need.format;
+}
+
+enum class kind { generic, gouraud_dir, phong_dir };
+constexpr const char* name(kind k) {
+  return k == kind::gouraud_dir ? "gouraud-directional" : k == kind::phong_dir ? "phong-directional" : "generic";
+}
+// The instantiation a scene runs on (in format `need.format`).
+constexpr kind pick(const core::features& need, bool specialise = true) {
+  if (specialise && covers(with(gouraud_directional, need.format), need)) return kind::gouraud_dir;
+  if (specialise && covers(with(phong_directional, need.format), need)) return kind::phong_dir;
+  return kind::generic;
+}
+
+}  // namespace scanshade::sim::feature_sets

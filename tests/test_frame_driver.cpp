@@ -1,0 +1,282 @@
+// The freestanding frame driver (core/frame_driver.hpp): frames drawn into a
+// statically sized frame_work equal the host facade's pixel for pixel, in
+// host order and big-endian, in one band and in bands, with one colour buffer
+// and two; the capacity function sizes memory so that nothing is dropped; and
+// core::validate, the one place of a scene's range checks.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "scanshade/core/frame_driver.hpp"
+#include "scanshade/core/validate.hpp"
+#include "scanshade/sim/feature_sets.hpp"
+#include "scanshade/sim/frame_renderer.hpp"
+#include "scanshade/sim/quantise.hpp"
+#include "scanshade/sim/scene_desc.hpp"
+
+using namespace scanshade;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Limits large enough for every demo scene and the quads sphere.
+constexpr core::scene_limits big = {4096, 8192, 32768, 64, 1024, 320, 240, 16};
+constexpr core::scene_limits big_frame = [] {
+  core::scene_limits l = big;
+  l.band_lines = 0;
+  return l;
+}();
+
+// Static work memory: constinit proves there is no dynamic initialisation
+// (no static constructor) for such an instance.
+constinit core::frame_work<big, core::pixel_format::rgb565_be, 2> work_be2;
+constinit core::frame_work<big_frame, core::pixel_format::rgb565, 1> work_frame;
+
+std::vector<std::string> scene_files() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(std::string(SCANSHADE_SOURCE_DIR) + "/scenes"))
+    if (e.path().extension() == ".toml") files.push_back(e.path().string());
+  files.push_back(std::string(SCANSHADE_SOURCE_DIR) + "/tests/data/bench-sphere-quads.toml");
+  return files;
+}
+
+std::vector<std::uint16_t> facade_frame(const sim::scene_desc& d, std::uint64_t frame, int band_lines) {
+  sim::render_options o;
+  o.band_lines = band_lines;
+  sim::frame_renderer r(d, o);
+  std::vector<std::uint16_t> px(static_cast<std::size_t>(r.width()) * static_cast<std::size_t>(r.height()));
+  r.render(frame, [&](const sim::band_view& b) {
+    for (int y = 0; y < b.lines; ++y) {
+      const auto* row = static_cast<const std::uint16_t*>(b.pixels) + static_cast<std::ptrdiff_t>(y) * b.stride;
+      std::copy(row, row + b.width, px.begin() + static_cast<std::ptrdiff_t>(b.y0 + y) * r.width());
+    }
+  });
+  return px;
+}
+
+template <core::features F, class Work>
+std::vector<std::uint16_t> driver_frame(const core::scene& sc, std::uint64_t frame, Work& work, core::frame_stats& st) {
+  std::vector<std::uint16_t> px(static_cast<std::size_t>(sc.out.width) * static_cast<std::size_t>(sc.out.height));
+  core::frame_memory mem = work.memory();
+  const core::band_buffer buf = work.bands();
+  const void* previous = nullptr;
+  core::render_frame<F>(sc, frame, mem, buf, [&](const core::band_view& b) {
+    EXPECT_EQ(b.format, F.format);
+    EXPECT_EQ(b.stride, static_cast<std::int32_t>(buf.stride));
+    if (buf.count == 2) {
+      EXPECT_NE(b.pixels, previous) << "two buffers alternate";
+    }
+    previous = b.pixels;
+    for (int y = 0; y < b.lines; ++y)
+      for (int x = 0; x < b.width; ++x) {
+        const auto* p = static_cast<const std::uint8_t*>(b.pixels) + 2 * (static_cast<std::ptrdiff_t>(y) * b.stride + x);
+        std::uint16_t v;
+        if (F.format == core::pixel_format::rgb565_be) v = static_cast<std::uint16_t>(p[0] << 8 | p[1]);
+        else v = *reinterpret_cast<const std::uint16_t*>(p);
+        px[static_cast<std::size_t>(b.y0 + y) * static_cast<std::size_t>(b.width) + static_cast<std::size_t>(x)] = v;
+      }
+    return true;
+  }, st);
+  return px;
+}
+
+}  // namespace
+
+constexpr core::features f_be = sim::feature_sets::with(core::features{}, core::pixel_format::rgb565_be);
+constexpr core::features f_host = core::features{};
+
+TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
+  int checked = 0;
+  for (const std::string& file : scene_files()) {
+    SCOPED_TRACE(file);
+    const sim::scene_desc d = sim::load_scene(file);
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    ASSERT_TRUE(core::fits(big, core::limits_of(sc, 16)));
+    ASSERT_TRUE(core::fits(big_frame, core::limits_of(sc, 0)));
+    for (std::uint64_t frame : {0u, 7u}) {
+      core::frame_stats st_banded{}, st_frame{};
+      const std::vector<std::uint16_t> banded = driver_frame<f_be>(sc, frame, work_be2, st_banded);
+      const std::vector<std::uint16_t> whole = driver_frame<f_host>(sc, frame, work_frame, st_frame);
+      EXPECT_EQ(st_banded.dropped, 0u);
+      EXPECT_EQ(st_frame.dropped, 0u);
+      EXPECT_GT(st_frame.pixels_shaded, 0u);
+      EXPECT_EQ(banded, facade_frame(d, frame, 16)) << "frame " << frame;
+      EXPECT_EQ(whole, facade_frame(d, frame, 0)) << "frame " << frame;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
+}
+
+// What the facade allocated before the driver existed, for each scene: the
+// capacity function gives the same sizes (so the same frames, and no drop).
+TEST(FrameDriver, CapacityIsTheFacadeSizing) {
+  for (const std::string& file : scene_files()) {
+    SCOPED_TRACE(file);
+    const sim::quantised_scene q(sim::load_scene(file));
+    const core::scene& sc = q.scene();
+    for (std::uint32_t lines : {0u, 1u, 16u, 1000u}) {
+      const core::frame_capacity c = core::capacity(core::limits_of(sc, lines));
+      const std::uint32_t h = static_cast<std::uint32_t>(sc.out.height);
+      const std::uint32_t bl = lines == 0 || lines > h ? h : lines;
+      const std::uint32_t bands = (h + bl - 1) / bl;
+      EXPECT_EQ(c.vertices, std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+      EXPECT_EQ(c.screen_vertices, q.total_face_vertices());
+      EXPECT_EQ(c.polygons, std::max<std::uint32_t>(1, q.total_polygons()));
+      EXPECT_EQ(c.bands, bands);
+      EXPECT_EQ(c.bin_entries, c.polygons * bands);
+      EXPECT_EQ(c.band_pixels, static_cast<std::uint32_t>(sc.out.width) * bl);
+    }
+  }
+}
+
+// Memory sized below the scene: the stages count what they drop and write
+// nothing past it (the vectors are exactly the capacity).
+TEST(FrameDriver, TooLittleMemoryDropsAndCounts) {
+  const sim::quantised_scene q(sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/bench-sphere.toml"));
+  const core::scene& sc = q.scene();
+  core::scene_limits l = core::limits_of(sc, 16);
+  l.faces = 100;
+  l.face_vertices = 300;
+  const core::frame_capacity c = core::capacity(l);
+  std::vector<core::transformed_vertex> v(c.vertices);
+  std::vector<core::screen_vertex> sv(c.screen_vertices);
+  std::vector<core::polygon_record> p(c.polygons);
+  std::vector<core::polygon_setup> s(c.polygons);
+  std::vector<std::uint32_t> be(c.bin_entries), bs(c.bands + 1);
+  std::vector<std::uint16_t> depth(c.band_pixels), color(c.band_pixels);
+  core::frame_memory mem{v.data(), c.vertices, sv.data(), c.screen_vertices, p.data(), c.polygons,
+                         s.data(), be.data(), c.bin_entries, bs.data(), c.bands};
+  const core::band_buffer buf{{color.data(), color.data()}, 1, depth.data(), c.band_lines, l.width};
+  core::frame_stats st{};
+  int bands = 0;
+  core::render_frame<core::features{}>(sc, 0, mem, buf, [&](const core::band_view&) { return ++bands < 3; }, st);
+  EXPECT_GT(st.dropped, 0u);
+  EXPECT_EQ(bands, 3) << "a flush returning false ends the frame";
+}
+
+TEST(Validate, DemoScenesPass) {
+  for (const std::string& file : scene_files()) {
+    const sim::quantised_scene q(sim::load_scene(file));
+    EXPECT_TRUE(core::validate(q.scene()).ok()) << file;
+  }
+}
+
+// Each check on a copy of a valid scene with one value moved past its bound
+// (and one just inside it).
+TEST(Validate, EachBoundNamesItsProblem) {
+  const sim::quantised_scene q(sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/trio.toml"));
+  const core::scene& base = q.scene();
+  ASSERT_GE(base.light_count, 1u);
+  ASSERT_GE(base.object_count, 2u);
+  {
+    core::scene s = base;
+    s.cam.scale_q8 = core::max_magnification_q8;
+    EXPECT_TRUE(core::validate(s).ok());
+    s.cam.scale_q8 += 1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::camera_magnification);
+  }
+  {
+    core::scene s = base;
+    s.cam.far_q24 = core::max_extent_q24 + 1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::camera_far);
+  }
+  {
+    std::vector<core::light> lights(base.lights, base.lights + base.light_count);
+    core::scene s = base;
+    s.lights = lights.data();
+    lights.back().intensity[2] = core::max_intensity_q16 + 1;
+    const core::scene_check c = core::validate(s);
+    EXPECT_EQ(c.problem, core::scene_problem::light_intensity);
+    EXPECT_EQ(c.index, base.light_count - 1);
+    EXPECT_EQ(c.channel, 2);
+    lights.back() = base.lights[base.light_count - 1];
+    // 300 + 300 + 300 units: 519.6 from the eye
+    for (int i = 0; i < 3; ++i) lights.back().position[i] = std::int64_t{300} << 24;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::light_distance);
+    for (int i = 0; i < 3; ++i) lights.back().position[i] = std::int64_t{295} << 24;  // 510.9
+    EXPECT_TRUE(core::validate(s).ok());
+    lights.back().position[0] = INT64_MIN;  // no overflow on the way
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::light_distance);
+  }
+  {
+    std::vector<core::material> m(base.materials, base.materials + base.material_count);
+    core::scene s = base;
+    s.materials = m.data();
+    m[0].ambient[1] = core::max_intensity_q16 + 1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::material_ambient);
+  }
+  {
+    std::vector<core::object> o(base.objects, base.objects + base.object_count);
+    core::scene s = base;
+    s.objects = o.data();
+    o[1].matrix_exponent += 12;  // 4096 times larger
+    const core::scene_check c = core::validate(s);
+    EXPECT_EQ(c.problem, core::scene_problem::object_reach);
+    EXPECT_EQ(c.index, 1u);
+    o[1] = base.objects[1];
+    o[1].translate[0] = INT64_MAX;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::object_reach);
+  }
+  {
+    std::vector<core::screen_polygon> p = {core::screen_polygon{}};
+    core::scene s = base;
+    s.polygons = p.data();
+    s.polygon_count = 1;
+    p[0].count = core::max_polygon_vertices;
+    EXPECT_TRUE(core::validate(s).ok());
+    p[0].count = core::max_polygon_vertices + 1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::polygon_vertices);
+  }
+}
+
+// The facade's messages come from validate's answer, worded as before.
+TEST(Validate, FacadeMessages) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("scanshade-validate-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto message = [&](const std::string& toml) -> std::string {
+    const fs::path p = dir / "s.toml";
+    std::ofstream(p) << toml;
+    try {
+      const sim::quantised_scene q(sim::load_scene(p.string()));
+    } catch (const sim::input_error& e) {
+      return e.message();
+    }
+    return std::string("(accepted)");
+  };
+  const std::string cube = "[[object]]\nprimitive = \"cube\"\n";
+  // far and intensities past the bounds the loader refuses first: a
+  // scene_desc built by a program
+  auto quantise_message = [&](sim::scene_desc d) -> std::string {
+    try {
+      const sim::quantised_scene q(d);
+    } catch (const sim::input_error& e) {
+      return e.message();
+    }
+    return std::string("(accepted)");
+  };
+  std::ofstream(dir / "cube.toml") << cube << "\n[[light]]\ndirection = [0, 0, -1]\n";
+  const sim::scene_desc base = sim::load_scene((dir / "cube.toml").string());
+  sim::scene_desc d = base;
+  d.camera.far = 600;
+  EXPECT_NE(quantise_message(d).find("[camera] far = 600.000000 is beyond the fixed-point range (at most 512 world units)"),
+            std::string::npos) << quantise_message(d);
+  d = base;
+  d.lights.at(0).intensity[1] = 65;
+  EXPECT_NE(quantise_message(d).find("a light intensity above 64 is outside the fixed-point range"), std::string::npos);
+  d = base;
+  d.ambient = glm::dvec3(1, 70, 1);
+  EXPECT_NE(quantise_message(d).find("an ambient intensity above 64 is outside the fixed-point range"), std::string::npos);
+  d.camera.far = 600;  // the camera is reported first, as before
+  EXPECT_NE(quantise_message(d).find("[camera] far = "), std::string::npos);
+  EXPECT_NE(message("[[light]]\nkind = \"point\"\nposition = [0, 0, 600]\n" + cube)
+                .find("a point light is more than 512 world units from the eye"),
+            std::string::npos);
+  EXPECT_NE(message(cube + "\n[[object]]\nprimitive = \"cube\"\nscale = 1e6\n").find("[[object]] 2: it reaches 1"),
+            std::string::npos);
+  EXPECT_EQ(message(cube), "(accepted)");
+}
