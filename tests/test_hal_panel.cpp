@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -229,4 +230,34 @@ TEST(HalErrors, GpioMessagesNameConsumerChipsAndGroups) {
   const std::string chip = hal::gpio_chip_message("pinctrl-foo", ENOENT, "gpiochip0 [pinctrl-bcm2711]");
   EXPECT_NE(chip.find("pinctrl-bcm2711"), std::string::npos) << chip;
   EXPECT_NE(hal::gpio_chip_message("gpiochip0", ENOSYS, "").find("libgpiod"), std::string::npos);
+}
+
+// Wire-order pixels (the core's rgb565_be) go out as the same transfers as
+// the host-order values they encode: full-width views from the caller's
+// memory, narrower ones (a dirty span) copied row by row.
+TEST(HalPanel, WireOrderPixelsSendTheSameTransfers) {
+  std::vector<std::uint16_t> host(12 * 7), wire(host.size());
+  for (std::size_t i = 0; i < host.size(); ++i) {
+    host[i] = static_cast<std::uint16_t>(0x1234 + 977 * i);
+    const std::uint8_t be[2] = {static_cast<std::uint8_t>(host[i] >> 8), static_cast<std::uint8_t>(host[i] & 0xFF)};
+    std::memcpy(&wire[i], be, 2);
+  }
+  struct region {
+    int x, y, w, h;
+  };
+  for (const std::size_t limit : {6u, 7u, 64u, 4096u})
+    for (const region r : {region{0, 0, 12, 7}, region{0, 2, 12, 1}, region{3, 1, 5, 4}, region{11, 0, 1, 7}}) {
+      SCOPED_TRACE("limit " + std::to_string(limit) + " region " + std::to_string(r.x) + "," + std::to_string(r.y) +
+                   " " + std::to_string(r.w) + "x" + std::to_string(r.h));
+      test::recording_link a(limit), b(limit);
+      std::vector<std::uint8_t> sa(64), sb(64);
+      hal::dbi_bus bus_a(a, sa), bus_b(b, sb);
+      const std::ptrdiff_t at = r.y * 12 + r.x;
+      ASSERT_TRUE(bus_a.write_pixels({host.data() + at, r.w, r.h, 12}).ok());
+      ASSERT_TRUE(bus_b.write_pixels({wire.data() + at, r.w, r.h, 12, hal::pixel_order::wire}).ok());
+      EXPECT_EQ(a.events, b.events);
+      EXPECT_FALSE(b.events.empty());
+      EXPECT_EQ(bus_a.counters().transfers, bus_b.counters().transfers);
+      EXPECT_EQ(bus_b.zero_copy_bytes(), r.w == 12 || r.h == 1 ? static_cast<std::uint64_t>(2 * r.w * r.h) : 0u);
+    }
 }

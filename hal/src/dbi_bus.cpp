@@ -1,6 +1,7 @@
 #include "scanshade/hal/dbi_bus.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace scanshade::hal {
 
@@ -34,6 +35,36 @@ status dbi_bus::write_pixels(const pixel_view& pixels) {
   if (chunk == 0)
     return status::failure(errc::invalid_argument, 0, "pixel scratch buffer too small");
   std::size_t fill = 0;
+  if (pixels.order == pixel_order::wire) {
+    const auto row_bytes = static_cast<std::size_t>(pixels.width) * 2;
+    if (pixels.height == 1 || pixels.stride == pixels.width) {
+      // back to back: the caller's bytes, in the same chunks as below
+      std::span<const std::uint8_t> all(reinterpret_cast<const std::uint8_t*>(pixels.data),
+                                        row_bytes * static_cast<std::size_t>(pixels.height));
+      zero_copy_bytes_ += all.size();
+      while (!all.empty()) {
+        const auto piece = all.first(std::min(all.size(), chunk));
+        if (status s = send(dc_level::data, piece, clock_class::pixel); !s) return s;
+        all = all.subspan(piece.size());
+      }
+      return {};
+    }
+    for (int y = 0; y < pixels.height; ++y) {
+      std::span<const std::uint8_t> row(reinterpret_cast<const std::uint8_t*>(pixels.row(y)), row_bytes);
+      while (!row.empty()) {
+        const std::size_t n = std::min(row.size(), chunk - fill);
+        std::memcpy(scratch_.data() + fill, row.data(), n);
+        fill += n;
+        row = row.subspan(n);
+        if (fill == chunk) {
+          if (status s = send(dc_level::data, scratch_.first(fill), clock_class::pixel); !s) return s;
+          fill = 0;
+        }
+      }
+    }
+    if (fill) return send(dc_level::data, scratch_.first(fill), clock_class::pixel);
+    return {};
+  }
   for (int y = 0; y < pixels.height; ++y) {
     const std::uint16_t* src = pixels.row(y);
     for (int x = 0; x < pixels.width; ++x) {

@@ -73,7 +73,7 @@ const std::vector<rect>& dirty_tracker::plan(int y0, const pixel_view& band) {
 
 status band_flusher::band(int y0, const pixel_view& band) {
   for (const rect& r : tracker_.plan(y0, band)) {
-    const pixel_view part{band.row(r.y - y0) + r.x, r.w, r.h, band.stride};
+    const pixel_view part{band.row(r.y - y0) + r.x, r.w, r.h, band.stride, band.order};
     if (status s = panel_.flush(r, part); !s) return s;
     ++rectangles_;
   }

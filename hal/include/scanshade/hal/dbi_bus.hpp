@@ -30,12 +30,17 @@ struct bus_counters {
   }
 };
 
-// A view of RGB565 host-order pixels the caller owns; stride in pixels.
+// How the 16-bit pixels of a view are stored: as host-order values, or
+// already as the wire's bytes (big-endian, the core's rgb565_be).
+enum class pixel_order : std::uint8_t { host, wire };
+
+// A view of RGB565 pixels the caller owns; stride in pixels.
 struct pixel_view {
   const std::uint16_t* data = nullptr;
   int width = 0;
   int height = 0;
   std::ptrdiff_t stride = 0;
+  pixel_order order = pixel_order::host;
   const std::uint16_t* row(int y) const { return data + static_cast<std::ptrdiff_t>(y) * stride; }
 };
 
@@ -44,9 +49,15 @@ class dbi_bus {
   // `scratch` (caller-owned, at least 2 bytes) holds big-endian pixels on
   // their way out; transfers are min(scratch, link.max_transfer()) long.
   dbi_bus(dbi_link& link, std::span<std::uint8_t> scratch, bus_clocks clocks = {});
+  // Bytes of wire-order pixels sent from the caller's memory without a copy.
+  std::uint64_t zero_copy_bytes() const { return zero_copy_bytes_; }
 
   status command(std::uint8_t cmd, std::span<const std::uint8_t> params = {});
-  // Sends the pixels row by row as data (after RAMWR), big-endian.
+  // Sends the pixels row by row as data (after RAMWR), big-endian. Host-order
+  // pixels are swapped into scratch; wire-order rows that lie back to back
+  // (full-width rows, or one row) go to the link from the caller's memory as
+  // they are, and others are copied row by row (no per-pixel work). The
+  // transfers are the same either way.
   status write_pixels(const pixel_view& pixels);
 
   void set_log(spi_log* log) { log_ = log; }
@@ -62,6 +73,7 @@ class dbi_bus {
   bus_clocks clocks_;
   bus_counters counters_;
   spi_log* log_ = nullptr;
+  std::uint64_t zero_copy_bytes_ = 0;
 };
 
 }  // namespace scanshade::hal
