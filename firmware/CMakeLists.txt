@@ -13,16 +13,24 @@ target_link_libraries(scanshade_fw_config
   # scanshade_scene for its TOML source-text helper (toml_source.hpp)
   PRIVATE scanshade_scene tomlplusplus::tomlplusplus scanshade_warnings)
 
-add_executable(scanshade-fw src/main.cpp src/display_window.cpp)
-target_link_libraries(scanshade-fw PRIVATE
-  scanshade_fw_config scanshade_hal_linux scanshade_panel_sim scanshade_view_window CLI11::CLI11 scanshade_warnings)
+# The band pipeline apart, so its unit test can drive it without a panel.
 find_package(Threads REQUIRED)
-target_link_libraries(scanshade-fw PRIVATE Threads::Threads)
-if(TARGET scanshade_render AND TARGET scanshade_scene)
-  target_link_libraries(scanshade-fw PRIVATE scanshade_render scanshade_scene)
+add_library(scanshade_fw_pipeline STATIC src/band_pipeline.cpp)
+target_include_directories(scanshade_fw_pipeline PUBLIC src)
+target_link_libraries(scanshade_fw_pipeline PUBLIC scanshade_hal Threads::Threads PRIVATE scanshade_warnings)
+
+add_executable(scanshade-fw src/main.cpp src/cli.cpp src/frame_loop.cpp src/band_source.cpp src/replay.cpp
+  src/report.cpp src/display_window.cpp)
+target_link_libraries(scanshade-fw PRIVATE
+  scanshade_fw_config scanshade_fw_pipeline scanshade_hal_linux scanshade_panel_sim scanshade_view_window CLI11::CLI11
+  scanshade_warnings)
+# The scene through the core's frame driver: the scene loader and the
+# quantiser, not the host facade (frame_renderer).
+if(TARGET scanshade_quantise AND TARGET scanshade_scene)
+  target_link_libraries(scanshade-fw PRIVATE scanshade_quantise scanshade_scene scanshade_core)
   target_compile_definitions(scanshade-fw PRIVATE SCANSHADE_FW_HAVE_RENDER=1)
 else()
-  message(STATUS "scanshade-fw: no scanshade_render yet, only the built-in test pattern")
+  message(STATUS "scanshade-fw: no scanshade_quantise, only the built-in test pattern")
   target_compile_definitions(scanshade-fw PRIVATE SCANSHADE_FW_HAVE_RENDER=0)
 endif()
 target_compile_definitions(scanshade-fw PRIVATE

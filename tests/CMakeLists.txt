@@ -44,6 +44,7 @@ scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference sc
 scanshade_add_test(test_render_golden test_render_golden.cpp LIBS scanshade_render scanshade_scene scanshade_png)
 scanshade_add_test(test_vertex test_vertex.cpp LIBS scanshade_core)
 scanshade_add_test(test_frame_driver test_frame_driver.cpp LIBS scanshade_render scanshade_scene)
+scanshade_add_test(test_fw_pipeline test_fw_pipeline.cpp LIBS scanshade_fw_pipeline)
 
 # Every core header compiles alone and twice (include guard), freestanding,
 # without exceptions or RTTI (STYLE.md, habit 1): one generated .cpp per

@@ -377,7 +377,7 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   f.color = !grey;
   f.depth_test = true;
   f.format = format;
-  f.dither = format == core::pixel_format::rgb565 && scene_.out.dither;
+  f.dither = core::is_rgb565(format) && scene_.out.dither;
   f.screen_polygons = !polygons_.empty();
   f.two_sided = f.non_uniform_scale = f.clipping = false;
   for (const auto& o : objects_) {
