@@ -7,7 +7,9 @@ pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobj
       # scripts/mcu-core-size.sh: the core built for Cortex-M0+
       gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
-      libsdl2-dev xvfb xdotool x11-apps)
+      libsdl2-dev xvfb xdotool x11-apps
+      # the core's freestanding header check (Cortex-M0+ cross compiler, newlib's libstdc++)
+      gcc-arm-none-eabi libstdc++-arm-none-eabi-dev libnewlib-dev binutils-arm-none-eabi)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

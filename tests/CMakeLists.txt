@@ -72,6 +72,13 @@ if(SCANSHADE_KERNEL_VM_TEST)
   set_tests_properties(kernel_vm_hal PROPERTIES TIMEOUT 1200 LABELS kernel-vm)
 endif()
 
+# Every core header alone for a Cortex-M0+ against the freestanding part of
+# libstdc++ (arm-none-eabi-g++), and a static frame_work without a static
+# constructor. Skipped (exit 77) without the cross compiler; scripts/deps.sh
+# installs it.
+add_test(NAME core_headers_freestanding COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-core-freestanding.sh)
+set_tests_properties(core_headers_freestanding PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The stiff and extreme suite; it also runs the scanshade-sim binary on malformed input.
 scanshade_add_test(test_extreme test_extreme.cpp LIBS scanshade_reference scanshade_scene)
 target_compile_definitions(test_extreme PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>")

@@ -1,7 +1,7 @@
 // What one frame's stages hand each other, all in caller-owned memory:
 // transform -> clip -> set-up -> bins per band -> spans. Sizes are computed
-// by the caller from the scene (sim/render/src/frame_renderer.cpp); the
-// stages never write past them, and count what they had to drop.
+// from the scene by capacity() (frame_driver.hpp); the stages never
+// write past them, and count what they had to drop.
 #pragma once
 
 #include <cstdint>

@@ -3,7 +3,7 @@
 // seed plus Newton steps (no division), all in Q30 with 64-bit products.
 #pragma once
 
-#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "scanshade/core/fixed.hpp"
@@ -47,7 +47,7 @@ namespace detail {
 // [64, 256), taken at the middle of each cell, in Q30. Built at compile time
 // with integer arithmetic.
 struct rsqrt_seed_table {
-  std::array<std::int32_t, 192> v{};
+  std::int32_t v[192]{};
   constexpr rsqrt_seed_table() {
     for (int i = 0; i < 192; ++i) {
       const std::uint64_t m_mid = (static_cast<std::uint64_t>(i + 64) << 54) + (std::uint64_t{1} << 53);
@@ -60,7 +60,7 @@ inline constexpr rsqrt_seed_table rsqrt_seeds{};
 
 // Seeds of 1/r for r = m / 2^61 in [1, 2), indexed by m >> 54 in [128, 256).
 struct recip_seed_table {
-  std::array<std::int32_t, 128> v{};
+  std::int32_t v[128]{};
   constexpr recip_seed_table() {
     for (int i = 0; i < 128; ++i) {
       const std::uint64_t m_mid = (static_cast<std::uint64_t>(i + 128) << 54) + (std::uint64_t{1} << 53);

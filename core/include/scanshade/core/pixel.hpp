@@ -3,8 +3,8 @@
 // dither) or RGB888. Buffers are views the caller owns.
 #pragma once
 
-#include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 
 #include "scanshade/core/features.hpp"
@@ -26,7 +26,7 @@ namespace detail {
 // (v << 3 | v >> 2, v << 2 | v >> 4) reads it back.
 template <int Bits>
 struct quantise_table {
-  std::array<std::uint8_t, 256> v{};
+  std::uint8_t v[256]{};
   constexpr quantise_table() {
     constexpr int levels = (1 << Bits) - 1;
     for (int i = 0; i < 256; ++i) {
@@ -45,7 +45,7 @@ inline constexpr quantise_table<6> quantise6{};
 
 // The same codes already shifted into place: packing is three loads and two ors.
 struct rgb565_tables {
-  std::array<std::uint16_t, 256> r{}, g{}, b{};
+  std::uint16_t r[256]{}, g[256]{}, b[256]{};
   constexpr rgb565_tables() {
     for (std::size_t i = 0; i < 256; ++i) {
       r[i] = static_cast<std::uint16_t>(quantise5.v[i] << 11);
@@ -58,7 +58,7 @@ inline constexpr rgb565_tables rgb565_codes{};
 
 // 4x4 Bayer matrix: pixel (x, y) is moved by (m - 7.5) / 16 of one code step
 // before the nearest code is taken, so flat areas average to the exact value.
-inline constexpr std::array<std::int8_t, 16> bayer4 = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
+inline constexpr std::int8_t bayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 }  // namespace detail
 
 // r, g, b in 0..255 (callers clamp or prove the range).
