@@ -204,13 +204,6 @@ TEST(Validate, EachBoundNamesItsProblem) {
     EXPECT_EQ(core::validate(s).problem, core::scene_problem::light_distance);
   }
   {
-    std::vector<core::material> m(base.materials, base.materials + base.material_count);
-    core::scene s = base;
-    s.materials = m.data();
-    m[0].ambient[1] = core::max_intensity_q16 + 1;
-    EXPECT_EQ(core::validate(s).problem, core::scene_problem::material_ambient);
-  }
-  {
     std::vector<core::object> o(base.objects, base.objects + base.object_count);
     core::scene s = base;
     s.objects = o.data();

@@ -109,9 +109,9 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
   for (const material_desc& md : d.materials) {
     core::material m{};
     for (int c = 0; c < 3; ++c) {
-      // The core scene holds ka * Ia * Od alone (core::validate checks that
-      // term); the scene's own ambient Ia is checked here, reported in
-      // validate's order (after the camera and the lights).
+      // The core scene holds ka * Ia * Od alone: the scene's own ambient Ia
+      // is checked here, reported in the order it always was (after the
+      // camera and the lights, before the objects).
       ambient_beyond = ambient_beyond || d.ambient[c] > 64.0;
       m.ambient[c] = to_q16(md.ka * d.ambient[c] * md.color[c]);
       m.diffuse[c] = to_q16(md.kd * md.color[c]);
@@ -251,7 +251,6 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     case core::scene_problem::light_distance:
       fail(file, "a point light is more than 512 world units from the eye (the fixed-point range)");
     case core::scene_problem::light_intensity: fail(file, "a light intensity above 64 is outside the fixed-point range");
-    case core::scene_problem::material_ambient: fail(file, ambient_message);
     case core::scene_problem::object_reach: {
       char text[64];
       std::snprintf(text, sizeof text, "%.1f", reach[check.index]);

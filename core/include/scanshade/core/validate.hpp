@@ -20,14 +20,13 @@ enum class scene_problem : std::uint8_t {
   camera_far,            // far plane beyond max_world_extent
   light_distance,        // a light's position more than max_world_extent from the eye (index: light)
   light_intensity,       // a light intensity channel above 64 (index: light, channel: which)
-  material_ambient,      // a material's ambient term above 64 (index: material, channel: which)
   object_reach,          // an object reaches beyond max_world_extent from the eye (index: object)
   polygon_vertices,      // a screen polygon with more than max_polygon_vertices (index: polygon)
 };
 
 struct scene_check {
   scene_problem problem;
-  std::uint32_t index;   // which light, material, object or polygon
+  std::uint32_t index;   // which light, object or polygon
   std::uint8_t channel;  // which colour channel, where that matters
   constexpr bool ok() const { return problem == scene_problem::none; }
 };
@@ -71,7 +70,9 @@ constexpr std::uint64_t scaled_or_beyond(std::uint64_t v, int s) {
 }  // namespace detail
 
 // The first problem of the scene, in the order camera, lights (each as seen
-// by objects, then by screen polygons), materials, objects, screen polygons.
+// by objects, then by screen polygons), objects, screen polygons. (The
+// ambient intensity I_a of a scene file is checked by the host quantiser: the
+// core scene holds only ka * I_a * O_d per material, on the 0..255 scale.)
 // Lengths are taken in Q16 world units rounded up, so a scene passes only
 // when its values are within the bounds by that much.
 constexpr scene_check validate(const scene& sc) {
@@ -91,9 +92,6 @@ constexpr scene_check validate(const scene& sc) {
     if (sc.polygon_lights != nullptr)
       if (const scene_check r = light_check(sc.polygon_lights[i], i); !r.ok()) return r;
   }
-  for (std::uint32_t i = 0; i < sc.material_count; ++i)
-    for (std::uint8_t c = 0; c < 3; ++c)
-      if (sc.materials[i].ambient[c] > max_intensity_q16) return {scene_problem::material_ambient, i, c};
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
     const object& ob = sc.objects[oi];
     const scene_check beyond{scene_problem::object_reach, oi, 0};
