@@ -1,7 +1,7 @@
 // The frame driver: one frame from a scene to finished bands, in memory the
 // caller owns. A scene's limits (scene_limits) give the size of every work
 // buffer through one constexpr function (capacity); frame_work holds buffers
-// of those sizes as plain arrays, so a microcontroller build declares one
+// of those sizes as byte arrays, so a microcontroller build declares one
 // `static` (zero-initialised .bss, no static constructor) and a host build
 // sizes vectors with the same function. render_frame runs the vertex stage,
 // set-up and bins once (build_frame), then each band, and hands each band to
