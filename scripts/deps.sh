@@ -10,8 +10,10 @@ pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobj
       librsvg2-bin python3
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd
       libsdl2-dev xvfb xdotool x11-apps
-      # the bare-metal Cortex-M builds (cmake --workflow --preset mcu) and the emulator that runs them
-      gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib python3-unicorn)
+      # the bare-metal Cortex-M builds (cmake --workflow --preset mcu), the emulator that runs them and the
+      # core's freestanding header check
+      gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libnewlib-dev libstdc++-arm-none-eabi-newlib
+      libstdc++-arm-none-eabi-dev python3-unicorn)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

@@ -44,6 +44,8 @@ scanshade_add_test(test_reference test_reference.cpp LIBS scanshade_reference sc
 scanshade_add_test(test_phong_fast test_phong_fast.cpp LIBS scanshade_reference scanshade_render scanshade_scene)
 scanshade_add_test(test_render_golden test_render_golden.cpp LIBS scanshade_render scanshade_scene scanshade_png)
 scanshade_add_test(test_vertex test_vertex.cpp LIBS scanshade_core)
+scanshade_add_test(test_frame_driver test_frame_driver.cpp LIBS scanshade_render scanshade_scene)
+scanshade_add_test(test_fw_pipeline test_fw_pipeline.cpp LIBS scanshade_fw_pipeline)
 
 # Every core header compiles alone and twice (include guard), freestanding,
 # without exceptions or RTTI (STYLE.md, habit 1): one generated .cpp per
@@ -70,6 +72,13 @@ if(SCANSHADE_KERNEL_VM_TEST)
   add_test(NAME kernel_vm_hal COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/kernel-vm-test.sh)
   set_tests_properties(kernel_vm_hal PROPERTIES TIMEOUT 1200 LABELS kernel-vm)
 endif()
+
+# Every core header alone for a Cortex-M0+ against the freestanding part of
+# libstdc++ (arm-none-eabi-g++), and a static frame_work without a static
+# constructor. Skipped (exit 77) without the cross compiler; scripts/deps.sh
+# installs it.
+add_test(NAME core_headers_freestanding COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-core-freestanding.sh)
+set_tests_properties(core_headers_freestanding PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The stiff and extreme suite; it also runs the scanshade-sim binary on malformed input.
 scanshade_add_test(test_extreme test_extreme.cpp LIBS scanshade_reference scanshade_scene)
