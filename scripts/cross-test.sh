@@ -79,7 +79,7 @@ for a in "${arches[@]}"; do
     arch=$(readelf -A "$b/firmware/scanshade-fw" | sed -n 's/^ *Tag_CPU_arch: //p')
     [ "$arch" = v7 ] || { echo "cross-test: FAIL: armhf scanshade-fw is $arch, not v7"; exit 1; }
     set +e
-    qemu-arm-static -cpu arm1176 -L /usr/$triple "$b/firmware/scanshade-fw" --help >/dev/null 2>"$b/armv6.log"
+    qemu-arm-static -cpu arm1176 -L / "$b/firmware/scanshade-fw" --help >/dev/null 2>"$b/armv6.log"
     rc=$?
     set -e
     echo "cross-test: armhf: Tag_CPU_arch $arch; scanshade-fw on an ARMv6 core (qemu -cpu arm1176): exit $rc, $(grep -o 'Illegal instruction' "$b/armv6.log" | head -n1)"

@@ -22,7 +22,12 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/arm-linux-gnueabihf/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# ctest runs the target's programs under qemu-user; -L gives it the target's
-# dynamic loader and C library (the multiarch ones are found through it).
+# ctest runs the target's programs under qemu-user with the multiarch root
+# (-L /): the dynamic loader /lib/ld-linux-*.so from libc6:<arch>, the same
+# build as the libc.so.6 the multiarch libraries bring. Not -L /usr/arm-linux-gnueabihf:
+# that loader is libc6-<arch>-cross's (2.36-8cross1 in Debian 12), yet the
+# search still finds /lib/arm-linux-gnueabihf/libc.so.6 (2.36-9+deb12uN), and the
+# two disagree on the loader's private data: the first pthread_create loops
+# for ever on aarch64 (scanshade-fw --overlap on hung) and crashes on armhf.
 find_program(SCANSHADE_QEMU NAMES qemu-arm-static qemu-arm REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR ${SCANSHADE_QEMU} -L /usr/arm-linux-gnueabihf)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${SCANSHADE_QEMU} -L /)
