@@ -111,3 +111,11 @@ target_compile_options(feature_kernels PRIVATE -O2 -fno-exceptions -fno-rtti)
 add_test(NAME FeatureKernels.ExcludedKernelsAbsent
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:feature_kernels>,:>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_sets/check_feature_kernels.cmake)
+
+# The tests above that start this build's programs do it through the emulator
+# on a cross build (target_program.hpp): CMAKE_CROSSCOMPILING_EMULATOR, its
+# words separated by spaces; empty on a native build.
+list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " scanshade_emulator)
+foreach(t IN ITEMS test_extreme test_firmware_run test_sim_tool test_view_window test_web_page)
+  target_compile_definitions(${t} PRIVATE SCANSHADE_EMULATOR="${scanshade_emulator}")
+endforeach()

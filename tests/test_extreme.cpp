@@ -34,6 +34,7 @@
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/reference.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "target_program.hpp"
 
 namespace fs = std::filesystem;
 using namespace scanshade;
@@ -699,8 +700,9 @@ TEST(Extreme, NonFiniteAndAbsurdInputRejected) {
     const fs::path scene = data_dir / "bad" / b.scene;
     const fs::path out = tmp / "out.png", err = tmp / "stderr.txt", so = tmp / "stdout.txt";
     fs::remove(out);
-    const std::string cmd = std::string("\"") + SCANSHADE_SIM + "\" render \"" + scene.string() + "\" --out \"" + out.string() +
-                            "\" >\"" + so.string() + "\" 2>\"" + err.string() + "\"";
+    const std::string cmd = test::target_command("\"" + std::string(SCANSHADE_SIM) + "\"") + " render \"" +
+                            scene.string() + "\" --out \"" + out.string() + "\" >\"" + so.string() + "\" 2>\"" +
+                            err.string() + "\"";
     const int status = std::system(cmd.c_str());
     ASSERT_NE(status, -1);
     ASSERT_TRUE(WIFEXITED(status)) << cmd;

@@ -22,6 +22,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/panel_sim.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "target_program.hpp"
 
 namespace fs = std::filesystem;
 using namespace scanshade;
@@ -40,14 +41,27 @@ std::string scratch_dir() {
   return dir;
 }
 
-
-std::string firmware() {
-  if (const char* e = std::getenv("SCANSHADE_FW")) return e;
+// scanshade-fw as the words that start it: $SCANSHADE_FW (a command, to try
+// the tests on another build), else this build's binary, through the
+// emulator on a cross build (target_program.hpp).
+std::vector<std::string> firmware_argv() {
+  if (const char* e = std::getenv("SCANSHADE_FW")) {
+    std::vector<std::string> words;
+    std::istringstream in(e);
+    for (std::string w; in >> w;) words.push_back(w);
+    return words;
+  }
   const fs::path self = fs::read_symlink("/proc/self/exe").parent_path();
   for (const fs::path& p : {self / "../firmware/scanshade-fw", self / "fw/scanshade-fw",
                            self / "firmware/scanshade-fw"})
-    if (fs::exists(p)) return fs::canonical(p).string();
-  return "scanshade-fw";
+    if (fs::exists(p)) return test::target_argv(fs::canonical(p).string());
+  return test::target_argv("scanshade-fw");
+}
+
+std::string firmware() {
+  std::string line;
+  for (const std::string& w : firmware_argv()) line += (line.empty() ? "" : " ") + w;
+  return line;
 }
 
 struct result {
@@ -175,9 +189,12 @@ TEST(FirmwareRun, SigtermFinishesTheBandSleepsThePanelAndExitsZero) {
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
-    const std::string fw = firmware();
-    execl(fw.c_str(), fw.c_str(), "--display", "sim", "--frames", "0", "--spi-log", log.c_str(),
-          static_cast<char*>(nullptr));
+    std::vector<std::string> words = firmware_argv();
+    words.insert(words.end(), {"--display", "sim", "--frames", "0", "--spi-log", log});
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
@@ -204,10 +221,15 @@ TEST(FirmwareRun, SoakTwentyThousandFramesWithFlatMemory) {
   // kB: nothing grows per frame. AddressSanitizer's allocator keeps its own
   // caches (measured 1.6 MB over the run, with LeakSanitizer reporting nothing),
   // so a sanitized build gets a bound that still catches 100 bytes a frame.
+  // Under qemu-user (a cross build's tests) the RSS is the emulator's, whose
+  // translation cache grows as code first runs, more so once the band
+  // pipeline's second thread starts: on arm64 1308 kB over 2,000 frames and
+  // 936 kB over 40,000 (8 to 12 kB with --overlap off), so not per frame; it
+  // gets the sanitized build's bound.
 #if defined(__SANITIZE_ADDRESS__)
   constexpr double max_growth_kb = 3072;
 #else
-  constexpr double max_growth_kb = 256;
+  const double max_growth_kb = std::string(SCANSHADE_EMULATOR).empty() ? 256 : 3072;
 #endif
   EXPECT_LT(end - first, max_growth_kb) << r.out;
 }

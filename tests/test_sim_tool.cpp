@@ -18,6 +18,7 @@
 
 #include "scanshade/sim/scene_desc.hpp"
 #include "scanshade/sim/tool.hpp"
+#include "target_program.hpp"
 
 namespace fs = std::filesystem;
 using namespace scanshade::sim;
@@ -59,13 +60,14 @@ result shell(const std::string& command, const fs::path& cwd) {
   return r;
 }
 
-// This build's scanshade-sim, or $SCANSHADE_SIM (to try the tests on another build).
-std::string sim_binary() {
+// $SCANSHADE_SIM (to try the tests on another build), or this build's
+// scanshade-sim, through the emulator on a cross build (target_program.hpp).
+std::string sim_command() {
   const char* e = std::getenv("SCANSHADE_SIM");
-  return e && *e ? e : SCANSHADE_SIM;
+  return e && *e ? "'" + std::string(e) + "'" : scanshade::test::target_command("'" + std::string(SCANSHADE_SIM) + "'");
 }
 
-result sim(const std::string& args, const fs::path& cwd) { return shell("'" + sim_binary() + "' " + args, cwd); }
+result sim(const std::string& args, const fs::path& cwd) { return shell(sim_command() + " " + args, cwd); }
 
 std::vector<std::string> listing(const fs::path& dir) {
   std::vector<std::string> names;

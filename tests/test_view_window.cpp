@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "scanshade/sim/png_io.hpp"
+#include "target_program.hpp"
 #include "x11_session.hpp"
 
 namespace fs = std::filesystem;
@@ -25,7 +26,7 @@ std::string scratch_dir() {
   return dir;
 }
 
-const std::string sim_tool = SCANSHADE_SIM;
+const std::string sim_tool = test::target_command(SCANSHADE_SIM);  // for a shell line
 // For the sanitize preset: SDL2's start-up leaves a D-Bus connection that
 // libdbus keeps until exit, and libdbus has no frame pointers, so LeakSanitizer
 // can neither attribute nor suppress it; leak checking is off for the windowed
@@ -79,7 +80,8 @@ struct view_window_test : testing::Test {
   void start(const std::vector<std::string>& args) {
     session.emplace(scratch_dir());
     ASSERT_TRUE(session->ok()) << "Xvfb did not start";
-    std::vector<std::string> argv{sim_tool, "view", scene};
+    std::vector<std::string> argv = test::target_argv(SCANSHADE_SIM);
+    argv.insert(argv.end(), {"view", scene});
     argv.insert(argv.end(), args.begin(), args.end());
     view = test::child_process(argv, {"DISPLAY=" + session->display(), leak_check_off}, -1, scratch_dir() + "/view.log");
     win = session->wait_window("scanshade-sim view");
@@ -174,7 +176,7 @@ TEST_F(view_window_test, KeysChangeTheModeTheFrameAndTheErrorMap) {
 // it, in a window at the panel's size, with the SPI time in the title.
 TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
   SKIP_WITHOUT_X();
-  const std::string fw = SCANSHADE_FW;
+  const std::string fw = test::target_command(SCANSHADE_FW);  // for a shell line
   const std::string preset = std::string(SCANSHADE_SOURCE_DIR) + "/firmware/presets/st7735-1.8-tab.toml";
   const std::string common = " --config " + preset + " --rotation 90 --scene " + scene + " --frames 1 --frame 3";
   const std::string frames_dir = scratch_dir() + "/fw-frames";
@@ -187,8 +189,9 @@ TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
 
   session.emplace(scratch_dir());
   ASSERT_TRUE(session->ok()) << "Xvfb did not start";
-  std::vector<std::string> argv{fw, "--config", preset, "--rotation", "90", "--scene", scene, "--frames", "1",
-                                "--frame", "3", "--display", "window", "--json"};
+  std::vector<std::string> argv = test::target_argv(SCANSHADE_FW);
+  argv.insert(argv.end(), {"--config", preset, "--rotation", "90", "--scene", scene, "--frames", "1", "--frame", "3",
+                           "--display", "window", "--json"});
   view = test::child_process(argv, {"DISPLAY=" + session->display(), leak_check_off}, -1, scratch_dir() + "/view.log");
   win = session->wait_window("scanshade-fw window");
   ASSERT_FALSE(win.empty()) << "no window appeared; log: " << log();
@@ -210,8 +213,8 @@ TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
 
 TEST(FirmwareWindow, NoDisplayIsOneErrorLineAndExitTwo) {
   const test::command_result r = test::run_command(
-      "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER " + std::string(SCANSHADE_FW) + " --display window --scene " +
-          scene + " --frames 1",
+      "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER " + test::target_command(SCANSHADE_FW) +
+          " --display window --scene " + scene + " --frames 1",
       scratch_dir());
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;

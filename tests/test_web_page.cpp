@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "scanshade/sim/png_io.hpp"
+#include "target_program.hpp"
 #include "x11_session.hpp"
 
 namespace fs = std::filesystem;
@@ -27,7 +28,7 @@ std::string scratch_dir() {
 }
 
 const std::string source = SCANSHADE_SOURCE_DIR;
-const std::string sim_tool = SCANSHADE_SIM;
+const std::string sim_tool = test::target_command(SCANSHADE_SIM);  // for a shell line
 const std::string web_dir = source + "/build/web";
 const std::string tools_dir = source + "/build/web-tools/node_modules";
 const std::string scene = source + "/web/web-sphere.toml";
