@@ -135,3 +135,35 @@ TEST(Span565, RandomOverlappingTrianglesMatchTheGeneralPath) {
     check_three_ways(d, 0, "random field " + std::to_string(field));
   }
 }
+
+// The comparisons above run both loops whatever the target; this says which
+// of them the target's programs run by default (features.hpp), so that a
+// cross build's passing run is known to have covered it: the eight lanes
+// wherever there are vector registers. On aarch64 those are NEON's (always
+// there; GCC lowers the generic vector types of span_lanes.hpp to NEON
+// instructions, scripts/cross-test.sh counts them in this binary). Debian
+// armhf (ARMv7, VFPv3-D16, no NEON) keeps the scalar loop by default.
+TEST(Span565, TheTargetsDefaultSpansAreComparedAbove) {
+#if defined(__ARM_NEON)
+  constexpr bool neon = true;
+#else
+  constexpr bool neon = false;
+#endif
+#if defined(__aarch64__)
+  const char* target = "aarch64";
+  EXPECT_TRUE(neon) << "aarch64 without __ARM_NEON";
+  EXPECT_EQ(SCANSHADE_SPAN_LANES, 8);
+#elif defined(__x86_64__)
+  const char* target = "x86-64";
+  EXPECT_EQ(SCANSHADE_SPAN_LANES, 8);
+#elif defined(__arm__)
+  const char* target = "arm (32-bit)";
+  EXPECT_EQ(SCANSHADE_SPAN_LANES, neon ? 8 : 1);
+#else
+  const char* target = "other";
+#endif
+  EXPECT_EQ(core::generic_rgb565.span_lanes, SCANSHADE_SPAN_LANES);
+  EXPECT_TRUE(SCANSHADE_SPAN_LANES == lanes8.span_lanes || SCANSHADE_SPAN_LANES == lanes1.span_lanes);
+  std::printf("[ measured ] %s: default span lanes %d, __ARM_NEON %s\n", target, SCANSHADE_SPAN_LANES,
+              neon ? "defined" : "not defined");
+}
