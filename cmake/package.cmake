@@ -31,21 +31,22 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_BINARY_DIR}/deb-control/conffiles
   ${PROJECT_SOURCE_DIR}/packaging/deb/postinst ${PROJECT_SOURCE_DIR}/packaging/deb/postrm)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 
+# dpkg-shlibdeps finds the packages (and, from their symbols files, the
+# versions) of the libraries scanshade-fw and scanshade-sim need. For a cross
+# build it must read the target's binaries and look in the target's multiarch
+# directories: it does when DEB_HOST_ARCH names the target, which cpack sets
+# from CPACK_PROJECT_CONFIG_FILE before it runs it. scripts/cross-test.sh
+# checks that every library the programs need is covered.
 if(CMAKE_CROSSCOMPILING)
-  # dpkg-shlibdeps reads the host's binaries; for a cross build the
-  # dependencies are the Debian 12 runtime packages of the libraries
-  # scanshade-fw and scanshade-sim are linked against (libgpiod 1.6, libpng
-  # 1.6, toml++ 3, tinyobjloader, GCC 12's libstdc++); scripts/cross-test.sh
-  # checks that every library they need is covered.
   if(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
     set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
   elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
     set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE armhf)
   endif()
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "passwd, libc6 (>= 2.34), libgcc-s1 (>= 3.0), libstdc++6 (>= 12), libgpiod2 (>= 1.6), libpng16-16 (>= 1.6.2), libtomlplusplus3 (>= 3.3), libtinyobjloader2rc10")
-else()
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS passwd)  # and what dpkg-shlibdeps finds
-  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  file(WRITE ${CMAKE_BINARY_DIR}/deb-control/cpack-host-arch.cmake
+       "set(ENV{DEB_HOST_ARCH} ${CPACK_DEBIAN_PACKAGE_ARCHITECTURE})\n")
+  set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_BINARY_DIR}/deb-control/cpack-host-arch.cmake)
 endif()
+set(CPACK_DEBIAN_PACKAGE_DEPENDS passwd)  # and what dpkg-shlibdeps finds
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 include(CPack)

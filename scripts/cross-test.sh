@@ -69,10 +69,17 @@ for a in "${arches[@]}"; do
       $triple-g++ -std=c++20 -Icore/include -fsyntax-only -x c++ - ||
       { echo "cross-test: FAIL: aarch64 builds without the eight-lane NEON spans"; exit 1; }
     # and test_span565 (eight lanes against the scalar loop, bit for bit)
-    # ran NEON code: its span loops use the vector registers.
-    n=$($triple-objdump -d --no-show-raw-insn "$b/tests/test_span565" | grep -cE '\sv[0-9]+\.(4s|8h|16b|2d)' || true)
-    [ "$n" -gt 0 ] || { echo "cross-test: FAIL: no NEON instructions in $b/tests/test_span565"; exit 1; }
-    echo "cross-test: aarch64: SCANSHADE_SPAN_LANES 8 with __ARM_NEON; $n NEON vector instructions in test_span565"
+    # ran NEON code: its eight-lane triangle kernel (features{..., 8})
+    # works on the vector registers, the scalar one (features{..., 1}) not.
+    counts=$($triple-objdump -d -C --no-show-raw-insn "$b/tests/test_span565" | awk '
+      /^[0-9a-f]+ <.*>:$/ { lanes = ""; if ($0 ~ /draw_triangle_565</) lanes = ($0 ~ /, 8\}/) ? 8 : ($0 ~ /, 1\}/) ? 1 : ""; next }
+      lanes != "" { all[lanes]++; if ($0 ~ /[ ,]v[0-9]+\.(16b|8b|8h|4h|4s|2s|2d)/) neon[lanes]++ }
+      END { print neon[8] + 0, all[8] + 0, neon[1] + 0, all[1] + 0 }')
+    read -r n8 all8 n1 all1 <<<"$counts"
+    [ "$n8" -gt 0 ] && [ "$n1" -eq 0 ] ||
+      { echo "cross-test: FAIL: test_span565's kernels: eight lanes $n8 NEON instructions, scalar $n1"; exit 1; }
+    echo "cross-test: aarch64: SCANSHADE_SPAN_LANES 8 with __ARM_NEON; test_span565's eight-lane triangle kernel:" \
+      "$n8 of $all8 instructions on NEON registers (the scalar one: $n1 of $all1)"
   else
     # Debian armhf is ARMv7-A: a Pi 2 or later. An ARMv6 core (Pi 1, Zero)
     # stops on an illegal instruction.
