@@ -34,6 +34,18 @@ if(SCANSHADE_HAVE_INT128)
   # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
   set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
   scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
+  # The polygon split again with the two-half 128-bit integers of a target
+  # without __int128 (armhf), its own copy of polygon_split.cpp taking the
+  # place of the library's, on the same tests (prefixed Portable128.).
+  add_executable(test_polygon_split_portable test_polygon_split.cpp
+    ${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp PROPERTIES
+    COMPILE_OPTIONS "-U__SIZEOF_INT128__")
+  target_link_libraries(test_polygon_split_portable PRIVATE scanshade_reference scanshade_scene GTest::gtest_main
+    scanshade_warnings)
+  target_compile_definitions(test_polygon_split_portable PRIVATE SCANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SCANSHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(test_polygon_split_portable DISCOVERY_TIMEOUT 60 TEST_PREFIX Portable128.)
 else()
   message(STATUS "no __int128: test_fixed and test_math (128-bit references) are not built")
 endif()

@@ -12,7 +12,77 @@
 namespace scanshade::sim {
 namespace {
 
-__extension__ typedef __int128 i128;  // host only: products of 2^31 coordinates
+// Products of 2^31 coordinates and sums of them need more than 64 bits.
+#if defined(__SIZEOF_INT128__)
+__extension__ typedef __int128 i128;
+#else
+// 32-bit targets (armhf) have no __int128: the same two's-complement values
+// on two 64-bit halves, with the operations this file uses. Division is bit
+// by bit (only crossing points divide), truncating toward zero as `/` does.
+class i128 {
+ public:
+  constexpr i128(std::int64_t v = 0)  // implicit, as __int128 converts
+      : hi_(v < 0 ? ~std::uint64_t{0} : 0), lo_(static_cast<std::uint64_t>(v)) {}
+  explicit constexpr operator std::int64_t() const { return static_cast<std::int64_t>(lo_); }
+
+  friend constexpr i128 operator+(i128 a, i128 b) {
+    const std::uint64_t lo = a.lo_ + b.lo_;
+    return {a.hi_ + b.hi_ + (lo < a.lo_ ? 1u : 0u), lo};
+  }
+  friend constexpr i128 operator-(i128 a) { return i128(~a.hi_, ~a.lo_) + 1; }
+  friend constexpr i128 operator-(i128 a, i128 b) { return a + -b; }
+  i128& operator+=(i128 b) { return *this = *this + b; }
+  // the low 128 bits of the product, which two's complement makes the signed product
+  friend constexpr i128 operator*(i128 a, i128 b) {
+    const std::uint64_t a0 = a.lo_ & 0xffffffffu, a1 = a.lo_ >> 32, b0 = b.lo_ & 0xffffffffu, b1 = b.lo_ >> 32;
+    const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    const std::uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32) + a.lo_ * b.hi_ + a.hi_ * b.lo_;
+    return {hi, (mid << 32) | (p00 & 0xffffffffu)};
+  }
+  friend constexpr i128 operator/(i128 a, i128 b) {
+    i128 q, r;
+    divide(a, b, q, r);
+    return q;
+  }
+  friend constexpr i128 operator%(i128 a, i128 b) {
+    i128 q, r;
+    divide(a, b, q, r);
+    return r;
+  }
+  friend constexpr bool operator==(i128 a, i128 b) { return a.hi_ == b.hi_ && a.lo_ == b.lo_; }
+  friend constexpr bool operator<(i128 a, i128 b) {
+    const auto ah = static_cast<std::int64_t>(a.hi_), bh = static_cast<std::int64_t>(b.hi_);
+    return ah < bh || (ah == bh && a.lo_ < b.lo_);
+  }
+  friend constexpr bool operator>(i128 a, i128 b) { return b < a; }
+  friend constexpr bool operator<=(i128 a, i128 b) { return !(b < a); }
+  friend constexpr bool operator>=(i128 a, i128 b) { return !(a < b); }
+
+ private:
+  constexpr i128(std::uint64_t hi, std::uint64_t lo) : hi_(hi), lo_(lo) {}
+  constexpr bool negative() const { return static_cast<std::int64_t>(hi_) < 0; }
+  // q = a / b truncated, r = a - q b (the sign of a), as for __int128
+  static constexpr void divide(i128 a, i128 b, i128& q, i128& r) {
+    const bool qneg = a.negative() != b.negative(), rneg = a.negative();
+    const i128 n = a.negative() ? -a : a, d = b.negative() ? -b : b;
+    i128 uq(0, 0), ur(0, 0);
+    for (int bit = 127; bit >= 0; --bit) {
+      const std::uint64_t in = (bit >= 64 ? n.hi_ >> (bit - 64) : n.lo_ >> bit) & 1u;
+      ur = i128((ur.hi_ << 1) | (ur.lo_ >> 63), (ur.lo_ << 1) | in);
+      if (!unsigned_less(ur, d)) {
+        ur = ur - d;
+        if (bit >= 64) uq.hi_ |= std::uint64_t{1} << (bit - 64);
+        else uq.lo_ |= std::uint64_t{1} << bit;
+      }
+    }
+    q = qneg ? -uq : uq;
+    r = rneg ? -ur : ur;
+  }
+  static constexpr bool unsigned_less(i128 a, i128 b) { return a.hi_ < b.hi_ || (a.hi_ == b.hi_ && a.lo_ < b.lo_); }
+  std::uint64_t hi_, lo_;
+};
+#endif
 
 i128 cross(grid_point o, grid_point a, grid_point b) {
   return static_cast<i128>(a.x - o.x) * (b.y - o.y) - static_cast<i128>(a.y - o.y) * (b.x - o.x);
