@@ -52,7 +52,8 @@ bool part_covers(const std::vector<grid_point>& pts, const std::vector<std::uint
   long double area2 = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const grid_point a = pts[part[i]], b = pts[part[(i + 1) % n]];
-    area2 += static_cast<long double>(a.x) * b.y - static_cast<long double>(b.x) * a.y;
+    area2 += static_cast<long double>(a.x) * static_cast<long double>(b.y) -
+             static_cast<long double>(b.x) * static_cast<long double>(a.y);
   }
   for (std::size_t i = 0; i < n; ++i) {
     grid_point a = pts[part[i]], b = pts[part[(i + 1) % n]];
