@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -20,15 +21,15 @@ constexpr double max_coordinate = 1e6;
 constexpr std::size_t max_face_corners = 255;
 
 struct index_ref {
-  long value;
+  std::int64_t value;
   int line;
 };
 
 struct scan_result {
   std::vector<int> face_lines;            // the line of each face, in file order
   std::vector<std::size_t> face_corners;  // and its corner count
-  long vertex_count = 0;
-  long normal_count = 0;
+  std::int64_t vertex_count = 0;
+  std::int64_t normal_count = 0;
 };
 
 std::vector<std::string> split_ws(const std::string& line) {
@@ -45,10 +46,10 @@ bool parse_number(const std::string& token, double& out) {
   return end != token.c_str() && *end == '\0';
 }
 
-bool parse_index(const std::string& token, long& out) {
+bool parse_index(const std::string& token, std::int64_t& out) {
   errno = 0;
   char* end = nullptr;
-  out = std::strtol(token.c_str(), &end, 10);
+  out = std::strtoll(token.c_str(), &end, 10);  // 64 bits on every target (long is 32 on armhf)
   return end != token.c_str() && *end == '\0' && errno == 0;
 }
 
@@ -95,11 +96,11 @@ scan_result scan_obj(const std::string& path) {
           const auto s2 = t.find('/', s1 + 1);
           if (s2 != std::string::npos) ns = t.substr(s2 + 1);
         }
-        auto check = [&](const std::string& text, long count, std::vector<index_ref>& later, const char* what) {
-          long idx = 0;
+        auto check = [&](const std::string& text, std::int64_t count, std::vector<index_ref>& later, const char* what) {
+          std::int64_t idx = 0;
           if (!parse_index(text, idx)) fail(std::string("face: ") + what + " index \"" + text + "\" is not an integer");
           if (idx == 0) fail(std::string("face: ") + what + " index 0 (OBJ indices start at 1)");
-          if (idx < 0 && idx < -count) {  // not -idx: LONG_MIN has no negation
+          if (idx < 0 && idx < -count) {  // not -idx: INT64_MIN has no negation
             fail(std::string("face: ") + what + " index " + text + " refers before the first of the " +
                  std::to_string(count) + " defined so far");
           }
