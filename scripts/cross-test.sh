@@ -23,7 +23,7 @@ T0=$(date +%s)
 libs=(libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libtinyobjloader-dev)
 need=(); foreign=()
 installed() { [[ $(dpkg-query -W -f='${Status}' "$1" 2>/dev/null) == *"ok installed"* ]]; }
-for p in qemu-user-static libglm-dev libcli11-dev pkg-config cmake; do installed "$p" || need+=("$p"); done
+for p in qemu-user-static libglm-dev libcli11-dev pkg-config cmake ccache; do installed "$p" || need+=("$p"); done
 for a in "${arches[@]}"; do
   case $a in
     aarch64) deb=arm64 triple=aarch64-linux-gnu ;;
@@ -45,6 +45,10 @@ echo "cross-test: packages ready ($((T1 - T0)) s)"
 
 # cmake --workflow takes no -j: the build and test steps read these.
 export CMAKE_BUILD_PARALLEL_LEVEL=$jobs CTEST_PARALLEL_LEVEL=$jobs
+# A cold cross build is most of this script's time; ccache (its cache kept
+# between runs) makes a repeated one mostly links. Read at the first configure.
+export CMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER:-ccache}
+export CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}
 mkdir -p build
 for a in "${arches[@]}"; do
   t=$(date +%s)

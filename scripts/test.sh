@@ -2,12 +2,12 @@
 # Builds and runs every test: the CI preset (warnings as errors), then the
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (trapping on signed overflow), the fuzzers briefly, the firmware against a
-# real kernel under qemu (scripts/kernel-vm-test.sh), and the amd64 package
-# installed in a clean Debian 12 root (scripts/package-test.sh), the
-# bare-metal Cortex-M0+/M4 ELFs of scenes/mcu run in Unicorn against the host
-# render (cmake --workflow --preset mcu); with
-# SCANSHADE_CROSS=1 also the arm64/armhf cross builds (scripts/cross-test.sh).
-# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,PACKAGE,KERNEL_VM,MCU}=1
+# real kernel under qemu (scripts/kernel-vm-test.sh), the arm64 cross build
+# under qemu-user (scripts/cross-test.sh; armhf too with
+# SCANSHADE_CROSS_ARMHF=1), the amd64 package installed in a clean Debian 12
+# root (scripts/package-test.sh), and the bare-metal Cortex-M0+/M4 ELFs of
+# scenes/mcu run in Unicorn against the host render (cmake --workflow --preset mcu).
+# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,KERNEL_VM,CROSS,PACKAGE,MCU}=1
 # leave a part out. Prints each part's wall time at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,11 +45,15 @@ if [ "${SCANSHADE_SKIP_KERNEL_VM:-0}" != 1 ]; then
     SCANSHADE_KVM_DIR=${SCANSHADE_KVM_DIR:-/var/cache/scanshade-kvm} bash scripts/kernel-vm-test.sh
   lap kernel-vm
 fi
-# The arm64/armhf cross builds under qemu-user: opt-in (SCANSHADE_CROSS=1)
-# until scanshade-fw's band pipeline (--overlap on) stops hanging under
-# qemu-aarch64 (FirmwareRun tests; with --overlap off it finishes).
-if [ "${SCANSHADE_CROSS:-0}" = 1 ]; then
-  bash scripts/cross-test.sh
+# The arm64 cross build (the NEON spans), every test under qemu-user, and
+# its .deb (scripts/cross-test.sh; ccache keeps repeated runs short). armhf
+# too with SCANSHADE_CROSS_ARMHF=1: from cold both do not fit CI's 45 minutes
+# (measured on a loaded 2-core machine, -j2: arm64 build 17.7 min + tests
+# 5.2 min, armhf build 16.2 min + tests 7.0 min).
+if [ "${SCANSHADE_SKIP_CROSS:-0}" != 1 ]; then
+  cross=(aarch64)
+  if [ "${SCANSHADE_CROSS_ARMHF:-0}" = 1 ]; then cross+=(armhf); fi
+  bash scripts/cross-test.sh "${cross[@]}"
   lap cross
 fi
 if [ "${SCANSHADE_SKIP_PACKAGE:-0}" != 1 ]; then
