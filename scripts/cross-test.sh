@@ -23,7 +23,7 @@ T0=$(date +%s)
 libs=(libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev libtomlplusplus-dev libtinyobjloader-dev)
 need=(); foreign=()
 installed() { [[ $(dpkg-query -W -f='${Status}' "$1" 2>/dev/null) == *"ok installed"* ]]; }
-for p in qemu-user-static libglm-dev libcli11-dev pkg-config cmake; do installed "$p" || need+=("$p"); done
+for p in qemu-user-static libglm-dev libcli11-dev pkg-config cmake ccache; do installed "$p" || need+=("$p"); done
 for a in "${arches[@]}"; do
   case $a in
     aarch64) deb=arm64 triple=aarch64-linux-gnu ;;
@@ -45,6 +45,10 @@ echo "cross-test: packages ready ($((T1 - T0)) s)"
 
 # cmake --workflow takes no -j: the build and test steps read these.
 export CMAKE_BUILD_PARALLEL_LEVEL=$jobs CTEST_PARALLEL_LEVEL=$jobs
+# A cold cross build is most of this script's time; ccache (its cache kept
+# between runs) makes a repeated one mostly links. Read at the first configure.
+export CMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER:-ccache}
+export CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}
 mkdir -p build
 for a in "${arches[@]}"; do
   t=$(date +%s)
@@ -69,17 +73,24 @@ for a in "${arches[@]}"; do
       $triple-g++ -std=c++20 -Icore/include -fsyntax-only -x c++ - ||
       { echo "cross-test: FAIL: aarch64 builds without the eight-lane NEON spans"; exit 1; }
     # and test_span565 (eight lanes against the scalar loop, bit for bit)
-    # ran NEON code: its span loops use the vector registers.
-    n=$($triple-objdump -d --no-show-raw-insn "$b/tests/test_span565" | grep -cE '\sv[0-9]+\.(4s|8h|16b|2d)' || true)
-    [ "$n" -gt 0 ] || { echo "cross-test: FAIL: no NEON instructions in $b/tests/test_span565"; exit 1; }
-    echo "cross-test: aarch64: SCANSHADE_SPAN_LANES 8 with __ARM_NEON; $n NEON vector instructions in test_span565"
+    # ran NEON code: its eight-lane triangle kernel (features{..., 8})
+    # works on the vector registers, the scalar one (features{..., 1}) not.
+    counts=$($triple-objdump -d -C --no-show-raw-insn "$b/tests/test_span565" | awk '
+      /^[0-9a-f]+ <.*>:$/ { lanes = ""; if ($0 ~ /draw_triangle_565</) lanes = ($0 ~ /, 8\}/) ? 8 : ($0 ~ /, 1\}/) ? 1 : ""; next }
+      lanes != "" { all[lanes]++; if ($0 ~ /[ ,]v[0-9]+\.(16b|8b|8h|4h|4s|2s|2d)/) neon[lanes]++ }
+      END { print neon[8] + 0, all[8] + 0, neon[1] + 0, all[1] + 0 }')
+    read -r n8 all8 n1 all1 <<<"$counts"
+    [ "$n8" -gt 0 ] && [ "$n1" -eq 0 ] ||
+      { echo "cross-test: FAIL: test_span565's kernels: eight lanes $n8 NEON instructions, scalar $n1"; exit 1; }
+    echo "cross-test: aarch64: SCANSHADE_SPAN_LANES 8 with __ARM_NEON; test_span565's eight-lane triangle kernel:" \
+      "$n8 of $all8 instructions on NEON registers (the scalar one: $n1 of $all1)"
   else
     # Debian armhf is ARMv7-A: a Pi 2 or later. An ARMv6 core (Pi 1, Zero)
     # stops on an illegal instruction.
     arch=$(readelf -A "$b/firmware/scanshade-fw" | sed -n 's/^ *Tag_CPU_arch: //p')
     [ "$arch" = v7 ] || { echo "cross-test: FAIL: armhf scanshade-fw is $arch, not v7"; exit 1; }
     set +e
-    qemu-arm-static -cpu arm1176 -L /usr/$triple "$b/firmware/scanshade-fw" --help >/dev/null 2>"$b/armv6.log"
+    qemu-arm-static -cpu arm1176 -L / "$b/firmware/scanshade-fw" --help >/dev/null 2>"$b/armv6.log"
     rc=$?
     set -e
     echo "cross-test: armhf: Tag_CPU_arch $arch; scanshade-fw on an ARMv6 core (qemu -cpu arm1176): exit $rc, $(grep -o 'Illegal instruction' "$b/armv6.log" | head -n1)"
