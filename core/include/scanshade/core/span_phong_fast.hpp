@@ -183,7 +183,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const std::int64_t xc = div_floor(std::int64_t{va.x} + vb.x + vc.x, 3 * subpixel_one);
   const std::int64_t yc = div_floor(std::int64_t{va.y} + vb.y + vc.y, 3 * subpixel_one);
   std::int64_t ext = 1;
-  for (const screen_vertex* v : {&va, &vb, &vc}) {
+  const screen_vertex* const corners[3] = {&va, &vb, &vc};
+  for (const screen_vertex* v : corners) {
     const std::int64_t dx = abs64(div_floor(v->x, subpixel_one) - xc) + 1, dy = abs64(div_floor(v->y, subpixel_one) - yc) + 1;
     ext = dx > ext ? dx : ext;
     ext = dy > ext ? dy : ext;
