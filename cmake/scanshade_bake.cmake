@@ -1,16 +1,18 @@
 # scanshade_bake(TARGET scene.toml [NAMESPACE ns]): bakes the scene at build
 # time (scanshade-bake) into <binary dir>/baked/TARGET/baked_scene.hpp and puts
 # that directory on TARGET's include path, so its sources `#include
-# "baked_scene.hpp"`. The tool is the scanshade-bake target of this build or,
-# in a cross build that cannot run its own binaries, SCANSHADE_BAKE_EXECUTABLE
-# (a host build's scanshade-bake).
+# "baked_scene.hpp"`. The tool is the scanshade-bake target of this build (in
+# a cross build, run through CMAKE_CROSSCOMPILING_EMULATOR) or, in a build
+# that has no such target (the bare-metal one), SCANSHADE_BAKE_EXECUTABLE (a
+# host build's scanshade-bake).
 function(scanshade_bake target scene)
   cmake_parse_arguments(B "" "NAMESPACE" "" ${ARGN})
   if(NOT B_NAMESPACE)
     set(B_NAMESPACE baked)
   endif()
   if(TARGET scanshade-bake)
-    set(tool $<TARGET_FILE:scanshade-bake>)
+    # a cross build runs its own scanshade-bake through the emulator (qemu-user)
+    set(tool ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:scanshade-bake>)
     set(tool_dep scanshade-bake)
   elseif(SCANSHADE_BAKE_EXECUTABLE)
     set(tool ${SCANSHADE_BAKE_EXECUTABLE})
