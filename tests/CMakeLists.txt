@@ -138,6 +138,6 @@ add_test(NAME FeatureKernels.ExcludedKernelsAbsent
 # on a cross build (target_program.hpp): CMAKE_CROSSCOMPILING_EMULATOR, its
 # words separated by spaces; empty on a native build.
 list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " scanshade_emulator)
-foreach(t IN ITEMS test_extreme test_firmware_run test_sim_tool test_view_window test_web_page)
+foreach(t IN ITEMS test_extreme test_firmware_run test_sim_tool test_view_window test_web_page test_bake)
   target_compile_definitions(${t} PRIVATE SCANSHADE_EMULATOR="${scanshade_emulator}")
 endforeach()

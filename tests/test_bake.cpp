@@ -20,6 +20,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "target_program.hpp"
 
 namespace fs = std::filesystem;
 namespace core = scanshade::core;
@@ -110,8 +111,8 @@ TEST(Bake, BadSceneOneErrorLineExit2NoOutput) {
     std::ofstream(d / "kept.hpp") << "previous\n";
   }
   auto run = [&](const std::string& out) {
-    const std::string line = std::string("'") + SCANSHADE_BAKE + "' '" + (d / "bad.toml").string() + "' -o '" + out + "' 2>'" +
-                             (d / "err").string() + "'";
+    const std::string line = scanshade::test::target_command(std::string("'") + SCANSHADE_BAKE + "'") + " '" +
+                             (d / "bad.toml").string() + "' -o '" + out + "' 2>'" + (d / "err").string() + "'";
     const int rc = std::system(line.c_str());
     return rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   };

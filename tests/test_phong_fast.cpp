@@ -90,7 +90,11 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
               static_cast<unsigned long long>(o.changed), static_cast<unsigned long long>(c.same_model.coverage_mismatch),
               paths.fast, paths.other);
   EXPECT_LE(o.vs_reference, tol) << name;
-  EXPECT_LE(o.vs_exact, static_cast<int>(std::floor(tol))) << name;
+  // Against the exact path: both are rounded, the fast value from within tol
+  // of per-pixel Phong and the exact one from within its measured error, so
+  // the two integers can differ by floor(tol + that error) and no more (a
+  // value near x.5 can round either way: 1 LSB at tolerance 0.75).
+  EXPECT_LE(o.vs_exact, static_cast<int>(std::floor(tol + e.same_model.max_abs_err))) << name;
   EXPECT_EQ(c.same_model.coverage_mismatch, e.same_model.coverage_mismatch) << name;
   return o;
 }
