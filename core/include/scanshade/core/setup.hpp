@@ -47,9 +47,12 @@ struct attribute_set {
 
 constexpr std::int64_t attribute(const screen_vertex& v, const attribute_set& s, int k) {
   if (k == 0) return static_cast<std::int64_t>(v.z);
-  if (s.rgb) return v.rgb[k - 1];
+  // k is 1..3 for intensities, 1..3 then 4..6 for normals and positions; the
+  // explicit ranges also tell GCC so (its -Warray-bounds cannot see it in the
+  // sanitize build)
+  if (s.rgb) return k >= 1 && k <= 3 ? v.rgb[k - 1] : 0;
   if (k <= 3) return k == 1 ? v.n.x : (k == 2 ? v.n.y : v.n.z);
-  return v.p[k - 4];
+  return k <= 6 ? v.p[k - 4] : 0;
 }
 
 // (A mode that f excludes gets depth only: no kernel of f reads more.)
