@@ -1,15 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# scanshade_add_test(NAME SOURCE... LIBS lib...)
+# scanshade_add_test(NAME SOURCE... LIBS lib... [RESOURCE_LOCK name])
+# RESOURCE_LOCK: ctest runs no two tests holding the same lock at once.
 function(scanshade_add_test name)
-  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "RESOURCE_LOCK" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main scanshade_warnings)
   target_compile_definitions(${name} PRIVATE
     SCANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SCANSHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_RESOURCE_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${T_RESOURCE_LOCK})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # One line per component test file; keep them sorted.
@@ -111,7 +116,9 @@ add_dependencies(test_sim_tool scanshade-sim)
 
 # The live windows (scanshade-sim view, scanshade-fw --display window) on Xvfb,
 # screenshots against `render` and --display sim.
-scanshade_add_test(test_view_window test_view_window.cpp LIBS scanshade_png scanshade_render)
+# One private X server at a time: CI once saw a window program fail to open
+# a display that Xvfb had just reported while another Xvfb was starting.
+scanshade_add_test(test_view_window test_view_window.cpp LIBS scanshade_png scanshade_render RESOURCE_LOCK x_server)
 target_compile_definitions(test_view_window PRIVATE SCANSHADE_SIM="$<TARGET_FILE:scanshade-sim>"
   SCANSHADE_FW="$<TARGET_FILE:scanshade-fw>" SCANSHADE_HAVE_SDL2=${SCANSHADE_HAVE_SDL2})
 add_dependencies(test_view_window scanshade-sim scanshade-fw)

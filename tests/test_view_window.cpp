@@ -79,7 +79,7 @@ long screenshot_difference(const x11_session& x, const std::string& win, const s
 struct view_window_test : testing::Test {
   void start(const std::vector<std::string>& args) {
     session.emplace(scratch_dir());
-    ASSERT_TRUE(session->ok()) << "Xvfb did not start";
+    ASSERT_TRUE(session->ok()) << session->why();
     std::vector<std::string> argv = test::target_argv(SCANSHADE_SIM);
     argv.insert(argv.end(), {"view", scene});
     argv.insert(argv.end(), args.begin(), args.end());
@@ -188,7 +188,7 @@ TEST_F(view_window_test, FirmwareWindowShowsTheSimulatedGlass) {
   EXPECT_EQ(glass.height, 128);
 
   session.emplace(scratch_dir());
-  ASSERT_TRUE(session->ok()) << "Xvfb did not start";
+  ASSERT_TRUE(session->ok()) << session->why();
   std::vector<std::string> argv = test::target_argv(SCANSHADE_FW);
   argv.insert(argv.end(), {"--config", preset, "--rotation", "90", "--scene", scene, "--frames", "1", "--frame", "3",
                            "--display", "window", "--json"});

@@ -198,7 +198,7 @@ class x11_session {
     if (::pipe(fds) != 0) return;
     server_ = child_process({find_program("Xvfb"), "-displayfd", std::to_string(fds[1]), "-screen", "0",
                              "1280x1024x24", "-nolisten", "tcp"},
-                            {}, fds[1]);
+                            {}, fds[1], dir_ + "/xvfb.log");
     ::close(fds[1]);
     std::string number;
     pollfd p{fds[0], POLLIN, 0};
@@ -211,9 +211,25 @@ class x11_session {
       number.append(c, static_cast<std::size_t>(n));
     }
     ::close(fds[0]);
-    if (number.find('\n') != std::string::npos) display_ = ":" + number.substr(0, number.find('\n'));
+    if (number.find('\n') == std::string::npos) {
+      why_ = "Xvfb did not report a display number in 20 s; xvfb.log: " + server_log();
+      return;
+    }
+    display_ = ":" + number.substr(0, number.find('\n'));
+    // The number comes once the server listens; a client is still only
+    // trusted with it once one has connected (CI saw a program started right
+    // after it fail to open the display once).
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (x("xdotool getdisplaygeometry").status == 0) return;
+      if (server_.exited()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    why_ = "Xvfb " + display_ + " never answered a client; xvfb.log: " + server_log();
+    display_.clear();
   }
   bool ok() const { return !display_.empty(); }
+  // Why the server is not usable, when !ok().
+  const std::string& why() const { return why_; }
   const std::string& display() const { return display_; }
 
   command_result x(const std::string& cmd) const { return run_command("DISPLAY=" + display_ + " " + cmd, dir_); }
@@ -257,9 +273,14 @@ class x11_session {
   }
 
  private:
+  std::string server_log() const {
+    std::ifstream f(dir_ + "/xvfb.log");
+    return {std::istreambuf_iterator<char>(f), {}};
+  }
   std::string dir_;
   child_process server_;
   std::string display_;
+  std::string why_;
 };
 
 }  // namespace scanshade::test
