@@ -18,25 +18,27 @@ constexpr core::features with(core::features f, core::pixel_format fmt, int span
 }
 
 // Built-in specialised feature sets: a scene whose needs fit one of these
-// runs code with everything else compiled out.
-inline constexpr core::features gouraud_directional = [] {
+// runs code with everything else compiled out. Both take directional lights
+// and a distant viewer only, no dither and no screen polygons; each one
+// shading mode.
+inline constexpr core::features directional_only = [] {
   core::features f;
-  f.flat = f.phong = false;
-  f.blinn = false;
   f.point = false;
   f.local_viewer = false;
   f.dither = false;
   f.screen_polygons = false;
+  return f;
+}();
+inline constexpr core::features gouraud_directional = [] {
+  core::features f = directional_only;
+  f.flat = f.phong = false;
+  f.blinn = false;
   f.fast_phong = false;
   return f;
 }();
 inline constexpr core::features phong_directional = [] {
-  core::features f;
+  core::features f = directional_only;
   f.flat = f.gouraud = false;
-  f.point = false;
-  f.local_viewer = false;
-  f.dither = false;
-  f.screen_polygons = false;
   return f;
 }();
 
