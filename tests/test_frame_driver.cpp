@@ -175,6 +175,17 @@ TEST(Validate, EachBoundNamesItsProblem) {
   ASSERT_GE(base.object_count, 2u);
   {
     core::scene s = base;
+    s.out.width = core::max_image_px;
+    s.out.height = 1;
+    EXPECT_TRUE(core::validate(s).ok());
+    s.out.width = core::max_image_px + 1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::image_size);
+    s.out.width = 240;
+    s.out.height = 0;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::image_size);
+  }
+  {
+    core::scene s = base;
     s.cam.scale_q8 = core::max_magnification_q8;
     EXPECT_TRUE(core::validate(s).ok());
     s.cam.scale_q8 += 1;

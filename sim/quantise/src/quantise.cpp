@@ -249,6 +249,9 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
   if (ambient_beyond && !camera_or_light) fail(file, ambient_message);
   switch (check.problem) {
     case core::scene_problem::none: break;
+    case core::scene_problem::image_size:
+      fail(file, "[output] " + std::to_string(d.output.width) + " x " + std::to_string(d.output.height) +
+                     " pixels: each side must be 1 to " + std::to_string(core::max_image_px));
     case core::scene_problem::camera_magnification: fail(file, "the camera magnifies too much for the fixed-point range");
     case core::scene_problem::camera_far:
       fail(file, "[camera] far = " + std::to_string(cd.far) + " is beyond the fixed-point range (at most 512 world units)");

@@ -245,8 +245,8 @@ constexpr std::initializer_list<std::pair<const char*, shading_mode>> shading_na
     {"flat", shading_mode::flat}, {"gouraud", shading_mode::gouraud}, {"phong", shading_mode::phong}};
 
 void read_output(table_reader r, output_desc& out) {
-  out.width = r.integer("width", 1, 4096, out.width);
-  out.height = r.integer("height", 1, 4096, out.height);
+  out.width = r.integer("width", 1, core::max_image_px, out.width);
+  out.height = r.integer("height", 1, core::max_image_px, out.height);
   if (const toml::node* n = r.get("background")) {
     const toml::array& a = r.array_of(*n, "background", 3, 3);
     for (std::size_t c = 0; c < 3; ++c) {

@@ -25,10 +25,23 @@ constexpr std::int64_t snap_to_grid(std::int64_t v) {
   return shift_right_round(v, FX - subpixel_bits);
 }
 
+// The largest image side the core draws (the scene loader refuses larger
+// outputs; validate() checks a baked scene's).
+inline constexpr std::int32_t max_image_px = 4096;
+
 // Screen polygons may reach this far outside the image (in pixels) without
 // clipping; the vertex stage clips object geometry to it (the guard band).
-// With 4 sub-pixel bits coordinates stay below 2^19, edge products below 2^40.
 inline constexpr std::int32_t guard_band_px = 1 << 14;
+
+// The coordinate bound chain. A snapped coordinate lies within the guard
+// band around the image: below 2^19 in 1/16 px. Differences of two are below
+// 2^20, and their products (edge functions, doubled areas of n-gons) below
+// 2^40: exact in int64 with 23 bits to spare for the sums and the attribute
+// products of set-up (NUMERICS.md, "Coordinates and edges").
+inline constexpr int screen_coordinate_bits = 19;
+static_assert(((std::int64_t{guard_band_px} + max_image_px) << subpixel_bits) <= (std::int64_t{1} << screen_coordinate_bits));
+inline constexpr int edge_product_bits = 2 * (screen_coordinate_bits + 1);
+static_assert(edge_product_bits == 40 && edge_product_bits < 63);
 
 // Depth interpolant: depth in [0, 1] scaled to [0, 65535 * 2^16], uint32.
 inline constexpr std::uint32_t depth_far_raw = 0xFFFF0000u;

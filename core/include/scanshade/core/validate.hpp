@@ -16,6 +16,7 @@ namespace scanshade::core {
 
 enum class scene_problem : std::uint8_t {
   none,
+  image_size,            // an output side outside 1..max_image_px
   camera_magnification,  // scale_q8 above 2^26 (pixels per eye unit, Q8)
   camera_far,            // far plane beyond max_world_extent
   light_distance,        // a light's position more than max_world_extent from the eye (index: light)
@@ -69,7 +70,7 @@ constexpr std::uint64_t scaled_or_beyond(std::uint64_t v, int s) {
 
 }  // namespace detail
 
-// The first problem of the scene, in the order camera, lights (each as seen
+// The first problem of the scene, in the order image size, camera, lights (each as seen
 // by objects, then by screen polygons), objects, screen polygons. (The
 // ambient intensity I_a of a scene file is checked by the host quantiser: the
 // core scene holds only ka * I_a * O_d per material, on the 0..255 scale.)
@@ -78,6 +79,8 @@ constexpr std::uint64_t scaled_or_beyond(std::uint64_t v, int s) {
 constexpr scene_check validate(const scene& sc) {
   using detail::abs_u64;
   const camera& cam = sc.cam;
+  if (sc.out.width < 1 || sc.out.width > max_image_px || sc.out.height < 1 || sc.out.height > max_image_px)
+    return {scene_problem::image_size, 0, 0};
   if (cam.scale_q8 > max_magnification_q8) return {scene_problem::camera_magnification, 0, 0};
   if (cam.far_q24 > max_extent_q24) return {scene_problem::camera_far, 0, 0};
   constexpr auto extent_q16 = static_cast<std::uint64_t>(max_extent_q24) >> 8;
