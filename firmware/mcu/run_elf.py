@@ -10,6 +10,14 @@ instructions executed and the calls of the compiler's arithmetic helpers
 divide; __aeabi_uidiv / __aeabi_idiv: 32-bit divide where the CPU has none),
 and the deepest stack (the stack region is painted before the run).
 
+--profile N adds the N functions that execute the most instructions (each
+executed block charged to the function symbol it lies in: inlined code counts
+for its caller); --calls N the N busiest call sites (callee, the caller's
+function and source line by addr2line, calls); --lines N the N source lines
+(the innermost inlined location of each executed instruction, by addr2line)
+that execute the most instructions. All three over the whole run (start-up
+and every frame).
+
 Prints one JSON object; exit status 0 when every frame matches, 1 when one
 does not (or the run faults), 2 on bad arguments.
 
@@ -142,6 +150,11 @@ def main():
     ap.add_argument("--no-compare", action="store_true", help="count only")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also list the N functions that execute the most instructions (over the whole run)")
+    ap.add_argument("--calls", type=int, default=0, metavar="N",
+                    help="also list the N call sites that make the most calls, with their source lines")
+    ap.add_argument("--lines", type=int, default=0, metavar="N",
+                    help="also list the N source lines that execute the most instructions")
+    ap.add_argument("--addr2line", default="arm-none-eabi-addr2line")
     ap.add_argument("--keep", help="directory to keep the host PNGs and the emulator's frames (PPM) in")
     args = ap.parse_args()
     if not os.path.isfile(args.elf):
@@ -168,6 +181,10 @@ def main():
 
     per_block = {}
 
+    per_block_size = {}  # (address, size) -> times executed, for --lines
+    entries = set(a & ~1 for n, a in syms.items() if args.calls)  # function starts, for --calls
+    call_sites = {}  # (callee start, return address) -> calls
+
     def on_block(u, address, size, _):
         k = (address, size)
         n = cache.get(k)
@@ -177,6 +194,13 @@ def main():
         state["count"] += n
         if args.profile:
             per_block[address] = per_block.get(address, 0) + n
+        if args.lines:
+            per_block_size[k] = per_block_size.get(k, 0) + 1
+        if args.calls and address in entries:
+            # a block that starts at a function symbol: a call (or a tail
+            # call, then the return address is the first caller's)
+            c = (address, u.reg_read(A.UC_ARM_REG_LR) & ~1)
+            call_sites[c] = call_sites.get(c, 0) + 1
 
     def on_flush(u, *_):
         y0, lines, ptr = (u.reg_read(r) for r in (A.UC_ARM_REG_R0, A.UC_ARM_REG_R1, A.UC_ARM_REG_R2))
@@ -269,7 +293,7 @@ def main():
                 f.write(b"P6 %d %d 255\n" % (w, h) + bytes(emu))
     result["frames"] = frames
     result["match"] = ok
-    if args.profile:
+    if args.profile or args.calls:
         # functions by address (text symbols, demangled), each block charged to the one it lies in
         text = subprocess.run([args.nm, "-C", "-n", "--defined-only", args.elf], check=True, capture_output=True, text=True).stdout
         names = {}  # address -> name; of aliases (__muldi3 = __aeabi_lmul) the __aeabi_ one
@@ -288,10 +312,63 @@ def main():
             name = starts[i][1] if i >= 0 else "?"
             per_function[name] = per_function.get(name, 0) + n
         total = sum(per_function.values())
+
+        def function_at(address):
+            i = bisect.bisect_right(keys, address) - 1
+            return starts[i][1] if i >= 0 else "?"
+    if args.profile:
         result["profile"] = [{"function": f, "instructions": n, "share": round(n / total, 4)}
                              for f, n in sorted(per_function.items(), key=lambda kv: -kv[1])[:args.profile]]
+    if args.calls:
+        # the call instruction is the one before the return address (BL: 4 bytes, BLX reg: 2);
+        # the calls of one callee from one source line are summed (a line may call it more than once)
+        where = source_lines(args.addr2line, args.elf, [ret - 2 for (_c, ret) in call_sites])
+        per_site = {}
+        for (callee, ret), n in call_sites.items():
+            k = (function_at(callee), function_at(ret), where.get(ret - 2, "?"))
+            per_site[k] = per_site.get(k, 0) + n
+        result["calls"] = [{"callee": callee, "caller": caller, "site": site, "calls": n}
+                           for (callee, caller, site), n in sorted(per_site.items(), key=lambda kv: -kv[1])[:args.calls]]
+    if args.lines:
+        per_insn = {}
+        for (address, size), times in per_block_size.items():
+            mem = uc.mem_read(address, size)
+            off = 0
+            while off < size:
+                hw = mem[off] | (mem[off + 1] << 8)
+                per_insn[address + off] = per_insn.get(address + off, 0) + times
+                off += 4 if (hw >> 11) >= 0b11101 else 2
+        where = source_lines(args.addr2line, args.elf, list(per_insn))
+        per_line = {}
+        for a, n in per_insn.items():
+            per_line[where.get(a, "?")] = per_line.get(where.get(a, "?"), 0) + n
+        total = sum(per_line.values())
+        result["lines"] = [{"line": l, "instructions": n, "share": round(n / total, 4)}
+                           for l, n in sorted(per_line.items(), key=lambda kv: -kv[1])[:args.lines]]
     print(json.dumps(result))
     return 0 if ok else 1
+
+
+def source_lines(addr2line, elf, addresses):
+    """address -> 'file:line' of the innermost inlined location (the ELF's debug line table)."""
+    if not addresses:
+        return {}
+    out = subprocess.run([addr2line, "-e", elf], input="\n".join(f"{a:x}" for a in addresses),
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))) + os.sep
+
+    def short(line):
+        line = line.split(" (discriminator")[0]
+        path, _, num = line.rpartition(":")
+        path = os.path.normpath(path)
+        path = path[len(root):] if path.startswith(root) else path
+        i = path.find("core/include/")
+        if i >= 0:
+            path = path[i:]
+        elif os.path.isabs(path) or path.startswith(".."):
+            path = "/".join(path.split("/")[-2:])  # libgcc, newlib: their own build trees
+        return f"{path}:{num}"
+    return {a: short(l) for a, l in zip(addresses, out)}
 
 
 if __name__ == "__main__":
