@@ -37,7 +37,8 @@ check_cxx_source_compiles("__extension__ typedef __int128 i128; int main() { i12
 if(SCANSHADE_HAVE_INT128)
   scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
   # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
-  set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__")
+  # and the 16-bit-piece products of a CPU without a long multiply (ARMv6-M)
+  set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__;-DSCANSHADE_WIDE_MUL16")
   scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
   # The polygon split again with the two-half 128-bit integers of a target
   # without __int128 (armhf), its own copy of polygon_split.cpp taking the

@@ -9,6 +9,77 @@
 
 namespace scanshade {
 
+// ---- Products on a CPU that multiplies only 32 x 32 -> 32 -------------------
+// ARMv6-M (Cortex-M0, M0+) has MULS and no long multiply: every product of
+// two 64-bit values is a call of libgcc's __aeabi_lmul (about 41 instructions
+// a call in Unicorn on the bench sphere, most of them on the 16-bit pieces of
+// the 32 x 32 -> 64 product it needs). The products below say how wide their
+// operands are, so that such a CPU does only the pieces it needs (the 32 x 32
+// ones inline; the 64 x 32 one a function of its own: inlined into the
+// Cortex-M0+ row loop it spilled more than it saved, and it took 716 bytes
+// more of the Gouraud bench sphere's ELF); elsewhere they are the plain
+// products. The results are the same integers (exact products, or the same
+// value modulo 2^64 where a caller's bounds keep the result inside int64): no
+// pixel changes. SCANSHADE_WIDE_MUL16 selects the piecewise forms on any CPU
+// (the host tests of the portable path, test_fixed_portable.cpp).
+#if defined(__ARM_ARCH_6M__) || defined(SCANSHADE_WIDE_MUL16)
+#define SCANSHADE_WIDE_INLINE [[gnu::always_inline]] inline
+#define SCANSHADE_WIDE_CALL [[gnu::noinline]] inline
+inline constexpr bool wide_mul16 = true;
+#else
+#define SCANSHADE_WIDE_INLINE inline
+#define SCANSHADE_WIDE_CALL inline
+inline constexpr bool wide_mul16 = false;
+#endif
+
+// a b, 32 x 32 -> 64 bits, exact: four 16 x 16 -> 32 products (each below 2^32).
+SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u32_wide(std::uint32_t a, std::uint32_t b) {
+  if constexpr (!wide_mul16) {
+    return std::uint64_t{a} * b;
+  } else {
+    const std::uint32_t al = a & 0xffffu, ah = a >> 16, bl = b & 0xffffu, bh = b >> 16;
+    if (bh == 0) {  // b < 2^16 (a row, a column): two pieces
+      const std::uint32_t ll = al * bl, hl = ah * bl;
+      const std::uint32_t lo = ll + (hl << 16);
+      return (std::uint64_t{(hl >> 16) + (lo < ll ? 1u : 0u)} << 32) | lo;
+    }
+    const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+    const std::uint32_t mid = lh + hl;                      // below 2^33: the carry is bit 48 of the product
+    const std::uint32_t mid_carry = mid < lh ? 0x10000u : 0u;
+    const std::uint32_t lo = ll + (mid << 16);
+    const std::uint32_t hi = hh + (mid >> 16) + mid_carry + (lo < ll ? 1u : 0u);
+    return (std::uint64_t{hi} << 32) | lo;
+  }
+}
+
+// a b, signed 32 x 32 -> 64 bits, exact (|a b| <= 2^62). With a = ua - 2^32 [a < 0]
+// (ua the bits of a as unsigned), a b = ua ub - 2^32 (ub [a < 0] + ua [b < 0])
+// modulo 2^64.
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::int32_t b) {
+  if constexpr (!wide_mul16) {
+    return std::int64_t{a} * b;
+  } else {
+    const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+    const std::uint32_t fix = (a < 0 ? ub : 0u) + (b < 0 ? ua : 0u);
+    return static_cast<std::int64_t>(mul_u32_wide(ua, ub) - (std::uint64_t{fix} << 32));
+  }
+}
+
+// a x for a 64-bit a and a 32-bit x, for callers whose bounds keep the
+// product inside int64 (as a plain product needs): with a = 2^32 ah + al (al
+// unsigned), a x = al x + 2^32 (ah x) modulo 2^64, and al x = al ux - 2^32 al [x < 0].
+SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i64_i32(std::int64_t a, std::int32_t x) {
+  if constexpr (!wide_mul16) {
+    return a * x;
+  } else {
+    const auto ua = static_cast<std::uint64_t>(a);
+    const auto al = static_cast<std::uint32_t>(ua), ah = static_cast<std::uint32_t>(ua >> 32);
+    const auto ux = static_cast<std::uint32_t>(x);
+    const std::uint32_t high = ah * ux - (x < 0 ? al : 0u);  // modulo 2^32, as the result's upper half needs
+    return static_cast<std::int64_t>(mul_u32_wide(al, ux) + (std::uint64_t{high} << 32));
+  }
+}
+
 namespace detail {
 // The common case: the product fits 62 bits, so 64-bit arithmetic is exact.
 constexpr bool product_fits(std::int64_t a, std::int64_t b, std::int64_t& p) {
@@ -57,8 +128,10 @@ struct u128 {
   std::uint64_t hi, lo;
 };
 constexpr u128 mul_u64(std::uint64_t a, std::uint64_t b) {
-  const std::uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
-  const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+  const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
+  const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
+  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = mul_u32_wide(a0, b1), p10 = mul_u32_wide(a1, b0),
+                      p11 = mul_u32_wide(a1, b1);
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   return {p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xffffffffu)};
 }
