@@ -61,8 +61,10 @@ inline constexpr rgb565_tables rgb565_codes{};
 inline constexpr std::int8_t bayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
 }  // namespace detail
 
-// r, g, b in 0..255 (callers clamp or prove the range).
-constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
+// r, g, b in 0..255 (callers clamp or prove the range). Always inlined: three
+// loads and two ors, which -Os otherwise calls once per pixel (a Cortex-M0+
+// Gouraud frame spent more on the call than on the packing).
+[[gnu::always_inline]] constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
   return static_cast<std::uint16_t>(detail::rgb565_codes.r[static_cast<std::uint8_t>(r)] |
                                     detail::rgb565_codes.g[static_cast<std::uint8_t>(g)] |
                                     detail::rgb565_codes.b[static_cast<std::uint8_t>(b)]);
@@ -72,7 +74,7 @@ constexpr int clamp_u8(int v) { return v < 0 ? 0 : (v > 255 ? 255 : v); }
 
 // Ordered dither: each channel moved by a fraction of its own code step
 // (8 LSB for 5 bits, 4 for 6 bits) before taking the nearest code.
-constexpr std::uint16_t pack_rgb565_dithered(int r, int g, int b, int x, int y) {
+[[gnu::always_inline]] constexpr std::uint16_t pack_rgb565_dithered(int r, int g, int b, int x, int y) {
   const int m = detail::bayer4[static_cast<std::size_t>(((y & 3) << 2) | (x & 3))];
   const int d5 = ((2 * m - 15) * 8) / 32;  // -3..3 of 8 LSB steps
   const int d6 = ((2 * m - 15) * 4) / 32;  // -1..1 of 4 LSB steps

@@ -331,7 +331,12 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   edge_cover lng{}, sht{};
   detail::triangle_edges_at(ts, row0, lng, sht);
 
-  std::int64_t vz = pz.c + pz.gy * row0, vr = pr_.c + pr_.gy * row0, vg = pg.c + pg.gy * row0, vb = pb.c + pb.gy * row0;
+  // (mul_i64_i32, wide.hpp: a row or a column is a 32-bit value, so a CPU
+  // without a long multiply does the narrower product, about half of
+  // __aeabi_lmul's work; the same integers)
+  const auto row0_32 = static_cast<std::int32_t>(row0);
+  std::int64_t vz = pz.c + mul_i64_i32(pz.gy, row0_32), vr = pr_.c + mul_i64_i32(pr_.gy, row0_32),
+               vg = pg.c + mul_i64_i32(pg.gy, row0_32), vb = pb.c + mul_i64_i32(pb.gy, row0_32);
   std::uint64_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
   std::uint16_t* depth = t.depth + (row0 - t.y0) * stride;
@@ -347,31 +352,50 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         at_x0, lss, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
-        const std::int32_t z = detail::span_value<zdown>(vz + pz.gx * x0, zhalf);
+        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
+        const std::int32_t z = detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf);
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
         auto zu = static_cast<std::uint32_t>(z);
-        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + pr_.gx * x0, chalf));
-        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + pg.gx * x0, chalf));
-        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + pb.gx * x0, chalf));
-        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x) {
+        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + mul_i64_i32(pr_.gx, x0_32), chalf));
+        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + mul_i64_i32(pg.gx, x0_32), chalf));
+        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + mul_i64_i32(pb.gx, x0_32), chalf));
+        // The pixel loop on locals: the lambda's captures are references,
+        // which -Os on a Cortex-M0+ reloaded through the closure at every
+        // pixel (about 70 instructions a pixel); pointers stepped instead of
+        // an index, and a 32-bit count (at most width pixels a row).
+        const auto udz = static_cast<std::uint32_t>(dz), udr = static_cast<std::uint32_t>(dr),
+                   udg = static_cast<std::uint32_t>(dg), udb = static_cast<std::uint32_t>(db);
+        std::uint16_t* dp = depth + x0_32;
+        std::uint16_t* cp = color + x0_32;
+        std::uint32_t n = 0;
+        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++dp, ++cp) {
           const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-          if (z16 < depth[x]) {
-            depth[x] = z16;
-            color[x] = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
-                                                   static_cast<int>(bl >> sb)));
-            ++written;
+          if (z16 < *dp) {
+            *dp = z16;
+            *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
+                                              static_cast<int>(bl >> sb)));
+            ++n;
           }
-          zu += static_cast<std::uint32_t>(dz);
-          r += static_cast<std::uint32_t>(dr);
-          g += static_cast<std::uint32_t>(dg);
-          bl += static_cast<std::uint32_t>(db);
+          zu += udz;
+          r += udr;
+          g += udg;
+          bl += udb;
         }
+        written += n;
       } else {
-        auto zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + pz.gx * x0, zhalf));
-        for (auto x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x, zu += static_cast<std::uint32_t>(dz)) {
+        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
+        auto zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
+        // on locals, as the Gouraud loop above
+        const auto udz = static_cast<std::uint32_t>(dz);
+        const std::uint16_t pixel = flat_pixel;
+        std::uint16_t* dp = depth + x0_32;
+        std::uint16_t* cp = color + x0_32;
+        std::uint32_t n = 0;
+        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++dp, ++cp, zu += udz) {
           const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-          if (z16 < depth[x]) { depth[x] = z16; color[x] = flat_pixel; ++written; }
+          if (z16 < *dp) { *dp = z16; *cp = pixel; ++n; }
         }
+        written += n;
       }
     }
     color += stride;
