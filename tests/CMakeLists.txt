@@ -3,13 +3,27 @@ include(GoogleTest)
 
 # scanshade_add_test(NAME SOURCE... LIBS lib... [RESOURCE_LOCK name])
 # RESOURCE_LOCK: ctest runs no two tests holding the same lock at once.
+#
+# SCANSHADE_SOURCE_DIR and SCANSHADE_TEST_DATA (the checkout's paths) are
+# calls into scanshade_test_paths, one small file generated per build, not
+# string literals compiled into every test: a clone at another path then
+# compiles to the same objects, which the compiler cache reuses
+# (scripts/ccache-env.sh). test_paths.hpp declares them.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT [[
+#include "test_paths.hpp"
+const char* scanshade_test::source_dir() noexcept { return "@PROJECT_SOURCE_DIR@"; }
+const char* scanshade_test::test_data_dir() noexcept { return "@CMAKE_CURRENT_SOURCE_DIR@/data"; }
+]] @ONLY)
+add_library(scanshade_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
+target_include_directories(scanshade_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(scanshade_test_paths INTERFACE -include ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.hpp)
+target_compile_definitions(scanshade_test_paths INTERFACE
+  "SCANSHADE_SOURCE_DIR=scanshade_test::source_dir()" "SCANSHADE_TEST_DATA=scanshade_test::test_data_dir()")
+
 function(scanshade_add_test name)
   cmake_parse_arguments(T "" "RESOURCE_LOCK" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main scanshade_warnings)
-  target_compile_definitions(${name} PRIVATE
-    SCANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SCANSHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main scanshade_warnings scanshade_test_paths)
   if(T_RESOURCE_LOCK)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${T_RESOURCE_LOCK})
   else()
@@ -47,9 +61,7 @@ if(SCANSHADE_HAVE_INT128)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp PROPERTIES
     COMPILE_OPTIONS "-U__SIZEOF_INT128__")
   target_link_libraries(test_polygon_split_portable PRIVATE scanshade_reference scanshade_scene GTest::gtest_main
-    scanshade_warnings)
-  target_compile_definitions(test_polygon_split_portable PRIVATE SCANSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SCANSHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    scanshade_warnings scanshade_test_paths)
   gtest_discover_tests(test_polygon_split_portable DISCOVERY_TIMEOUT 60 TEST_PREFIX Portable128.)
 else()
   message(STATUS "no __int128: test_fixed and test_math (128-bit references) are not built")
