@@ -46,9 +46,9 @@ echo "cross-test: packages ready ($((T1 - T0)) s)"
 # cmake --workflow takes no -j: the build and test steps read these.
 export CMAKE_BUILD_PARALLEL_LEVEL=$jobs CTEST_PARALLEL_LEVEL=$jobs
 # A cold cross build is most of this script's time; ccache (its cache kept
-# between runs) makes a repeated one mostly links. Read at the first configure.
-export CMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER:-ccache}
-export CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}
+# outside the checkout, scripts/ccache-env.sh) makes a repeated one mostly
+# links, from this checkout or a clone elsewhere.
+source scripts/ccache-env.sh
 mkdir -p build
 for a in "${arches[@]}"; do
   t=$(date +%s)

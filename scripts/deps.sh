@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages scanshade needs, only those that are missing.
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config libglm-dev libtomlplusplus-dev libtinyobjloader-dev
+pkgs=(build-essential cmake pkg-config ccache libglm-dev libtomlplusplus-dev libtinyobjloader-dev
       libcli11-dev libpng-dev libgpiod-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang libclang-rt-14-dev valgrind
       # scripts/mcu-core-size.sh: the core built for Cortex-M0+

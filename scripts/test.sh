@@ -3,19 +3,28 @@
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (trapping on signed overflow), the fuzzers briefly, the firmware against a
 # real kernel under qemu (scripts/kernel-vm-test.sh), the arm64 cross build
-# under qemu-user (scripts/cross-test.sh; armhf too with
-# SCANSHADE_CROSS_ARMHF=1), the amd64 package installed in a clean Debian 12
+# and armhf cross builds under qemu-user (scripts/cross-test.sh), the amd64 package installed in a clean Debian 12
 # root (scripts/package-test.sh), and the bare-metal Cortex-M0+/M4 ELFs of
 # scenes/mcu run in Unicorn against the host render (cmake --workflow --preset mcu).
 # Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,KERNEL_VM,CROSS,PACKAGE,MCU}=1
-# leave a part out. Prints each part's wall time at the end.
+# leave a part out (SCANSHADE_CROSS_ARMHF=0: the arm64 cross build only).
+# Every build goes through ccache, its cache outside the checkout
+# (scripts/ccache-env.sh: /var/cache/scanshade/ccache as root), so a run after
+# the first recompiles only what changed. Prints each part's wall time as it
+# ends and all of them, with ccache's hits, at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
+source scripts/ccache-env.sh
+ccache --zero-stats >/dev/null
 jobs=$(nproc)
 times=()
 t=$(date +%s)
-lap() { times+=("$1 $(($(date +%s) - t)) s"); t=$(date +%s); }
+lap() {
+  times+=("$1 $(($(date +%s) - t)) s")
+  echo "test.sh: $1: $(($(date +%s) - t)) s" >&2
+  t=$(date +%s)
+}
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
 # The web page (emscripten, chromium: installed by the script when missing),
@@ -45,16 +54,17 @@ if [ "${SCANSHADE_SKIP_KERNEL_VM:-0}" != 1 ]; then
     SCANSHADE_KVM_DIR=${SCANSHADE_KVM_DIR:-/var/cache/scanshade-kvm} bash scripts/kernel-vm-test.sh
   lap kernel-vm
 fi
-# The arm64 cross build (the NEON spans), every test under qemu-user, and
-# its .deb (scripts/cross-test.sh; ccache keeps repeated runs short). armhf
-# too with SCANSHADE_CROSS_ARMHF=1: from cold both do not fit CI's 45 minutes
-# (measured on a loaded 2-core machine, -j2: arm64 build 17.7 min + tests
-# 5.2 min, armhf build 16.2 min + tests 7.0 min).
+# The arm64 (the NEON spans) and armhf cross builds, every test under
+# qemu-user, and their .debs (scripts/cross-test.sh). From an empty compiler
+# cache these two are most of the run; with the cache warm, their tests under
+# qemu-user are.
 if [ "${SCANSHADE_SKIP_CROSS:-0}" != 1 ]; then
-  cross=(aarch64)
-  if [ "${SCANSHADE_CROSS_ARMHF:-0}" = 1 ]; then cross+=(armhf); fi
-  bash scripts/cross-test.sh "${cross[@]}"
-  lap cross
+  bash scripts/cross-test.sh aarch64
+  lap cross-aarch64
+  if [ "${SCANSHADE_CROSS_ARMHF:-1}" != 0 ]; then
+    bash scripts/cross-test.sh armhf
+    lap cross-armhf
+  fi
 fi
 if [ "${SCANSHADE_SKIP_PACKAGE:-0}" != 1 ]; then
   bash scripts/package-test.sh
@@ -67,3 +77,6 @@ if [ "${SCANSHADE_SKIP_MCU:-0}" != 1 ]; then
   lap mcu
 fi
 (IFS=,; echo "test.sh: wall time per part: ${times[*]}" >&2)
+echo "test.sh: ccache ($CCACHE_DIR): $(ccache --print-stats | awk -F'\t' '
+  $1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { hit += $2 }
+  $1 == "cache_miss" { miss = $2 } END { print hit + 0 " hits, " miss + 0 " misses" }')" >&2
