@@ -19,11 +19,18 @@ source scripts/ccache-env.sh
 ccache --zero-stats >/dev/null
 jobs=$(nproc)
 times=()
-t=$(date +%s)
+# A part's wall time, and the processor time its programs used (this
+# shell's children, user + system: /proc/PID/stat cutime + cstime):
+# cpu/wall near the core count means the part kept every core busy, well
+# below it means cores stood idle.
+tick=$(getconf CLK_TCK)
+cpu_s() { sed 's/^.*) //' "/proc/$$/stat" | awk -v t="$tick" '{ printf "%d", ($14 + $15) / t }'; }
+t=$(date +%s) c=$(cpu_s)
 lap() {
-  times+=("$1 $(($(date +%s) - t)) s")
-  echo "test.sh: $1: $(($(date +%s) - t)) s" >&2
-  t=$(date +%s)
+  local wall=$(($(date +%s) - t)) cpu=$(($(cpu_s) - c))
+  times+=("$1 $wall s")
+  echo "test.sh: $1: $wall s wall, $cpu s cpu ($(awk -v c="$cpu" -v w="$wall" 'BEGIN { printf "%.1f", w ? c / w : 0 }') cores), load $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+  t=$(date +%s) c=$(cpu_s)
 }
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j"$jobs"
