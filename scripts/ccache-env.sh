@@ -11,8 +11,8 @@
 #                     to the build directory, so clones elsewhere hit
 #   CCACHE_DIR        /var/cache/scanshade/ccache as root, else
 #                     ${XDG_CACHE_HOME:-~/.cache}/scanshade/ccache; made with
-#                     a 10 GB limit when new (a whole CI run's objects, every
-#                     preset, are about SIZE_TBD)
+#                     a 2 GB limit when new (the ci and the cross-armhf
+#                     builds' objects took 19 MB of it, compressed)
 # The debug builds (sanitize, fuzz) map the checkout's path out of their debug
 # information (-fdebug-prefix-map in CMakePresets.json), which also keeps
 # ccache's hash of the build directory the same from clone to clone.
@@ -26,6 +26,6 @@ if [ -z "${CCACHE_DIR:-}" ]; then
   export CCACHE_DIR
 fi
 if command -v ccache >/dev/null && [ ! -e "$CCACHE_DIR/ccache.conf" ]; then
-  mkdir -p "$CCACHE_DIR" && ccache --max-size=10G >/dev/null
+  mkdir -p "$CCACHE_DIR" && ccache --max-size=2G >/dev/null
 fi
 unset scanshade_root
