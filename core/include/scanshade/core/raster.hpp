@@ -531,6 +531,83 @@ inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const scre
 
 }  // namespace detail
 
+namespace detail {
+
+// A span's first value and gradient between its two crossings l and r, for
+// the span starting at pixel x0: the convex combination A_l + (A_r - A_l) d / w,
+// exact however narrow the span (its gradient is huge when it covers a single
+// pixel), with one reciprocal inv = 2^(61+e) / w.
+template <int K>
+inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0, std::int64_t* grad,
+                         std::int64_t* first) {
+  const std::int64_t w = r.x - l.x;  // Q32 px, > 0 when a pixel is covered
+  const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;  // Q32 px
+  if (w > 0) {
+    const int e = bit_width_u64(static_cast<std::uint64_t>(w));
+    const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+    const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
+    for (int k = 0; k < K; ++k) {
+      const std::int64_t delta = r.a[k] - l.a[k];
+      grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
+      first[k] = l.a[k] + mul_shift_round(delta, frac, 30);
+    }
+  } else {
+    for (int k = 0; k < K; ++k) { grad[k] = 0; first[k] = l.a[k]; }
+  }
+}
+
+// span_between's integers by a shorter road, for the spans of one pixel or
+// more (w in [2^32, 2^48)) whose operands are inside bounds where no step of
+// span_between saturates: |d| < 2^(e+1), |A_r - A_l| < 2^50. Then the
+// products delta inv (< 2^112) and d inv (< 2^(63+e)) fit 128 bits, and each
+// quotient, and every value floor(q / 2^62) on the way to it, fits 64 bits:
+// round(p / 2^s), ties away from zero, is floor(q / 2^s) with q = p + 2^(s-1)
+// - [p < 0], taken as floor(floor(q / 2^62) / 2^(s-62)) (floors compose), a
+// fixed 128-bit shift and a 64-bit one. False (nothing written) outside the
+// bounds, or where the host has no 128-bit integers.
+template <int K>
+SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l, [[maybe_unused]] const edge_walk& r,
+                                            [[maybe_unused]] std::int64_t x0, [[maybe_unused]] std::int64_t* grad,
+                                            [[maybe_unused]] std::int64_t* first) {
+#if defined(__SIZEOF_INT128__)
+  using i128 = int128_native;
+  __extension__ typedef unsigned __int128 u128;
+  const std::int64_t w = r.x - l.x;
+  const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;
+  constexpr std::int64_t w_lo = std::int64_t{1} << 32, w_hi = std::int64_t{1} << 48;
+  if (w < w_lo || w >= w_hi) return false;
+  const int e = bit_width_u64(static_cast<std::uint64_t>(w));  // 33..48
+  const std::int64_t d_lim = std::int64_t{1} << (e + 1);
+  std::int64_t delta[K];
+  bool ok = d < d_lim && d > -d_lim;
+  constexpr std::int64_t a_lim = std::int64_t{1} << 50;
+  for (int k = 0; k < K; ++k) {
+    delta[k] = r.a[k] - l.a[k];
+    ok = ok && delta[k] < a_lim && delta[k] > -a_lim;
+  }
+  if (!ok) return false;
+  // mul_div_round(2^62, 2^(e-1), w): (2^(61+e) + floor(w / 2)) / w, in (2^61, 2^62]
+  const auto inv = static_cast<std::int64_t>(((u128{1} << (61 + e)) + static_cast<std::uint64_t>(w >> 1)) /
+                                             static_cast<std::uint64_t>(w));
+  auto round_shift = [](i128 p, i128 half, int s_low) SCANSHADE_HOT_LAMBDA {
+    const i128 q = p + half + (p >> 127);
+    return static_cast<std::int64_t>(q >> 62) >> s_low;
+  };
+  const i128 half_frac = i128{1} << (30 + e), half_grad = i128{1} << (28 + e);  // s = 31 + e, 29 + e
+  const std::int64_t frac = round_shift(static_cast<i128>(d) * inv, half_frac, 31 + e - 62);
+  for (int k = 0; k < K; ++k) {
+    grad[k] = round_shift(static_cast<i128>(delta[k]) * inv, half_grad, 29 + e - 62);
+    const i128 p = static_cast<i128>(delta[k]) * frac;  // |frac| < 2^32: below 2^82
+    first[k] = l.a[k] + static_cast<std::int64_t>((p + (i128{1} << 29) + (p >> 127)) >> 30);
+  }
+  return true;
+#else
+  return false;
+#endif
+}
+
+}  // namespace detail
+
 // A convex polygon of any vertex count: the left and right chains walked
 // down the rows, and each span interpolating between its two crossings,
 // (A_r - A_l) / (x_r - x_l) with one reciprocal per span. Lean565: a span
@@ -566,20 +643,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
     if (x0 <= x1) {
       // the first pixel's value is the convex combination A_l + (A_r - A_l) d / w,
       // exact however narrow the span (its gradient is huge when it covers a single pixel)
-      const std::int64_t w = right.e.x - left.e.x;  // Q32 px, > 0 when a pixel is covered
-      const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x;  // Q32 px
-      if (w > 0) {
-        const int e = bit_width_u64(static_cast<std::uint64_t>(w));
-        const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
-        const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
-        for (int k = 0; k < K; ++k) {
-          const std::int64_t delta = right.e.a[k] - left.e.a[k];
-          span_grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
-          a_first[k] = left.e.a[k] + mul_shift_round(delta, frac, 30);
-        }
-      } else {
-        for (int k = 0; k < K; ++k) { span_grad[k] = 0; a_first[k] = left.e.a[k]; }
-      }
+      if (!detail::span_between_wide<K>(left.e, right.e, x0, span_grad, a_first))
+        detail::span_between<K>(left.e, right.e, x0, span_grad, a_first);
       const span_steps steps = inner_steps<F, K>(span_grad, s.rgb);
       const int r = static_cast<int>(row - t.y0);
       bool fast = false;
