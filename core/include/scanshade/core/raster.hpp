@@ -560,9 +560,9 @@ inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0
 // more (w in [2^32, 2^48)) whose operands are inside bounds where no step of
 // span_between saturates: |d| < 2^(e+1), |A_r - A_l| < 2^50. Then the
 // products delta inv (< 2^112) and d inv (< 2^(63+e)) fit 128 bits, and each
-// quotient, and every value floor(q / 2^62) on the way to it, fits 64 bits:
+// quotient, and every value floor(q / 2^61) on the way to it, fits 64 bits:
 // round(p / 2^s), ties away from zero, is floor(q / 2^s) with q = p + 2^(s-1)
-// - [p < 0], taken as floor(floor(q / 2^62) / 2^(s-62)) (floors compose), a
+// - [p < 0], taken as floor(floor(q / 2^61) / 2^(s-61)) (floors compose), a
 // fixed 128-bit shift and a 64-bit one. False (nothing written) outside the
 // bounds, or where the host has no 128-bit integers.
 template <int K>
@@ -589,14 +589,15 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l,
   // mul_div_round(2^62, 2^(e-1), w): (2^(61+e) + floor(w / 2)) / w, in (2^61, 2^62]
   const auto inv = static_cast<std::int64_t>(((u128{1} << (61 + e)) + static_cast<std::uint64_t>(w >> 1)) /
                                              static_cast<std::uint64_t>(w));
-  auto round_shift = [](i128 p, i128 half, int s_low) SCANSHADE_HOT_LAMBDA {
-    const i128 q = p + half + (p >> 127);
-    return static_cast<std::int64_t>(q >> 62) >> s_low;
+  // s >= 62, so the half 2^(s-1) is a multiple of 2^61 and adds 2^(s-62)
+  // after the fixed shift: floor((p - [p < 0]) / 2^61) + 2^(s-62), then >> (s-61)
+  auto round_shift = [](i128 p, int s) SCANSHADE_HOT_LAMBDA {
+    const auto t = static_cast<std::int64_t>((p + (p >> 127)) >> 61) + (std::int64_t{1} << (s - 62));
+    return t >> (s - 61);
   };
-  const i128 half_frac = i128{1} << (30 + e), half_grad = i128{1} << (28 + e);  // s = 31 + e, 29 + e
-  const std::int64_t frac = round_shift(static_cast<i128>(d) * inv, half_frac, 31 + e - 62);
+  const std::int64_t frac = round_shift(static_cast<i128>(d) * inv, 31 + e);
   for (int k = 0; k < K; ++k) {
-    grad[k] = round_shift(static_cast<i128>(delta[k]) * inv, half_grad, 29 + e - 62);
+    grad[k] = round_shift(static_cast<i128>(delta[k]) * inv, 29 + e);
     const i128 p = static_cast<i128>(delta[k]) * frac;  // |frac| < 2^32: below 2^82
     first[k] = l.a[k] + static_cast<std::int64_t>((p + (i128{1} << 29) + (p >> 127)) >> 30);
   }
@@ -655,19 +656,20 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
         constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
         constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
         constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
+        // (v in [lo, hi] as one unsigned comparison of v - lo with hi - lo)
+        auto within = [](std::int64_t v, std::int64_t lo, std::int64_t hi) SCANSHADE_HOT_LAMBDA {
+          return static_cast<std::uint64_t>(v - lo) <= static_cast<std::uint64_t>(hi - lo);
+        };
         const std::int64_t last = x1 - x0;
         const std::int64_t z = shift_right_round(a_first[0], zdown);
         std::int32_t c[3];
-        fast = true;
+        constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
+        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
+        fast = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
         for (int k = 0; k < 3; ++k) {
           c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
-          const std::int64_t end = std::int64_t{c[k]} + last * steps.dc[k];
-          constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
-          fast = fast && c[k] >= -half && c[k] <= hi && end >= -half && end <= hi;
+          fast = fast & within(c[k], -half, hi) & within(std::int64_t{c[k]} + last * steps.dc[k], -half, hi);
         }
-        const std::int64_t ze = z + last * steps.dz;
-        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
-        fast = fast && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
         if (fast) {
           if constexpr (F.span_lanes > 1) {
             constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
