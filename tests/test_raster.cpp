@@ -540,3 +540,62 @@ TEST(Interpolation, PolygonsInterpolatedTheClassicWay) {
 }
 
 }  // namespace
+
+namespace {
+
+// span_between_wide against span_between: the same integers wherever the
+// wide form takes a span (spans of 1 px to 65,536 px, any offsets and deltas
+// inside its bounds, ties of every rounding), and it declines outside them.
+template <int K>
+void compare_span_between(std::mt19937_64& rng, std::uint64_t& taken, std::uint64_t& declined) {
+  auto pick = [&](std::int64_t lo, std::int64_t hi) {
+    return lo + static_cast<std::int64_t>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
+  };
+  core::edge_walk l{}, r{};
+  const int e = static_cast<int>(pick(30, 50));  // widths around and beyond the bounds 2^32 .. 2^48
+  // a width of a power of two makes inv one too, and then the roundings of
+  // deltas and offsets with few significant bits meet their ties
+  const bool ties = rng() % 2 == 0;
+  const std::int64_t w = std::int64_t{1} << (e - 1) | (ties ? 0 : pick(0, (std::int64_t{1} << (e - 1)) - 1));
+  l.x = pick(-(std::int64_t{1} << 45), std::int64_t{1} << 45);
+  if (ties) l.x = (l.x >> 24) << 24;
+  r.x = l.x + (rng() % 64 == 0 ? -w : w);
+  const std::int64_t x0 = (l.x >> 32) + pick(-2, 2) + (rng() % 4 == 0 ? (w >> 32) : 0);
+  for (int k = 0; k < K; ++k) {
+    const int bits = static_cast<int>(pick(0, 51));
+    const std::int64_t m = bits == 0 ? 0 : pick(-(std::int64_t{1} << bits) + 1, (std::int64_t{1} << bits) - 1);
+    l.a[k] = pick(-(std::int64_t{1} << 48), std::int64_t{1} << 48);
+    // deltas with many low zero bits, so that roundings meet their ties
+    r.a[k] = l.a[k] + (ties ? (m >> (bits / 2)) << (bits / 2) : m);
+  }
+  std::int64_t g0[core::max_attributes] = {}, f0[core::max_attributes] = {};
+  std::int64_t g1[core::max_attributes] = {}, f1[core::max_attributes] = {};
+  core::detail::span_between<K>(l, r, x0, g0, f0);
+  if (!core::detail::span_between_wide<K>(l, r, x0, g1, f1)) {
+    ++declined;
+    return;
+  }
+  ++taken;
+  for (int k = 0; k < K; ++k) {
+    ASSERT_EQ(g1[k], g0[k]) << "gradient " << k << " w " << w << " x0 " << x0 << " lx " << l.x;
+    ASSERT_EQ(f1[k], f0[k]) << "first value " << k << " w " << w << " x0 " << x0 << " lx " << l.x;
+  }
+}
+
+TEST(Interpolation, WideSpanInterpolationIsTheGeneralOnesIntegers) {
+  std::mt19937_64 rng(9);
+  std::uint64_t taken = 0, declined = 0;
+  for (int i = 0; i < 200000; ++i) {
+    compare_span_between<1>(rng, taken, declined);
+    compare_span_between<4>(rng, taken, declined);
+    compare_span_between<7>(rng, taken, declined);
+  }
+#if defined(__SIZEOF_INT128__)
+  EXPECT_GT(taken, 100000u);
+  EXPECT_GT(declined, 10000u);
+#else
+  EXPECT_EQ(taken, 0u);
+#endif
+}
+
+}  // namespace
