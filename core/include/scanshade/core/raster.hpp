@@ -522,7 +522,7 @@ inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const scre
     const std::int32_t from = first_row(vert(ch.cur).y), start = start_row(cs.row_top);
     ch.row = from > start ? from : start;
     ch.y_end = vert(ch.next).y;
-    edge_start(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
+    edge_start<K>(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
   }
   edge_jump<K>(ch.e, row - ch.row);
   ch.row = static_cast<std::int32_t>(row);

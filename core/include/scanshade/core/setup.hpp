@@ -125,6 +125,8 @@ struct edge_walk {
   std::int64_t a[max_attributes], da[max_attributes];
 };
 
+// K: the attribute count (s.count), so that the attributes' loop unrolls.
+template <int K>
 inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
                        const attribute_set& s) {
   cover_start(e.c, va, vb, yc);
@@ -133,7 +135,7 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
   const std::int64_t ty = std::int64_t{yc} - va.y;
   e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
   e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
-  for (int k = 0; k < s.count; ++k) {
+  for (int k = 0; k < K; ++k) {
     const std::int64_t a0 = attribute(va, s, k) << edge_extra_bits;
     const std::int64_t d = (attribute(vb, s, k) << edge_extra_bits) - a0;
     e.a[k] = a0 + mul_div_round(d, ty, dy);
