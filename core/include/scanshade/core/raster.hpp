@@ -558,8 +558,8 @@ inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0
 
 // span_between's integers by a shorter road, for the spans of one pixel or
 // more (w in [2^32, 2^48)) whose operands are inside bounds where no step of
-// span_between saturates: |d| < 2^(e+1), |A_r - A_l| < 2^50. Then the
-// products delta inv (< 2^112) and d inv (< 2^(63+e)) fit 128 bits, and each
+// span_between saturates: |d| < 2^(e+1), -2^50 < A_r - A_l <= 2^50. Then the
+// products delta inv (<= 2^112) and d inv (< 2^(63+e)) fit 128 bits, and each
 // quotient, and every value floor(q / 2^61) on the way to it, fits 64 bits:
 // round(p / 2^s), ties away from zero, is floor(q / 2^s) with q = p + 2^(s-1)
 // - [p < 0], taken as floor(floor(q / 2^61) / 2^(s-61)) (floors compose), a
@@ -579,13 +579,14 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l,
   const int e = bit_width_u64(static_cast<std::uint64_t>(w));  // 33..48
   const std::int64_t d_lim = std::int64_t{1} << (e + 1);
   std::int64_t delta[K];
-  bool ok = d < d_lim && d > -d_lim;
+  // -2^50 < delta <= 2^50 for all: every delta + (2^50 - 1) in [0, 2^51), no bit from 51 up in their or
   constexpr std::int64_t a_lim = std::int64_t{1} << 50;
+  std::uint64_t high = 0;
   for (int k = 0; k < K; ++k) {
     delta[k] = r.a[k] - l.a[k];
-    ok = ok && delta[k] < a_lim && delta[k] > -a_lim;
+    high |= static_cast<std::uint64_t>(delta[k]) + static_cast<std::uint64_t>(a_lim - 1);
   }
-  if (!ok) return false;
+  if (!(d < d_lim && d > -d_lim) || (high >> 51) != 0) return false;
   // mul_div_round(2^62, 2^(e-1), w): (2^(61+e) + floor(w / 2)) / w, in (2^61, 2^62]
   const auto inv = static_cast<std::int64_t>(((u128{1} << (61 + e)) + static_cast<std::uint64_t>(w >> 1)) /
                                              static_cast<std::uint64_t>(w));
