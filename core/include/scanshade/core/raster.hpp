@@ -522,11 +522,90 @@ inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const scre
     const std::int32_t from = first_row(vert(ch.cur).y), start = start_row(cs.row_top);
     ch.row = from > start ? from : start;
     ch.y_end = vert(ch.next).y;
-    edge_start(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
+    edge_start<K>(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
   }
   edge_jump<K>(ch.e, row - ch.row);
   ch.row = static_cast<std::int32_t>(row);
   return true;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// A span's first value and gradient between its two crossings l and r, for
+// the span starting at pixel x0: the convex combination A_l + (A_r - A_l) d / w,
+// exact however narrow the span (its gradient is huge when it covers a single
+// pixel), with one reciprocal inv = 2^(61+e) / w.
+template <int K>
+inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0, std::int64_t* grad,
+                         std::int64_t* first) {
+  const std::int64_t w = r.x - l.x;  // Q32 px, > 0 when a pixel is covered
+  const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;  // Q32 px
+  if (w > 0) {
+    const int e = bit_width_u64(static_cast<std::uint64_t>(w));
+    const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+    const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
+    for (int k = 0; k < K; ++k) {
+      const std::int64_t delta = r.a[k] - l.a[k];
+      grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
+      first[k] = l.a[k] + mul_shift_round(delta, frac, 30);
+    }
+  } else {
+    for (int k = 0; k < K; ++k) { grad[k] = 0; first[k] = l.a[k]; }
+  }
+}
+
+// span_between's integers by a shorter road, for the spans of one pixel or
+// more (w in [2^32, 2^48)) whose operands are inside bounds where no step of
+// span_between saturates: |d| < 2^(e+1), -2^50 < A_r - A_l <= 2^50. Then the
+// products delta inv (<= 2^112) and d inv (< 2^(63+e)) fit 128 bits, and each
+// quotient, and every value floor(q / 2^61) on the way to it, fits 64 bits:
+// round(p / 2^s), ties away from zero, is floor(q / 2^s) with q = p + 2^(s-1)
+// - [p < 0], taken as floor(floor(q / 2^61) / 2^(s-61)) (floors compose), a
+// fixed 128-bit shift and a 64-bit one. False (nothing written) outside the
+// bounds, or where the host has no 128-bit integers.
+template <int K>
+SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l, [[maybe_unused]] const edge_walk& r,
+                                            [[maybe_unused]] std::int64_t x0, [[maybe_unused]] std::int64_t* grad,
+                                            [[maybe_unused]] std::int64_t* first) {
+#if defined(__SIZEOF_INT128__)
+  using i128 = int128_native;
+  __extension__ typedef unsigned __int128 u128;
+  const std::int64_t w = r.x - l.x;
+  const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;
+  constexpr std::int64_t w_lo = std::int64_t{1} << 32, w_hi = std::int64_t{1} << 48;
+  if (w < w_lo || w >= w_hi) return false;
+  const int e = bit_width_u64(static_cast<std::uint64_t>(w));  // 33..48
+  const std::int64_t d_lim = std::int64_t{1} << (e + 1);
+  std::int64_t delta[K];
+  // -2^50 < delta <= 2^50 for all: every delta + (2^50 - 1) in [0, 2^51), no bit from 51 up in their or
+  constexpr std::int64_t a_lim = std::int64_t{1} << 50;
+  std::uint64_t high = 0;
+  for (int k = 0; k < K; ++k) {
+    delta[k] = r.a[k] - l.a[k];
+    high |= static_cast<std::uint64_t>(delta[k]) + static_cast<std::uint64_t>(a_lim - 1);
+  }
+  if (!(d < d_lim && d > -d_lim) || (high >> 51) != 0) return false;
+  // mul_div_round(2^62, 2^(e-1), w): (2^(61+e) + floor(w / 2)) / w, in (2^61, 2^62]
+  const auto inv = static_cast<std::int64_t>(((u128{1} << (61 + e)) + static_cast<std::uint64_t>(w >> 1)) /
+                                             static_cast<std::uint64_t>(w));
+  // s >= 62, so the half 2^(s-1) is a multiple of 2^61 and adds 2^(s-62)
+  // after the fixed shift: floor((p - [p < 0]) / 2^61) + 2^(s-62), then >> (s-61)
+  auto round_shift = [](i128 p, int s) SCANSHADE_HOT_LAMBDA {
+    const auto t = static_cast<std::int64_t>((p + (p >> 127)) >> 61) + (std::int64_t{1} << (s - 62));
+    return t >> (s - 61);
+  };
+  const std::int64_t frac = round_shift(static_cast<i128>(d) * inv, 31 + e);
+  for (int k = 0; k < K; ++k) {
+    grad[k] = round_shift(static_cast<i128>(delta[k]) * inv, 29 + e);
+    const i128 p = static_cast<i128>(delta[k]) * frac;  // |frac| < 2^32: below 2^82
+    first[k] = l.a[k] + static_cast<std::int64_t>((p + (i128{1} << 29) + (p >> 127)) >> 30);
+  }
+  return true;
+#else
+  return false;
+#endif
 }
 
 }  // namespace detail
@@ -566,20 +645,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
     if (x0 <= x1) {
       // the first pixel's value is the convex combination A_l + (A_r - A_l) d / w,
       // exact however narrow the span (its gradient is huge when it covers a single pixel)
-      const std::int64_t w = right.e.x - left.e.x;  // Q32 px, > 0 when a pixel is covered
-      const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - left.e.x;  // Q32 px
-      if (w > 0) {
-        const int e = bit_width_u64(static_cast<std::uint64_t>(w));
-        const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
-        const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
-        for (int k = 0; k < K; ++k) {
-          const std::int64_t delta = right.e.a[k] - left.e.a[k];
-          span_grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
-          a_first[k] = left.e.a[k] + mul_shift_round(delta, frac, 30);
-        }
-      } else {
-        for (int k = 0; k < K; ++k) { span_grad[k] = 0; a_first[k] = left.e.a[k]; }
-      }
+      if (!detail::span_between_wide<K>(left.e, right.e, x0, span_grad, a_first))
+        detail::span_between<K>(left.e, right.e, x0, span_grad, a_first);
       const span_steps steps = inner_steps<F, K>(span_grad, s.rgb);
       const int r = static_cast<int>(row - t.y0);
       bool fast = false;
@@ -590,19 +657,20 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
         constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
         constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
         constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
+        // (v in [lo, hi] as one unsigned comparison of v - lo with hi - lo)
+        auto within = [](std::int64_t v, std::int64_t lo, std::int64_t hi) SCANSHADE_HOT_LAMBDA {
+          return static_cast<std::uint64_t>(v - lo) <= static_cast<std::uint64_t>(hi - lo);
+        };
         const std::int64_t last = x1 - x0;
         const std::int64_t z = shift_right_round(a_first[0], zdown);
         std::int32_t c[3];
-        fast = true;
+        constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
+        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
+        fast = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
         for (int k = 0; k < 3; ++k) {
           c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
-          const std::int64_t end = std::int64_t{c[k]} + last * steps.dc[k];
-          constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
-          fast = fast && c[k] >= -half && c[k] <= hi && end >= -half && end <= hi;
+          fast = fast & within(c[k], -half, hi) & within(std::int64_t{c[k]} + last * steps.dc[k], -half, hi);
         }
-        const std::int64_t ze = z + last * steps.dz;
-        constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
-        fast = fast && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
         if (fast) {
           if constexpr (F.span_lanes > 1) {
             constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
