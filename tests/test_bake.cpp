@@ -13,10 +13,12 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "baked_scene.hpp"
-#include "scanshade/core/render.hpp"
+#include "scanshade/core/frame_driver.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
@@ -30,28 +32,23 @@ namespace {
 
 const std::string full = std::string(SCANSHADE_TEST_DATA) + "/scene-load/full.toml";
 
-std::vector<std::uint16_t> render_baked(std::uint64_t frame, std::uint32_t band_lines) {
+// The baked scene through the core's frame driver, in memory sized by
+// core::capacity from the baked limits (with a pool of `pool` set-ups).
+std::vector<std::uint16_t> render_baked(std::uint64_t frame, std::uint32_t band_lines, std::uint32_t pool = 0) {
   constexpr core::features F = baked::features;
-  std::vector<core::transformed_vertex> tv(baked::vertex_capacity);
-  std::vector<core::screen_vertex> sv(baked::screen_vertex_capacity);
-  std::vector<core::polygon_record> pr(baked::polygon_capacity);
-  std::vector<core::polygon_setup> ps(baked::polygon_capacity);
-  std::vector<std::uint32_t> bins(baked::bin_entry_capacity(band_lines)), starts(baked::band_count(band_lines) + 1);
-  core::frame_memory mem{tv.data(), static_cast<std::uint32_t>(tv.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
-                         pr.data(), static_cast<std::uint32_t>(pr.size()), ps.data(), bins.data(),
-                         static_cast<std::uint32_t>(bins.size()), starts.data(), baked::band_count(band_lines)};
+  core::scene_limits l = baked::limits(band_lines);
+  l.active_polygons = pool;
+  host_frame_memory work(l, F.format);
   core::frame_stats st{};
-  const core::frame_geometry geo = core::build_frame<F>(baked::scene, frame, mem, band_lines, st);
-  EXPECT_EQ(st.dropped, 0u);
   std::vector<std::uint16_t> image(static_cast<std::size_t>(baked::width) * baked::height);
-  std::vector<std::uint16_t> depth(static_cast<std::size_t>(baked::width) * geo.band_lines);
-  for (std::uint32_t b = 0; b < geo.band_count; ++b) {
-    const int y0 = static_cast<int>(b * geo.band_lines);
-    const int lines = std::min(static_cast<int>(geo.band_lines), baked::height - y0);
-    const core::band_target t{image.data() + static_cast<std::size_t>(y0) * baked::width, depth.data(), baked::width,
-                              baked::width, y0, lines};
-    core::render_band<F>(baked::scene, mem, geo, b, t, st);
-  }
+  core::render_frame<F>(baked::scene, frame, work.memory(), work.bands(), [&](const core::band_view& b) {
+    for (int y = 0; y < b.lines; ++y) {
+      const auto* row = static_cast<const std::uint16_t*>(b.pixels) + static_cast<std::ptrdiff_t>(y) * b.stride;
+      std::copy(row, row + b.width, image.begin() + static_cast<std::ptrdiff_t>(b.y0 + y) * b.width);
+    }
+    return true;
+  }, st);
+  EXPECT_EQ(st.dropped, 0u);
   return image;
 }
 
@@ -72,18 +69,20 @@ std::string slurp(const fs::path& p) {
 
 }  // namespace
 
-TEST(Bake, FeaturesAndCapacityAreTheHostDerivation) {
+TEST(Bake, FeaturesAndLimitsAreTheHostDerivation) {
   const quantised_scene q(load_scene(full));
   core::features need = q.needed_features(core::pixel_format::rgb565);
   need.span_lanes = baked::features.span_lanes;
   EXPECT_TRUE(baked::features == need);
   EXPECT_TRUE(baked::features.flat && baked::features.gouraud && baked::features.phong && baked::features.point &&
               baked::features.screen_polygons && baked::features.dither);
-  const frame_capacity cap = q.capacity();
-  EXPECT_EQ(baked::vertex_capacity, cap.vertices);
-  EXPECT_EQ(baked::screen_vertex_capacity, cap.screen_vertices);
-  EXPECT_EQ(baked::polygon_capacity, cap.polygons);
-  EXPECT_EQ(baked::band_count(16), frame_capacity::bands(baked::height, 16));
+  // the baked limits are the host's (core::limits_of), but for the room for
+  // clipping, which only a scene whose faces may clip keeps
+  for (const std::uint32_t lines : {0u, 16u}) {
+    core::scene_limits host = core::limits_of(q.scene(), lines);
+    host.may_clip = need.clipping;
+    EXPECT_TRUE(baked::limits(lines) == host);
+  }
 }
 
 TEST(Bake, BakedSceneRendersTheHostsPixels) {
@@ -92,12 +91,12 @@ TEST(Bake, BakedSceneRendersTheHostsPixels) {
     std::size_t covered = 0;
     for (const std::uint16_t v : host) covered += v != host[0];
     EXPECT_GT(covered, 1000u) << "the scene draws something";
-    for (const std::uint32_t band_lines : {0u, 16u}) {
-      const std::vector<std::uint16_t> baked = render_baked(frame, band_lines);
+    for (const auto& [band_lines, pool] : {std::pair{0u, 0u}, {16u, 0u}, {16u, 3u}}) {
+      const std::vector<std::uint16_t> baked = render_baked(frame, band_lines, pool);
       ASSERT_EQ(baked.size(), host.size());
       std::size_t differing = 0;
       for (std::size_t i = 0; i < host.size(); ++i) differing += baked[i] != host[i];
-      EXPECT_EQ(differing, 0u) << "frame " << frame << ", bands of " << band_lines;
+      EXPECT_EQ(differing, 0u) << "frame " << frame << ", bands of " << band_lines << ", pool " << pool;
     }
   }
 }

@@ -217,10 +217,13 @@ core::frame_stats core_vertex_stats(const scene_desc& d, std::uint64_t frame) {
   std::vector<core::screen_vertex> screen(q.total_face_vertices());
   std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(polygons.size());
+  std::vector<core::active_polygon> active(polygons.size());
+  std::vector<std::uint32_t> free_slots(polygons.size());
   std::vector<std::uint32_t> bins(polygons.size()), starts(2);
   core::frame_memory mem{vertices.data(), static_cast<std::uint32_t>(vertices.size()),
                          screen.data(),   static_cast<std::uint32_t>(screen.size()),
                          polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(),
+                         static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(),
                          bins.data(),     static_cast<std::uint32_t>(bins.size()),
                          starts.data(),   1};
   core::frame_stats st{};

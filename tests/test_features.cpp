@@ -27,6 +27,8 @@ struct frame_buffers {
   std::vector<core::screen_vertex> screen_vertices;
   std::vector<core::polygon_record> polygons;
   std::vector<core::polygon_setup> setups;
+  std::vector<core::active_polygon> active;
+  std::vector<std::uint32_t> free_slots;
   std::vector<std::uint32_t> bin_entries, bin_starts;
   std::vector<std::uint16_t> color, depth;
   core::frame_memory mem{};
@@ -36,6 +38,8 @@ struct frame_buffers {
     screen_vertices.resize(q.total_face_vertices());
     polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
     setups.resize(polygons.size());
+    active.resize(polygons.size());
+    free_slots.resize(polygons.size());
     bin_entries.resize(polygons.size());
     bin_starts.resize(2);
     const auto pixels = static_cast<std::size_t>(q.scene().out.width) * static_cast<std::size_t>(q.scene().out.height);
@@ -43,7 +47,7 @@ struct frame_buffers {
     depth.resize(pixels);
     mem = {vertices.data(), static_cast<std::uint32_t>(vertices.size()), screen_vertices.data(),
            static_cast<std::uint32_t>(screen_vertices.size()), polygons.data(), static_cast<std::uint32_t>(polygons.size()),
-           setups.data(), bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()), bin_starts.data(), 1};
+           setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()), bin_starts.data(), 1};
   }
 };
 
@@ -56,7 +60,7 @@ template <core::features F>
 frame_result render(const sim::quantised_scene& q, frame_buffers& b, std::uint64_t frame) {
   const core::scene& s = q.scene();
   frame_result r;
-  const core::frame_geometry geo = core::build_frame<F>(s, frame, b.mem, 0, r.stats);
+  core::frame_geometry geo = core::build_frame<F>(s, frame, b.mem, 0, r.stats);
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) r.most_vertices = std::max(r.most_vertices, b.polygons[i].count);
   const core::band_target t{b.color.data(), b.depth.data(), s.out.width, s.out.width, 0, s.out.height};
   core::render_band<F>(s, b.mem, geo, 0, t, r.stats);

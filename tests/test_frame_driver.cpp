@@ -5,6 +5,8 @@
 // core::validate, the one place of a scene's range checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,6 +15,7 @@
 #include "scanshade/core/frame_driver.hpp"
 #include "scanshade/core/validate.hpp"
 #include "scanshade/sim/feature_sets.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
@@ -112,6 +115,85 @@ TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
   EXPECT_EQ(checked, 12);
 }
 
+// The active pool smaller than the polygons crossing a band: the band is
+// drawn in several passes over the pool (its depth band kept between them),
+// and the frames are those of a pool that holds every polygon, pixel for
+// pixel, with nothing dropped; a pool of one polygon takes a pass per polygon.
+TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
+  std::vector<std::string> files = scene_files();
+  files.push_back(std::string(SCANSHADE_SOURCE_DIR) + "/tests/data/scene-load/full.toml");       // two-sided, screen polygons
+  files.push_back(std::string(SCANSHADE_SOURCE_DIR) + "/tests/data/facing/mirrored-sphere.toml");  // two-sided, mirrored
+  std::uint64_t split = 0;
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const sim::scene_desc d = sim::load_scene(file);
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    for (const std::uint32_t lines : {16u, 5u}) {
+      const std::vector<std::uint16_t> want = facade_frame(d, 3, static_cast<int>(lines));
+      // a pool of every polygon first: it never splits a band, and says how
+      // many cross the busiest one, the smallest pool that splits none
+      std::uint32_t most = 0;
+      auto draw = [&](std::uint32_t pool) {
+        core::scene_limits l = core::limits_of(sc, lines);
+        l.active_polygons = pool;
+        sim::host_frame_memory work(l, f_host.format);
+        EXPECT_EQ(work.capacity().setups, pool == 0 ? work.capacity().polygons : std::min(pool, work.capacity().polygons));
+        core::frame_stats st{};
+        std::vector<std::uint16_t> px(want.size());
+        const core::frame_geometry geo = core::render_frame<f_host>(sc, 3, work.memory(), work.bands(), [&](const core::band_view& b) {
+          for (int y = 0; y < b.lines; ++y) {
+            const auto* row = static_cast<const std::uint16_t*>(b.pixels) + static_cast<std::ptrdiff_t>(y) * b.stride;
+            std::copy(row, row + b.width, px.begin() + static_cast<std::ptrdiff_t>(b.y0 + y) * b.width);
+          }
+          return true;
+        }, st);
+        EXPECT_EQ(st.dropped, 0u);
+        EXPECT_EQ(px, want) << "bands of " << lines << ", pool " << pool;
+        split += geo.passes;
+        return geo;
+      };
+      const core::frame_geometry all = draw(0);
+      EXPECT_EQ(all.passes, 0u);
+      most = all.most_active;
+      ASSERT_GE(most, 2u) << "some band is crossed by two polygons";
+      EXPECT_EQ(draw(most).passes, 0u);
+      EXPECT_GT(draw(most - 1).passes, 0u);
+      EXPECT_GT(draw(1).passes, 0u);
+      draw(2);
+    }
+  }
+  EXPECT_GT(split, 0u);
+}
+
+// Bands drawn in any order (here bottom to top, then one band twice): a band
+// that does not follow the one drawn before builds its active list anew.
+TEST(FrameDriver, BandsInAnyOrderDrawTheSamePixels) {
+  const sim::scene_desc d = sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/bench-sphere.toml");
+  const sim::quantised_scene q(d);
+  const core::scene& sc = q.scene();
+  const std::vector<std::uint16_t> want = facade_frame(d, 5, 16);
+  sim::host_frame_memory work(core::limits_of(sc, 16), f_host.format);
+  core::frame_stats st{};
+  core::frame_geometry geo = core::build_frame<f_host>(sc, 5, work.memory(), 16, st);
+  ASSERT_GT(geo.band_count, 2u);
+  std::vector<std::uint16_t> px(want.size()), depth(static_cast<std::size_t>(sc.out.width) * 16);
+  auto band = [&](std::uint32_t b) {
+    const int y0 = static_cast<int>(b * geo.band_lines);
+    const int lines = std::min(static_cast<int>(geo.band_lines), sc.out.height - y0);
+    const core::band_target t{px.data() + static_cast<std::ptrdiff_t>(y0) * sc.out.width, depth.data(), sc.out.width,
+                              sc.out.width, y0, lines};
+    core::render_band<f_host>(sc, work.memory(), geo, b, t, st);
+  };
+  for (std::uint32_t b = geo.band_count; b-- > 0;) band(b);
+  EXPECT_EQ(px, want);
+  band(geo.band_count / 2);
+  band(geo.band_count / 2);
+  band(geo.band_count / 2 + 1);
+  EXPECT_EQ(px, want);
+  EXPECT_EQ(st.dropped, 0u);
+}
+
 // What the facade allocated before the driver existed, for each scene: the
 // capacity function gives the same sizes (so the same frames, and no drop).
 TEST(FrameDriver, CapacityIsTheFacadeSizing) {
@@ -128,7 +210,8 @@ TEST(FrameDriver, CapacityIsTheFacadeSizing) {
       EXPECT_EQ(c.screen_vertices, q.total_face_vertices());
       EXPECT_EQ(c.polygons, std::max<std::uint32_t>(1, q.total_polygons()));
       EXPECT_EQ(c.bands, bands);
-      EXPECT_EQ(c.bin_entries, c.polygons * bands);
+      EXPECT_EQ(c.setups, c.polygons) << "the default pool: a set-up per polygon";
+      EXPECT_EQ(c.bin_entries, c.polygons) << "each polygon once, under its first band";
       EXPECT_EQ(c.band_pixels, static_cast<std::uint32_t>(sc.out.width) * bl);
     }
   }
@@ -142,19 +225,10 @@ TEST(FrameDriver, TooLittleMemoryDropsAndCounts) {
   core::scene_limits l = core::limits_of(sc, 16);
   l.faces = 100;
   l.face_vertices = 300;
-  const core::frame_capacity c = core::capacity(l);
-  std::vector<core::transformed_vertex> v(c.vertices);
-  std::vector<core::screen_vertex> sv(c.screen_vertices);
-  std::vector<core::polygon_record> p(c.polygons);
-  std::vector<core::polygon_setup> s(c.polygons);
-  std::vector<std::uint32_t> be(c.bin_entries), bs(c.bands + 1);
-  std::vector<std::uint16_t> depth(c.band_pixels), color(c.band_pixels);
-  core::frame_memory mem{v.data(), c.vertices, sv.data(), c.screen_vertices, p.data(), c.polygons,
-                         s.data(), be.data(), c.bin_entries, bs.data(), c.bands};
-  const core::band_buffer buf{{color.data(), color.data()}, 1, depth.data(), c.band_lines, l.width};
+  sim::host_frame_memory work(l, core::features{}.format);
   core::frame_stats st{};
   int bands = 0;
-  core::render_frame<core::features{}>(sc, 0, mem, buf, [&](const core::band_view&) { return ++bands < 3; }, st);
+  core::render_frame<core::features{}>(sc, 0, work.memory(), work.bands(), [&](const core::band_view&) { return ++bands < 3; }, st);
   EXPECT_GT(st.dropped, 0u);
   EXPECT_EQ(bands, 3) << "a flush returning false ends the frame";
 }
@@ -283,4 +357,37 @@ TEST(Validate, FacadeMessages) {
   EXPECT_NE(message(cube + "\n[[object]]\nprimitive = \"cube\"\nscale = 1e6\n").find("[[object]] 2: it reaches 1"),
             std::string::npos);
   EXPECT_EQ(message(cube), "(accepted)");
+}
+// The pool the microcontroller builds hold (SCANSHADE_MCU_ACTIVE_POLYGONS,
+// firmware/mcu/CMakeLists.txt): the most triangles crossing one band of the
+// bench sphere over frames 0..719 of its spin, printed here for 16- and
+// 8-line bands; a pool of that many draws every band of those frames in one
+// pass, one fewer does not.
+TEST(FrameDriver, TheMcuSpheresBusiestBand) {
+  const sim::scene_desc d = sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/bench-sphere-gouraud.toml");
+  const sim::quantised_scene q(d);
+  const core::scene& sc = q.scene();
+  for (const std::uint32_t lines : {16u, 8u}) {
+    auto spin = [&](std::uint32_t pool, std::uint32_t& most, std::uint32_t& passes) {
+      core::scene_limits l = core::limits_of(sc, lines);
+      l.active_polygons = pool;
+      sim::host_frame_memory work(l, f_host.format);
+      most = passes = 0;
+      for (std::uint64_t fr = 0; fr < 720; ++fr) {
+        core::frame_stats st{};
+        const core::frame_geometry g =
+            core::render_frame<f_host>(sc, fr, work.memory(), work.bands(), [](const core::band_view&) { return true; }, st);
+        most = std::max(most, g.most_active);
+        passes += g.passes;
+      }
+    };
+    std::uint32_t most = 0, passes = 0, m = 0;
+    spin(0, most, passes);
+    std::printf("bench-sphere, %u-line bands, frames 0..719: at most %u of %u triangles cross one band\n", lines, most,
+                static_cast<std::uint32_t>(q.total_polygons()));
+    spin(most, m, passes);
+    EXPECT_EQ(passes, 0u);
+    spin(most - 1, m, passes);
+    EXPECT_GT(passes, 0u);
+  }
 }

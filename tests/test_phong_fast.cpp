@@ -44,16 +44,22 @@ path_counts count_paths(const scene_desc& d, double tol) {
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(polygons.size());
+  std::vector<core::active_polygon> active(polygons.size());
+  std::vector<std::uint32_t> free_slots(polygons.size());
   std::vector<std::uint32_t> bins(polygons.size()), starts(2);
   core::frame_memory mem{vertices.data(), static_cast<std::uint32_t>(vertices.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
-                         polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(), bins.data(),
+                         polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), bins.data(),
                          static_cast<std::uint32_t>(bins.size()), starts.data(), 1};
   core::frame_stats st{};
-  const core::frame_geometry geo = core::build_frame<core::generic_rgb888>(sc, 0, mem, 0, st);
+  core::frame_geometry geo = core::build_frame<core::generic_rgb888>(sc, 0, mem, 0, st);
+  // set-up waits for a polygon's first band (render_band): here each polygon
+  // that reaches the frame's rows is set up as that band would
   path_counts c;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    if (setups[i].k == core::kernel::triangle_phong_fast) ++c.fast;
-    else if (setups[i].k != core::kernel::none) ++c.other;
+    if (polygons[i].row_max < 0 || polygons[i].row_min >= sc.out.height) continue;
+    core::setup_polygon<core::generic_rgb888>(setups[0], polygons[i], sc, sv.data());
+    if (setups[0].k == core::kernel::triangle_phong_fast) ++c.fast;
+    else if (setups[0].k != core::kernel::none) ++c.other;
   }
   return c;
 }

@@ -41,12 +41,14 @@ std::vector<std::uint16_t> render565(const sim::quantised_scene& q) {
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> pr(q.total_polygons());
   std::vector<core::polygon_setup> setups(pr.size());
+  std::vector<core::active_polygon> active(pr.size());
+  std::vector<std::uint32_t> free_slots(pr.size());
   std::vector<std::uint32_t> entries(pr.size()), starts(2);
   core::frame_memory mem{tv.data(), 1, sv.data(), static_cast<std::uint32_t>(sv.size()), pr.data(),
-                         static_cast<std::uint32_t>(pr.size()), setups.data(), entries.data(), static_cast<std::uint32_t>(entries.size()),
+                         static_cast<std::uint32_t>(pr.size()), setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), entries.data(), static_cast<std::uint32_t>(entries.size()),
                          starts.data(), 1};
   core::frame_stats st{};
-  const core::frame_geometry geo = core::build_frame<F>(sc, 0, mem, 0, st);
+  core::frame_geometry geo = core::build_frame<F>(sc, 0, mem, 0, st);
   std::vector<std::uint16_t> color(n), depth(n);
   const core::band_target t{color.data(), depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
   core::render_band<F>(sc, mem, geo, 0, t, st);

@@ -42,12 +42,14 @@ frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> pr(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(pr.size());
+  std::vector<core::active_polygon> active(pr.size());
+  std::vector<std::uint32_t> free_slots(pr.size());
   std::vector<std::uint32_t> entries(pr.size()), starts(2);
   core::frame_memory mem{tv.data(), static_cast<std::uint32_t>(tv.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
-                         pr.data(), static_cast<std::uint32_t>(pr.size()), setups.data(), entries.data(),
+                         pr.data(), static_cast<std::uint32_t>(pr.size()), setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), entries.data(),
                          static_cast<std::uint32_t>(entries.size()), starts.data(), 1};
   core::frame_stats st{};
-  const core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
+  core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
   frame_out out;
   out.depth.resize(n);
   if constexpr (core::is_rgb565(F.format)) {

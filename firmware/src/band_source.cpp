@@ -9,6 +9,7 @@
 #if SCANSHADE_FW_HAVE_RENDER
 #include "scanshade/core/frame_driver.hpp"
 #include "scanshade/sim/feature_sets.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 #endif
@@ -54,20 +55,8 @@ constexpr core::pixel_format wire = core::pixel_format::rgb565_be;
 // The quantised scene and the frame memory the core's capacity function asks
 // for, with the instantiation the scene's features pick.
 struct band_source::scene_state {
-  explicit scene_state(const sim::scene_desc& d, std::uint32_t band_lines) : q(d) {
-    const core::scene& s = q.scene();
-    cap = core::capacity(core::limits_of(s, band_lines));
-    vertices.resize(cap.vertices);
-    screen_vertices.resize(cap.screen_vertices);
-    polygons.resize(cap.polygons);
-    setups.resize(cap.polygons);
-    bin_entries.resize(cap.bin_entries);
-    bin_starts.resize(cap.bands + 1);
-    depth.resize(cap.band_pixels);
-    for (auto& c : color) c.resize(cap.band_pixels);
-    mem = {vertices.data(), cap.vertices, screen_vertices.data(), cap.screen_vertices, polygons.data(), cap.polygons,
-           setups.data(), bin_entries.data(), cap.bin_entries, bin_starts.data(), cap.bands};
-    buffer = {{color[0].data(), color[1].data()}, 2, depth.data(), cap.band_lines, static_cast<std::uint32_t>(s.out.width)};
+  explicit scene_state(const sim::scene_desc& d, std::uint32_t band_lines)
+      : q(d), frame(core::limits_of(q.scene(), band_lines), wire, 2) {
     kind = sim::feature_sets::pick(q.needed_features(wire));
     using namespace sim::feature_sets;
     run = kind == sim::feature_sets::kind::gouraud_dir ? &scene_state::draw<with(gouraud_directional, wire)>
@@ -75,24 +64,16 @@ struct band_source::scene_state {
                                                   : &scene_state::draw<with(core::features{}, wire)>;
   }
   template <core::features F>
-  void draw(std::uint64_t frame, const sink_fn& sink) {
+  void draw(std::uint64_t frame_index, const sink_fn& sink) {
     core::frame_stats st{};
-    core::render_frame<F>(q.scene(), frame, mem, buffer, [&](const core::band_view& b) {
+    core::render_frame<F>(q.scene(), frame_index, this->frame.memory(), this->frame.bands(), [&](const core::band_view& b) {
       return sink(b.y0, hal::pixel_view{static_cast<const std::uint16_t*>(b.pixels), b.width, b.lines, b.stride,
                                         hal::pixel_order::wire});
     }, st);
   }
 
   sim::quantised_scene q;
-  core::frame_capacity cap{};
-  std::vector<core::transformed_vertex> vertices;
-  std::vector<core::screen_vertex> screen_vertices;
-  std::vector<core::polygon_record> polygons;
-  std::vector<core::polygon_setup> setups;
-  std::vector<std::uint32_t> bin_entries, bin_starts;
-  std::vector<std::uint16_t> depth, color[2];
-  core::frame_memory mem{};
-  core::band_buffer buffer{};
+  sim::host_frame_memory frame;
   sim::feature_sets::kind kind = sim::feature_sets::kind::generic;
   void (scene_state::*run)(std::uint64_t, const sink_fn&) = nullptr;
 };

@@ -1,24 +1,26 @@
 // A baked scene on a bare Cortex-M: frames rendered band by band into one
 // static band buffer, each band handed to flush(y0, lines, pixels). Nothing
-// allocates; the frame memory is static arrays sized by the bake's capacity
-// constants. A board supplies its own flush (a strong definition replaces
-// the weak one here) and its own frame loop; docs/mcu.md.
+// allocates; the frame memory is one static core::frame_work (zero-initialised
+// .bss, no constructor) sized at compile time by core::capacity from the
+// bake's scene limits and the pool of set-ups this board holds. A board
+// supplies its own flush (a strong definition replaces the weak one here) and
+// its own frame loop; docs/mcu.md.
 #include <cstdint>
 
 #include "baked_scene.hpp"
-#include "scanshade/core/render.hpp"
+#include "scanshade/core/frame_driver.hpp"
 
 namespace core = scanshade::core;
 
 #ifndef SCANSHADE_MCU_BAND_LINES
 #define SCANSHADE_MCU_BAND_LINES 16
 #endif
+#ifndef SCANSHADE_MCU_ACTIVE_POLYGONS
+#define SCANSHADE_MCU_ACTIVE_POLYGONS 0
+#endif
 
 namespace {
 
-constexpr std::uint32_t band_lines = SCANSHADE_MCU_BAND_LINES;
-constexpr std::uint32_t bands = baked::band_count(band_lines);
-constexpr std::uint32_t lines_per_band = bands == 1 ? baked::height : band_lines;
 // The features the bake derived from the scene; SCANSHADE_MCU_GENERIC=1 builds
 // the generic set instead (every feature), to measure what specialising buys.
 #if SCANSHADE_MCU_GENERIC
@@ -27,14 +29,18 @@ constexpr core::features F = core::generic_rgb565;
 constexpr core::features F = baked::features;
 #endif
 
-core::transformed_vertex vertices[baked::vertex_capacity];
-core::screen_vertex screen_vertices[baked::screen_vertex_capacity];
-core::polygon_record polygons[baked::polygon_capacity];
-core::polygon_setup setups[baked::polygon_capacity];
-std::uint32_t bin_entries[baked::bin_entry_capacity(band_lines)];
-std::uint32_t bin_starts[bands + 1];
-std::uint16_t color[baked::width * lines_per_band];
-std::uint16_t depth[F.depth_test ? baked::width * lines_per_band : 1];
+// The scene's limits in bands of SCANSHADE_MCU_BAND_LINES rows, with a pool of
+// SCANSHADE_MCU_ACTIVE_POLYGONS set-ups (0: one per polygon); a band crossed
+// by more polygons than the pool holds is drawn in several passes, the same
+// pixels.
+constexpr core::scene_limits limits = [] {
+  core::scene_limits l = baked::limits(SCANSHADE_MCU_BAND_LINES);
+  l.active_polygons = SCANSHADE_MCU_ACTIVE_POLYGONS;
+  return l;
+}();
+static_assert(F.format == core::pixel_format::rgb565, "flush takes host-order RGB565");
+
+core::frame_work<limits, F.format, 1> work;
 
 // The animation frames this image renders (the emulator compares both with the host).
 constexpr std::uint64_t frames[] = {0, SCANSHADE_MCU_LATER_FRAME};
@@ -57,20 +63,15 @@ extern "C" {
 }
 
 int main() {
-  core::frame_memory mem{vertices, baked::vertex_capacity, screen_vertices, baked::screen_vertex_capacity,
-                         polygons, baked::polygon_capacity, setups, bin_entries, baked::bin_entry_capacity(band_lines),
-                         bin_starts, bands};
+  core::frame_memory mem = work.memory();
+  const core::band_buffer buffer = work.bands();
   for (const std::uint64_t frame : frames) {
     frame_begin(static_cast<std::uint32_t>(frame));
     core::frame_stats st{};
-    const core::frame_geometry geo = core::build_frame<F>(baked::scene, frame, mem, band_lines, st);
-    for (std::uint32_t b = 0; b < geo.band_count; ++b) {
-      const int y0 = static_cast<int>(b * geo.band_lines);
-      const int lines = baked::height - y0 < static_cast<int>(geo.band_lines) ? baked::height - y0 : static_cast<int>(geo.band_lines);
-      const core::band_target t{color, F.depth_test ? depth : nullptr, baked::width, baked::width, y0, lines};
-      core::render_band<F>(baked::scene, mem, geo, b, t, st);
-      flush(y0, lines, color);
-    }
+    core::render_frame<F>(baked::scene, frame, mem, buffer, [](const core::band_view& b) {
+      flush(b.y0, b.lines, static_cast<const std::uint16_t*>(b.pixels));
+      return true;
+    }, st);
     frame_end(static_cast<std::uint32_t>(frame), st.dropped, static_cast<std::uint32_t>(st.pixels_shaded));
   }
   return 0;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <sstream>
 
+#include "scanshade/core/frame_driver.hpp"
 #include "scanshade/core/scene.hpp"
 
 namespace scanshade::sim {
@@ -68,11 +69,11 @@ void light_array(std::ostringstream& o, const char* name, const core::light* ls,
 std::string bake_header(const quantised_scene& q, const bake_options& opt) {
   const core::scene& s = q.scene();
   const core::features f = q.needed_features(core::pixel_format::rgb565);
-  const frame_capacity cap = q.capacity();
+  const core::scene_limits lim = core::limits_of(s, 0);
   std::ostringstream o;
   o << "// Baked by scanshade-bake from " << opt.source << ": do not edit (regenerated at build time).\n"
     << "// The scene as the simulator quantises it (sim/src/quantise.cpp), as const data for flash.\n"
-    << "#pragma once\n\n#include <cstdint>\n\n#include \"scanshade/core/features.hpp\"\n#include \"scanshade/core/scene.hpp\"\n\n"
+    << "#pragma once\n\n#include <cstdint>\n\n#include \"scanshade/core/features.hpp\"\n#include \"scanshade/core/frame_driver.hpp\"\n#include \"scanshade/core/scene.hpp\"\n\n"
     << "namespace " << opt.name_space << " {\n\n";
 
   // What the scene needs (quantised_scene::needed_features, as frame_renderer
@@ -87,14 +88,15 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "  f.polygon_vertices = " << f.polygon_vertices << ";\n  f.fast_phong = " << b(f.fast_phong) << ";\n  f.format = " << format_name(f.format) << ";\n"
     << "  f.span_bits = " << f.span_bits << ";\n  f.renormalise_newton = " << f.renormalise_newton << ";\n  return f;\n}();\n\n";
 
-  // The frame memory (element counts of core::frame_memory's arrays).
+  // The frame memory: the scene's limits, which core::capacity turns into
+  // the sizes of core::frame_work's arrays.
   o << "inline constexpr int width = " << s.out.width << ";\ninline constexpr int height = " << s.out.height << ";\n"
-    << "inline constexpr std::uint32_t vertex_capacity = " << cap.vertices << ";\n"
-    << "inline constexpr std::uint32_t screen_vertex_capacity = " << cap.screen_vertices << ";\n"
-    << "inline constexpr std::uint32_t polygon_capacity = " << cap.polygons << ";\n"
-    << "constexpr std::uint32_t band_count(std::uint32_t band_lines) {\n"
-    << "  return band_lines == 0 || band_lines >= height ? 1 : (height + band_lines - 1) / band_lines;\n}\n"
-    << "constexpr std::uint32_t bin_entry_capacity(std::uint32_t band_lines) { return polygon_capacity * band_count(band_lines); }\n\n";
+    << "// core::limits_of(scene, band_lines)" << (f.clipping ? "" : ", without room for clipping (no face may clip)")
+    << "; active_polygons 0 (a set-up per polygon): a board sets the pool it can hold\n"
+    << "constexpr scanshade::core::scene_limits limits(std::uint32_t band_lines) {\n"
+    << "  scanshade::core::scene_limits l{" << lim.mesh_vertices << ", " << lim.faces << ", " << lim.face_vertices << ", "
+    << lim.screen_polygons << ", " << lim.screen_vertices << ", " << lim.width << ", " << lim.height << ", band_lines};\n"
+    << "  l.may_clip = " << b(f.clipping) << ";\n  return l;\n}\n\n";
 
   // Materials and their specular tables (a material without specular has none).
   for (std::uint32_t i = 0; i < s.material_count; ++i) {

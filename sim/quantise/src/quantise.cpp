@@ -349,19 +349,6 @@ bool quantised_scene::may_clip(const core::object& ob) const {
   return cam.perspective ? px_per_unit * reach > guard * w_min : px_per_unit * reach > guard;
 }
 
-std::uint32_t frame_capacity::bands(int height, int band_lines) {
-  const int lines = band_lines <= 0 || band_lines > height ? height : band_lines;
-  return static_cast<std::uint32_t>((height + lines - 1) / lines);
-}
-
-frame_capacity quantised_scene::capacity() const {
-  frame_capacity c;
-  c.vertices = std::max<std::uint32_t>(1, max_mesh_vertices());
-  c.screen_vertices = total_face_vertices();
-  c.polygons = std::max<std::uint32_t>(1, total_polygons());
-  return c;
-}
-
 core::features quantised_scene::needed_features(core::pixel_format format) const {
   core::features f{};
   f.flat = f.gouraud = f.phong = false;

@@ -6,6 +6,7 @@
 
 #include "scanshade/core/frame_driver.hpp"
 #include "scanshade/sim/feature_sets.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 
 namespace scanshade::sim {
@@ -13,41 +14,22 @@ namespace scanshade::sim {
 struct frame_renderer::impl {
   quantised_scene q;
   render_options options;
-  std::vector<core::transformed_vertex> vertices;
-  std::vector<core::screen_vertex> screen_vertices;
-  std::vector<core::polygon_record> polygons;
-  std::vector<core::polygon_setup> setups;
-  std::vector<std::uint32_t> bin_entries, bin_starts;
-  std::vector<std::uint16_t> depth;
-  std::vector<std::uint8_t> color;
-  core::frame_memory mem{};
-  core::band_buffer buffer{};
+  host_frame_memory frame;
 
   core::frame_geometry geo{};
   const char* name = "generic";
   frame_stats (impl::*run_fn)(std::uint64_t, const std::function<void(const band_view&)>&) = nullptr;
 
   // Memory of the sizes the core's capacity function gives for this scene.
-  impl(const scene_desc& d, render_options o) : q(d, quantise_options{o.numeric.specular_table, o.numeric.phong_tolerance}), options(o) {
-    const core::scene& s = q.scene();
-    const core::frame_capacity cap = core::capacity(core::limits_of(s, o.band_lines <= 0 ? 0u : static_cast<std::uint32_t>(o.band_lines)));
-    vertices.resize(cap.vertices);
-    screen_vertices.resize(cap.screen_vertices);
-    polygons.resize(cap.polygons);
-    setups.resize(cap.polygons);
-    bin_entries.resize(cap.bin_entries);
-    bin_starts.resize(cap.bands + 1);
-    depth.resize(cap.band_pixels);
-    color.resize(static_cast<std::size_t>(cap.band_pixels) * core::pixel_bytes(o.format));
-    mem = {vertices.data(), cap.vertices, screen_vertices.data(), cap.screen_vertices, polygons.data(), cap.polygons,
-           setups.data(), bin_entries.data(), cap.bin_entries, bin_starts.data(), cap.bands};
-    buffer = {{color.data(), color.data()}, 1, depth.data(), cap.band_lines, static_cast<std::uint32_t>(s.out.width)};
-  }
+  impl(const scene_desc& d, render_options o)
+      : q(d, quantise_options{o.numeric.specular_table, o.numeric.phong_tolerance}),
+        options(o),
+        frame(core::limits_of(q.scene(), o.band_lines <= 0 ? 0u : static_cast<std::uint32_t>(o.band_lines)), o.format) {}
 
   template <core::features F>
-  frame_stats run(std::uint64_t frame, const std::function<void(const band_view&)>& sink) {
+  frame_stats run(std::uint64_t frame_index, const std::function<void(const band_view&)>& sink) {
     core::frame_stats st{};
-    geo = core::render_frame<F>(q.scene(), frame, mem, buffer, [&](const band_view& b) {
+    geo = core::render_frame<F>(q.scene(), frame_index, frame.memory(), frame.bands(), [&](const band_view& b) {
       if (sink) sink(b);
       return true;
     }, st);
@@ -122,7 +104,8 @@ frame_stats frame_renderer::render(std::uint64_t frame, const std::function<void
 }
 
 frame_geometry_view frame_renderer::last_geometry() const {
-  return {&impl_->q.scene(), impl_->polygons.data(), impl_->geo.polygon_count, impl_->screen_vertices.data()};
+  const core::frame_memory& m = impl_->frame.memory();
+  return {&impl_->q.scene(), m.polygons, impl_->geo.polygon_count, m.screen_vertices};
 }
 
 const char* frame_renderer::instantiation() const { return impl_->name; }

@@ -67,6 +67,13 @@ struct transformed_vertex {
   rgb_q16 rgb;
 };
 
+// A polygon in the active list: crossing the band being drawn, set up in
+// pool slot `slot` of frame_memory::setups.
+struct active_polygon {
+  std::uint32_t polygon;  // index into frame_memory::polygons
+  std::uint32_t slot;     // index into frame_memory::setups
+};
+
 struct frame_memory {
   transformed_vertex* vertices;        // capacity: the largest mesh's vertex count
   std::uint32_t vertex_capacity;
@@ -74,9 +81,12 @@ struct frame_memory {
   std::uint32_t screen_vertex_capacity;
   polygon_record* polygons;
   std::uint32_t polygon_capacity;
-  polygon_setup* setups;               // one per polygon record (polygon_capacity)
-  std::uint32_t* bin_entries;          // polygon indices, grouped by band
-  std::uint32_t bin_entry_capacity;
+  polygon_setup* setups;               // the active pool: set-ups of the polygons crossing the current band
+  std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
+  active_polygon* active;              // the active list, in draw order
+  std::uint32_t* free_slots;           // pool slots not in the active list (a stack)
+  std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table)
+  std::uint32_t bin_entry_capacity;    // at least the polygon count
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
   std::uint32_t band_capacity;
 };
@@ -91,13 +101,23 @@ struct frame_stats {
                                        // mode the feature set excludes (should be 0)
 };
 
-// The output of the vertex and binning stages for one frame.
+// The output of the vertex and binning stages for one frame, and the state
+// of the active list as the bands are drawn.
 struct frame_geometry {
   std::uint32_t polygon_count = 0;
   std::uint32_t screen_vertex_count = 0;
   std::uint32_t band_lines = 0;
   std::uint32_t band_count = 0;
-  std::uint32_t back_faces = 0;  // polygons with back_face set: binned after the others
+  std::uint32_t back_faces = 0;  // polygons with back_face set: drawn after the others
+  std::uint64_t band_m = 0;      // band of a row: (row * band_m) >> 32
+  // the active list holds the polygons crossing band next_band - 1, set up and
+  // stepped down to next_band's first row; render_band(next_band) continues
+  // it, any other band (or after a band that needed more than the pool) builds it anew
+  std::uint32_t next_band = 0;
+  std::uint32_t active_count = 0;
+  std::uint32_t free_count = 0;
+  std::uint32_t passes = 0;      // extra passes over the pool (bands crossed by more polygons than it holds)
+  std::uint32_t most_active = 0; // the most polygons crossing one band drawn: the pool that needs no extra pass
 };
 
 }  // namespace scanshade::core

@@ -3,9 +3,11 @@
 // buffer through one constexpr function (capacity); frame_work holds buffers
 // of those sizes as byte arrays, so a microcontroller build declares one
 // `static` (zero-initialised .bss, no static constructor) and a host build
-// sizes vectors with the same function. render_frame runs the vertex stage,
-// set-up and bins once (build_frame), then each band, and hands each band to
-// a flush functor as a band_view. No heap, no exceptions, no hosted headers.
+// sizes vectors with the same function. render_frame runs the vertex stage
+// and bins once (build_frame), then each band (a polygon is set up when the
+// band of its first row comes up and retired after its last: the set-up
+// memory follows the polygons crossing a band), and hands each band to a
+// flush functor as a band_view. No heap, no exceptions, no hosted headers.
 #pragma once
 
 #include <cstddef>
@@ -31,6 +33,13 @@ struct scene_limits {
   std::uint32_t screen_vertices;   // the sum of the screen polygons' vertex counts
   std::uint32_t width, height;     // pixels
   std::uint32_t band_lines;        // rows per band; 0 or more than height: the whole frame
+  // set-ups held at once (the active pool); 0: one per polygon, so that no
+  // band needs a second pass. A band crossed by more polygons is drawn in
+  // passes of a full pool each: the same pixels, more set-up work.
+  std::uint32_t active_polygons = 0;
+  // whether a face may cross a clip plane (false where the bake proved none
+  // does, features::clipping): without, a face emits only its own vertices
+  bool may_clip = true;
   constexpr bool operator==(const scene_limits&) const = default;
 };
 
@@ -38,8 +47,9 @@ struct scene_limits {
 struct frame_capacity {
   std::uint32_t vertices;         // transformed_vertex
   std::uint32_t screen_vertices;  // screen_vertex
-  std::uint32_t polygons;         // polygon_record, and polygon_setup
-  std::uint32_t bin_entries;      // std::uint32_t
+  std::uint32_t polygons;         // polygon_record
+  std::uint32_t setups;           // polygon_setup, active_polygon and free slots: the active pool
+  std::uint32_t bin_entries;      // std::uint32_t: each polygon once, under its first band
   std::uint32_t bands;            // bin_starts holds bands + 1
   std::uint32_t band_lines;       // rows of a band buffer
   std::uint32_t band_pixels;      // width * band_lines: depth values, and colour pixels per buffer
@@ -51,17 +61,20 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
 
 // Enough that no stage drops a polygon: a face inside every clip plane
 // emits its own vertices, a clipped one at most 6 more (one per plane), and a
-// polygon is only emitted where max_polygon_vertices more still fit; each
-// polygon is binned once per band it touches.
+// polygon that needs clipping is only emitted where max_polygon_vertices more
+// still fit (with no face that may clip, that room is not needed); each
+// polygon is binned once, under the band of its first row; the pool holds
+// active_polygons set-ups (every polygon's when 0).
 constexpr frame_capacity capacity(const scene_limits& l) {
   frame_capacity c{};
   c.band_lines = band_lines_for(l.band_lines, l.height);
   c.bands = c.band_lines == 0 ? 1 : (l.height + c.band_lines - 1) / c.band_lines;
   c.vertices = l.mesh_vertices > 0 ? l.mesh_vertices : 1;
-  c.screen_vertices = l.face_vertices + l.faces * clip_planes + l.screen_vertices + max_polygon_vertices;
+  c.screen_vertices = l.face_vertices + l.screen_vertices + (l.may_clip ? l.faces * clip_planes + max_polygon_vertices : 0);
   const std::uint32_t polygons = l.faces + l.screen_polygons;
   c.polygons = polygons > 0 ? polygons : 1;
-  c.bin_entries = c.polygons * c.bands;
+  c.setups = l.active_polygons == 0 || l.active_polygons > c.polygons ? c.polygons : l.active_polygons;
+  c.bin_entries = c.polygons;
   c.band_pixels = l.width * c.band_lines;
   return c;
 }
@@ -87,7 +100,7 @@ constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
 constexpr bool fits(const scene_limits& have, const scene_limits& need) {
   const frame_capacity h = capacity(have), n = capacity(need);
   return h.vertices >= n.vertices && h.screen_vertices >= n.screen_vertices && h.polygons >= n.polygons &&
-         h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
+         h.setups >= 1 && h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
          have.width >= need.width;
 }
 
@@ -105,7 +118,9 @@ struct frame_work {
   alignas(transformed_vertex) unsigned char vertices[sizeof(transformed_vertex) * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
-  alignas(polygon_setup) unsigned char setups[sizeof(polygon_setup) * cap.polygons];
+  alignas(polygon_setup) unsigned char setups[sizeof(polygon_setup) * cap.setups];
+  alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
+  std::uint32_t free_slots[cap.setups];
   std::uint32_t bin_entries[cap.bin_entries];
   std::uint32_t bin_starts[cap.bands + 1];
   std::uint16_t depth[cap.band_pixels];
@@ -115,22 +130,24 @@ struct frame_work {
     return {reinterpret_cast<transformed_vertex*>(vertices), cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
-            reinterpret_cast<polygon_setup*>(setups), bin_entries, cap.bin_entries, bin_starts, cap.bands};
+            reinterpret_cast<polygon_setup*>(setups), cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
+            bin_entries, cap.bin_entries, bin_starts, cap.bands};
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };
 
-// Renders animation frame `frame`: build_frame (vertex stage, set-up, bins),
+// Renders animation frame `frame`: build_frame (vertex stage, bins),
 // then each band top to bottom into `buffer`, calling flush(const
 // band_view&) after each; flush returns false to end the frame there (the
 // bands below are then not drawn). `memory` and `buffer` must be sized for
 // the scene (capacity(limits_of(sc, buffer.lines))); the stages never write
 // past them and count in `stats.dropped` what did not fit. Returns the
-// frame's geometry (the polygons the vertex stage emitted).
+// frame's geometry (the polygons the vertex stage emitted, the passes of
+// bands the pool could not hold at once).
 template <features F, class Flush>
 frame_geometry render_frame(const scene& sc, std::uint64_t frame, frame_memory& memory, const band_buffer& buffer,
                             Flush&& flush, frame_stats& stats) {
-  const frame_geometry geo = build_frame<F>(sc, frame, memory, buffer.lines, stats);
+  frame_geometry geo = build_frame<F>(sc, frame, memory, buffer.lines, stats);
   const std::int32_t height = sc.out.height;
   const auto band_lines = static_cast<std::int32_t>(geo.band_lines);
   for (std::uint32_t b = 0; b < geo.band_count; ++b) {

@@ -1,8 +1,10 @@
-// One frame, stage by stage: transform -> clip -> set-up -> bins per band ->
-// spans -> shade -> pack. build_frame runs the vertex stage, sets up each
-// polygon once (setup.hpp) and bins the polygons; render_band fills one band
-// of rows, stepping the stored set-ups (raster.hpp). Everything lives in caller
-// memory; nothing allocates.
+// One frame, stage by stage: transform -> clip -> bins by first band ->
+// set-up -> spans -> shade -> pack. build_frame runs the vertex stage and
+// bins each polygon under the band of its first row; render_band keeps the
+// active list (the polygons crossing its band): it sets up a polygon once
+// (setup.hpp) when its first band comes up, steps the stored set-ups
+// (raster.hpp), and retires a polygon after its last row. Everything lives in
+// caller memory; nothing allocates.
 #pragma once
 
 #include <cstdint>
@@ -292,7 +294,48 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
 
 }  // namespace detail
 
+namespace detail {
+
+// The bands polygon r touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
+inline void band_range(const polygon_record& r, const frame_geometry& geo, std::int32_t height, std::int64_t& b0,
+                       std::int64_t& b1) {
+  // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
+  // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
+  auto band_of = [&geo](std::int64_t row) { return static_cast<std::int64_t>((static_cast<std::uint64_t>(row) * geo.band_m) >> 32); };
+  const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
+  const std::int64_t hi = r.row_max >= height ? height - 1 : r.row_max;
+  b0 = band_of(lo);
+  b1 = hi < lo ? b0 - 1 : band_of(hi);
+  if (b1 >= geo.band_count) b1 = static_cast<std::int64_t>(geo.band_count) - 1;
+}
+
+// Draw order, the tie rule of the depth test: front faces before back faces,
+// each in emission order (objects in scene order, faces in mesh order, then
+// screen polygons). A tie keeps what was drawn first, so a front face wins it
+// against a back face. A frame without back faces (single-sided objects)
+// takes one pass. draw_key is the polygon's place in that order.
+template <features F, class Visit>
+inline void in_draw_order(const frame_memory& mem, const frame_geometry& geo, Visit&& visit) {
+  if (!F.two_sided || geo.back_faces == 0) {
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);
+    return;
+  }
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
+    if (!mem.polygons[i].back_face) visit(i);
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
+    if (mem.polygons[i].back_face) visit(i);
+}
+template <features F>
+constexpr std::uint32_t draw_key(const frame_memory& mem, const frame_geometry& geo, std::uint32_t i) {
+  return F.two_sided && mem.polygons[i].back_face ? geo.polygon_count + i : i;
+}
+
+}  // namespace detail
+
 // Vertex stage and binning for one frame. band_lines 0 means the whole frame.
+// Set-up waits for the band of a polygon's first row (render_band): the bins
+// are the classic scan-line algorithm's edge table, each polygon once, under
+// the band its first row lies in, in draw order.
 template <features F>
 inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_memory& mem, std::uint32_t band_lines,
                                   frame_stats& stats) {
@@ -300,87 +343,103 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   const auto height = static_cast<std::uint32_t>(sc.out.height);
   geo.band_lines = band_lines == 0 || band_lines > height ? height : band_lines;
   geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
+  // ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider
+  geo.band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
   detail::emitter em{&mem, &geo, &stats};
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) detail::emit_object<F>(sc, oi, frame, mem, em);
   if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
 
-  // set-up, once per polygon per frame (not per band) for the polygons that reach the frame's rows
-  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    const polygon_record& r = mem.polygons[i];
-    if (r.row_max < 0 || r.row_min >= static_cast<std::int32_t>(height)) mem.setups[i].k = kernel::none;
-    else setup_polygon<F>(mem.setups[i], r, sc, mem.screen_vertices);
-  }
-
-  // bins per band: counting sort of polygon indices by the bands they touch
   if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
-  // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
-  // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
-  // (ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider)
-  const std::uint64_t band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
-  auto band_of = [band_m](std::int64_t row) { return static_cast<std::int64_t>((static_cast<std::uint64_t>(row) * band_m) >> 32); };
-  auto band_range = [&](const polygon_record& r, std::int64_t& b0, std::int64_t& b1) {
-    std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
-    std::int64_t hi = r.row_max >= static_cast<std::int32_t>(height) ? height - 1 : r.row_max;
-    b0 = band_of(lo);
-    b1 = hi < lo ? b0 - 1 : band_of(hi);
-    if (b1 >= geo.band_count) b1 = geo.band_count - 1;
-  };
-  // Draw order, the tie rule of the depth test: front faces before back
-  // faces, each in emission order (objects in scene order, faces in mesh
-  // order, then screen polygons). A tie keeps what was drawn first, so a
-  // front face wins it against a back face. A frame without back faces
-  // (single-sided objects) takes one pass.
-  auto in_order = [&](auto&& visit) SCANSHADE_HOT_LAMBDA {
-    if (!F.two_sided || geo.back_faces == 0) {
-      for (std::uint32_t i = 0; i < geo.polygon_count; ++i) visit(i);
-      return;
-    }
-    for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-      if (!mem.polygons[i].back_face) visit(i);
-    for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-      if (mem.polygons[i].back_face) visit(i);
-  };
-  if (geo.band_count == 1 && geo.polygon_count <= mem.bin_entry_capacity) {
-    // one band: the polygons that reach the frame's rows, in order
-    std::uint32_t k = 0;
-    in_order([&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
-      std::int64_t b0, b1;
-      band_range(mem.polygons[i], b0, b1);
-      if (b0 <= b1) mem.bin_entries[k++] = i;
-    });
-    starts[0] = 0;
-    starts[1] = k;
-    return geo;
-  }
-  std::uint64_t total = 0;
-  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    std::int64_t b0, b1;
-    band_range(mem.polygons[i], b0, b1);
-    for (std::int64_t b = b0; b <= b1; ++b) { ++starts[b + 1]; ++total; }
-  }
-  if (total > mem.bin_entry_capacity) {
-    // cannot bin: keep nothing rather than write past the caller's memory
+  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0) {
+    // cannot bin or set up: keep nothing rather than write past the caller's memory
     stats.dropped += geo.polygon_count;
     geo.polygon_count = 0;
-    for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
     return geo;
   }
-  for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
-  in_order([&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
+  const auto h = static_cast<std::int32_t>(height);
+  // counting sort of the polygons that reach the frame's rows by their first band
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     std::int64_t b0, b1;
-    band_range(mem.polygons[i], b0, b1);
-    for (std::int64_t b = b0; b <= b1; ++b) mem.bin_entries[starts[b]++] = i;
+    detail::band_range(mem.polygons[i], geo, h, b0, b1);
+    if (b0 <= b1) ++starts[b0 + 1];
+  }
+  for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
+  detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
+    std::int64_t b0, b1;
+    detail::band_range(mem.polygons[i], geo, h, b0, b1);
+    if (b0 <= b1) mem.bin_entries[starts[b0]++] = i;
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
   starts[0] = 0;
+  // an empty active list for band 0, every pool slot free
+  geo.next_band = 0;
+  geo.active_count = 0;
+  geo.free_count = mem.setup_capacity;
+  for (std::uint32_t k = 0; k < mem.setup_capacity; ++k) mem.free_slots[k] = mem.setup_capacity - 1 - k;
   return geo;
 }
 
-// Clears a band to the background and draws the polygons binned to it.
+namespace detail {
+
 template <features F>
-inline void render_band(const scene& sc, frame_memory& mem, const frame_geometry& geo, std::uint32_t band,
+inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
+                                      std::uint32_t n, frame_stats& stats) {
+  for (std::uint32_t e = 0; e < n; ++e) {
+    polygon_record& pr = mem.polygons[list[e].polygon];
+    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[list[e].slot], mem.screen_vertices);
+    if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
+  }
+}
+
+// Every polygon crossing `band`, in draw order, set up afresh: into the pool
+// as the active list when they fit, else in passes of a full pool each (the
+// band's depth buffer keeps what earlier passes drew, so the pixels are those
+// of one pass), leaving the list to be built anew at the next band. A fresh
+// set-up drawn from a later band covers the same pixels with the same values
+// as one stepped down from its first row (setup.hpp).
+template <features F>
+inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memory& mem, frame_geometry& geo,
+                         std::uint32_t band, frame_stats& stats) {
+  const std::uint32_t pool = mem.setup_capacity;
+  std::uint32_t n = 0, total = 0;
+  bool split = false;
+  in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
+    std::int64_t b0, b1;
+    band_range(mem.polygons[i], geo, sc.out.height, b0, b1);
+    if (b0 > band || b1 < band) return;
+    if (n == pool) {  // the pool is full: draw this pass, start the next
+      draw_active<F>(ctx, mem, mem.active, n, stats);
+      ++geo.passes;
+      split = true;
+      n = 0;
+    }
+    setup_polygon<F>(mem.setups[n], mem.polygons[i], sc, mem.screen_vertices);
+    mem.active[n] = {i, n};
+    ++n;
+    ++total;
+  });
+  draw_active<F>(ctx, mem, mem.active, n, stats);
+  if (total > geo.most_active) geo.most_active = total;
+  if (split) {
+    geo.next_band = geo.band_count;  // no list to continue
+    geo.active_count = 0;
+    return;
+  }
+  geo.active_count = n;
+  geo.free_count = pool - n;
+  for (std::uint32_t k = 0; k < geo.free_count; ++k) mem.free_slots[k] = pool - 1 - k;
+  geo.next_band = band + 1;
+}
+
+}  // namespace detail
+
+// Clears a band to the background and draws the polygons crossing it, in
+// draw order: the active list of the band above, less the polygons whose last
+// row was above this band, plus those whose first row is in it, set up now.
+template <features F>
+inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo, std::uint32_t band,
                         const band_target& target, frame_stats& stats) {
   const std::uint16_t bg565 = target_order<F>(pack_rgb565(sc.out.background[0], sc.out.background[1], sc.out.background[2]));
   for (int row = 0; row < target.lines; ++row) {
@@ -397,14 +456,46 @@ inline void render_band(const scene& sc, frame_memory& mem, const frame_geometry
       for (int x = 0; x < target.width; ++x) z[x] = 0xffff;
     }
   }
-  if (band >= geo.band_count) return;
+  if (band >= geo.band_count || geo.polygon_count == 0) return;
   const raster_context ctx{&sc, target, &stats};
-  for (std::uint32_t e = mem.bin_starts[band]; e < mem.bin_starts[band + 1]; ++e) {
-    const std::uint32_t i = mem.bin_entries[e];
-    polygon_record& pr = mem.polygons[i];
-    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[i], mem.screen_vertices);
-    if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
+  if (band != geo.next_band) {
+    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats);
+    return;
   }
+  // retire the polygons whose last row lies above this band
+  active_polygon* list = mem.active;
+  std::uint32_t kept = 0;
+  for (std::uint32_t e = 0; e < geo.active_count; ++e) {
+    std::int64_t b0, b1;
+    detail::band_range(mem.polygons[list[e].polygon], geo, sc.out.height, b0, b1);
+    if (b1 >= band) list[kept++] = list[e];
+    else mem.free_slots[geo.free_count++] = list[e].slot;
+  }
+  const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
+  if (fresh > geo.free_count) {  // more than the pool holds cross this band
+    geo.active_count = kept;
+    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats);
+    return;
+  }
+  // set up the band's new polygons and merge them into the list, both in draw
+  // order, from the back (the list has room for all)
+  const std::uint32_t* entering = mem.bin_entries + first;
+  std::uint32_t i = kept, j = fresh, w = kept + fresh;
+  while (j > 0) {
+    const std::uint32_t p = entering[j - 1];
+    if (i > 0 && detail::draw_key<F>(mem, geo, list[i - 1].polygon) > detail::draw_key<F>(mem, geo, p)) {
+      list[--w] = list[--i];
+      continue;
+    }
+    const std::uint32_t slot = mem.free_slots[--geo.free_count];
+    setup_polygon<F>(mem.setups[slot], mem.polygons[p], sc, mem.screen_vertices);
+    list[--w] = {p, slot};
+    --j;
+  }
+  geo.active_count = kept + fresh;
+  geo.next_band = band + 1;
+  if (geo.active_count > geo.most_active) geo.most_active = geo.active_count;
+  detail::draw_active<F>(ctx, mem, list, geo.active_count, stats);
 }
 
 }  // namespace scanshade::core

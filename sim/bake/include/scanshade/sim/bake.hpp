@@ -17,7 +17,8 @@ struct bake_options {
 
 // The header's text: the scene's arrays (constexpr, so they land in
 // .rodata), `features` (quantised_scene::needed_features, as the host
-// facade derives it) and the frame-memory capacity (quantised_scene::capacity).
+// facade derives it) and the scene's limits (`limits(band_lines)`, which
+// core::capacity turns into the frame memory's sizes).
 std::string bake_header(const quantised_scene& q, const bake_options& options);
 
 }  // namespace scanshade::sim

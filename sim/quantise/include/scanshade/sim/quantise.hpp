@@ -14,18 +14,6 @@
 
 namespace scanshade::sim {
 
-// The per-frame work memory a scene needs (element counts of the
-// core::frame_memory arrays), one derivation for every user: the host facade
-// (frame_renderer) and the bake step's constants for a board's static arrays.
-struct frame_capacity {
-  std::uint32_t vertices = 1;         // transformed_vertex: the largest mesh's vertex count (at least 1)
-  std::uint32_t screen_vertices = 0;  // screen_vertex: every face's vertices plus clipping room
-  std::uint32_t polygons = 1;         // polygon_record and polygon_setup: faces and screen polygons (at least 1)
-  // bands of band_lines rows (0: the whole frame) in a frame of `height` rows
-  static std::uint32_t bands(int height, int band_lines);
-  std::uint32_t bin_entries(std::uint32_t bands) const { return polygons * bands; }
-};
-
 struct quantise_options {
   std::uint32_t specular_table_entries = 1024;
   double phong_tolerance = -1.0;  // fast Phong tolerance (LSB): < 0 the scene's [render] phong_tolerance
@@ -44,7 +32,6 @@ class quantised_scene {
   std::uint32_t max_mesh_vertices() const;
   std::uint32_t total_face_vertices() const;  // sum over faces and polygons of their vertex counts
   std::uint32_t total_polygons() const;
-  frame_capacity capacity() const;
 
  private:
   void link();
