@@ -70,8 +70,9 @@ struct transformed_vertex {
 // A polygon in the active list: crossing the band being drawn, set up in
 // pool slot `slot` of frame_memory::setups.
 struct active_polygon {
-  std::uint32_t polygon;  // index into frame_memory::polygons
-  std::uint32_t slot;     // index into frame_memory::setups
+  std::uint32_t polygon;    // index into frame_memory::polygons
+  std::uint32_t slot;       // index into frame_memory::setups
+  std::uint32_t last_band;  // the band of its last row: retired before the band below
 };
 
 struct frame_memory {
@@ -84,7 +85,7 @@ struct frame_memory {
   polygon_setup* setups;               // the active pool: set-ups of the polygons crossing the current band
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
   active_polygon* active;              // the active list, in draw order
-  std::uint32_t* free_slots;           // pool slots not in the active list (a stack)
+  std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
   std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table)
   std::uint32_t bin_entry_capacity;    // at least the polygon count
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
@@ -115,7 +116,8 @@ struct frame_geometry {
   // it, any other band (or after a band that needed more than the pool) builds it anew
   std::uint32_t next_band = 0;
   std::uint32_t active_count = 0;
-  std::uint32_t free_count = 0;
+  std::uint32_t free_count = 0;  // slots on the free_slots stack
+  std::uint32_t fresh_slots = 0; // slots [fresh_slots, pool) never used this frame (not on the stack)
   std::uint32_t passes = 0;      // extra passes over the pool (bands crossed by more polygons than it holds)
   std::uint32_t most_active = 0; // the most polygons crossing one band drawn: the pool that needs no extra pass
 };

@@ -359,6 +359,21 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     return geo;
   }
   const auto h = static_cast<std::int32_t>(height);
+  // an empty active list for band 0, every pool slot free
+  geo.next_band = 0;
+  geo.active_count = 0;
+  geo.free_count = 0;
+  geo.fresh_slots = 0;
+  if (geo.band_count == 1) {
+    // one band: the polygons that reach the frame's rows, in order
+    std::uint32_t k = 0;
+    detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
+      const polygon_record& r = mem.polygons[i];
+      if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) mem.bin_entries[k++] = i;
+    });
+    starts[1] = k;
+    return geo;
+  }
   // counting sort of the polygons that reach the frame's rows by their first band
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     std::int64_t b0, b1;
@@ -373,11 +388,6 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
   starts[0] = 0;
-  // an empty active list for band 0, every pool slot free
-  geo.next_band = 0;
-  geo.active_count = 0;
-  geo.free_count = mem.setup_capacity;
-  for (std::uint32_t k = 0; k < mem.setup_capacity; ++k) mem.free_slots[k] = mem.setup_capacity - 1 - k;
   return geo;
 }
 
@@ -400,7 +410,7 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
 // set-up drawn from a later band covers the same pixels with the same values
 // as one stepped down from its first row (setup.hpp).
 template <features F>
-inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memory& mem, frame_geometry& geo,
+[[gnu::noinline]] inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memory& mem, frame_geometry& geo,
                          std::uint32_t band, frame_stats& stats) {
   const std::uint32_t pool = mem.setup_capacity;
   std::uint32_t n = 0, total = 0;
@@ -416,7 +426,7 @@ inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memor
       n = 0;
     }
     setup_polygon<F>(mem.setups[n], mem.polygons[i], sc, mem.screen_vertices);
-    mem.active[n] = {i, n};
+    mem.active[n] = {i, n, static_cast<std::uint32_t>(b1)};
     ++n;
     ++total;
   });
@@ -428,8 +438,8 @@ inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memor
     return;
   }
   geo.active_count = n;
-  geo.free_count = pool - n;
-  for (std::uint32_t k = 0; k < geo.free_count; ++k) mem.free_slots[k] = pool - 1 - k;
+  geo.free_count = 0;
+  geo.fresh_slots = n;
   geo.next_band = band + 1;
 }
 
@@ -466,13 +476,11 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   active_polygon* list = mem.active;
   std::uint32_t kept = 0;
   for (std::uint32_t e = 0; e < geo.active_count; ++e) {
-    std::int64_t b0, b1;
-    detail::band_range(mem.polygons[list[e].polygon], geo, sc.out.height, b0, b1);
-    if (b1 >= band) list[kept++] = list[e];
+    if (list[e].last_band >= band) list[kept++] = list[e];
     else mem.free_slots[geo.free_count++] = list[e].slot;
   }
   const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
-  if (fresh > geo.free_count) {  // more than the pool holds cross this band
+  if (fresh > geo.free_count + (mem.setup_capacity - geo.fresh_slots)) {  // more than the pool holds cross this band
     geo.active_count = kept;
     detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats);
     return;
@@ -487,9 +495,12 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
       list[--w] = list[--i];
       continue;
     }
-    const std::uint32_t slot = mem.free_slots[--geo.free_count];
-    setup_polygon<F>(mem.setups[slot], mem.polygons[p], sc, mem.screen_vertices);
-    list[--w] = {p, slot};
+    const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
+    const polygon_record& r = mem.polygons[p];
+    setup_polygon<F>(mem.setups[slot], r, sc, mem.screen_vertices);
+    std::int64_t b0, b1;
+    detail::band_range(r, geo, sc.out.height, b0, b1);
+    list[--w] = {p, slot, static_cast<std::uint32_t>(b1)};
     --j;
   }
   geo.active_count = kept + fresh;
