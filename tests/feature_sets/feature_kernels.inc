@@ -12,6 +12,6 @@
 namespace scanshade::core {
 template frame_geometry build_frame<feature_sets::SCANSHADE_KERNEL_SET>(const scene&, std::uint64_t, frame_memory&,
                                                                          std::uint32_t, frame_stats&);
-template void render_band<feature_sets::SCANSHADE_KERNEL_SET>(const scene&, frame_memory&, const frame_geometry&,
+template void render_band<feature_sets::SCANSHADE_KERNEL_SET>(const scene&, frame_memory&, frame_geometry&,
                                                                std::uint32_t, const band_target&, frame_stats&);
 }  // namespace scanshade::core
