@@ -1,43 +1,51 @@
-// Fast Phong (after Bishop and Weimer, "Fast Phong Shading", SIGGRAPH 1986):
-// per triangle, a second-order Taylor expansion in screen x and y of each
-// light's diffuse term N.L and specular term S (N.H, or R.V) about a pixel
-// near the centroid, evaluated by forward differences: per pixel two
-// additions per colour channel (ambient plus every light's diffuse, summed
-// into one quadratic per channel), two per specular light, a table look-up
-// and one multiply per channel for the specular power. No per-pixel
-// division, no 1/sqrt.
+// Fast Phong: per span segment, a quadratic in screen x through the exact
+// values of the diffuse sum and of each light's specular term S (N.H, or
+// R.V) at the segment's two ends and its middle, evaluated by forward
+// differences (after Bishop and Weimer, "Fast Phong Shading", SIGGRAPH 1986,
+// who expand in a Taylor series per triangle instead). Per pixel: two vector
+// additions (the three channels and the first light's S, stepped together),
+// two more per further specular light, a table look-up and three multiplies
+// for the specular power. Per segment: two normal evaluations (a 1/sqrt
+// each; three on a span's first segment) and one division. No per-pixel
+// division, no per-pixel 1/sqrt.
 //
 // Error bound (set-up, per triangle, integers only). The normals interpolated
-// over the triangle, scaled by k0 = 1/|n0| (n0 the normal at the expansion
-// pixel), lie on one affine plane of normal space, inside the ball of radius
-// R = max_i |k0 N_i - n0'| about the unit n0'. phi(n) = n.V/|n| along a unit-
-// speed line in that plane has (r = |n|, c = n.u/r, beta = |u.V| <= |V x k|)
+// over the triangle, scaled by k0 = 1/|n0| (n0 the normal at the pixel
+// nearest the centroid), lie on one affine plane of normal space, inside the
+// ball of radius R = max_i |k0 N_i - n0'| about the unit n0'. phi(n) =
+// n.V/|n| along a unit-speed line in that plane has (r = |n|, c = n.u/r,
+// beta = |u.V| <= |V x k|)
 //
 //   phi''' = r^-3 [phi (9c - 15c^3) + 3 beta (3c^2 - 1)]
 //
-// and r >= h = |n0'.k| (k the plane's unit normal), |c| <= (c0 + s)/h at
-// distance s from n0' (c0 = |n0' x k|). The Taylor remainder along the ray,
-// int_0^R phi'''(s) (R - s)^2 / 2 ds, is then at most
+// with r >= h = |n0'.k| (k the plane's unit normal) and |c| <= (c0 + R)/h
+// (c0 = |n0' x k|): bounds_of gives bounds of |phi'|, |phi''|, |phi'''| on
+// the ball. R.V = 2 (N.L)(N.V) - L.V is a product: its third derivative is
+// bounded with the first three of both factors (Leibniz). A quadratic through
+// a function's values at 0, w/2 and w differs from it inside [0, w] by at most
 //
-//   dX <= [9 (c0 R^3/6 + R^4/24) / h + beta f2 R^3 / 2] / h^3,  f2 = 1 (c <= 0.8) else 2.
+//   sup |f'''| / 6 * max |t (t - w/2) (t - w)| = sup |f'''| w^3 / (72 sqrt 3),
 //
-// R.V = 2 (N.L)(N.V) - L.V is a product: its remainder is bounded with the
-// first three derivative bounds of both factors (Leibniz). N.L has the sign
-// of the linearly interpolated n.L, so its sign over the triangle is read at
-// the vertices: a light whose N.L changes sign on the triangle (the gate of
-// the specular term) sends it to the exact path; one dark everywhere
-// contributes nothing. The
-// specular power is the material's table: its slope at the top of the
-// triangle's S range (the table is convex, so that is its largest) times dS
-// bounds the specular error. With the fixed-point margin (the coefficients'
-// rounding, 2^-48 per term, times the squared extent) the bound per channel,
+// w the segment's length along the line: |a'| per pixel, a' the scaled
+// normal's step along a row. The specular power is the material's table: its
+// slope at the top of the triangle's S range (the table is convex, so that
+// is its largest) times the error of S bounds the specular error. Per
+// channel the bound is E0 + C L^3, L = |a'| w,
 //
-//   sum_l kd Od Il dX_l + ks 255 Il slope_l dS_l,
+//   C = (sum_l kd Od Il X'''_l + ks 255 Il slope_l S'''_l) / (72 sqrt 3),
 //
-// must stay inside the budget, the tolerance less 0.5 LSB (the final
-// rounding) and 0.05 LSB (the exact path's own error: the table, 1/sqrt):
-// then the fast triangle is within the tolerance of per-pixel Phong in
-// double precision. Otherwise the triangle takes the exact path.
+// E0 the node values' own error (their 1/sqrt and dot products, 2^-27 of each
+// weight, times 5/4, the interpolation's Lebesgue constant: 2^-25 taken) and
+// the coefficients' rounding. Set-up solves E0 + C L^3 <= the tolerance less
+// 0.5 LSB (the final rounding) and 0.05 LSB (the exact path's own error: the
+// table, 1/sqrt) for the longest segment in pixels; every span is cut into
+// segments no longer, so the tolerance holds at every pixel against
+// per-pixel Phong in double precision. N.L has the sign of the linearly
+// interpolated n.L, so its sign over the triangle is read at the vertices: a
+// light whose N.L changes sign on the triangle (the gate of the specular
+// term) sends it to the exact path; one dark everywhere contributes nothing.
+// A triangle whose longest segment would be shorter than 2 pixels takes the
+// exact path too.
 #pragma once
 
 #include <cstdint>
@@ -54,93 +62,58 @@ namespace scanshade::core {
 
 inline constexpr int fast_plane_extra_bits = 16;  // the planes' bits below their attribute's format (setup.hpp: edge_extra_bits)
 
-inline constexpr int fast_phong_bits = 48;        // fraction bits of the expansions of N.L and S
-inline constexpr int fast_phong_lsb_bits = 40;    // fraction bits of the per-channel intensity expansions (LSB)
-inline constexpr std::uint32_t fast_phong_max_specular = 2;  // specular lights on the fast path
+inline constexpr std::uint32_t fast_phong_max_lights = 4;    // lit lights on the fast path
+inline constexpr std::uint32_t fast_phong_max_specular = 2;  // of them with a specular term
+inline constexpr int fast_node_bits = 24;                    // the channels at the nodes: Q24 LSB
+inline constexpr int fast_step_bits = 16;                    // the forward differences' bits below the nodes' format
+inline constexpr std::int32_t fast_phong_max_segment = 4096; // pixels
 // What the tolerance must leave for the final rounding (0.5) and the exact
 // path's own error (table and 1/sqrt, below 0.05 at any shininess), Q16 LSB.
 inline constexpr std::int64_t fast_phong_margin_q16 = (std::int64_t{55} << 16) / 100;
 
-// c0 + cs s + ct t + css s^2 + cst s t + ctt t^2 about pixel (xc, yc).
-struct quad_poly {
-  std::int64_t c0, cs, ct, css, cst, ctt;
+struct fast_phong_light {
+  std::int32_t l[3];          // towards the light, Q30 (plain arrays: polygon_setup is a union of trivial types)
+  std::int32_t h[3];          // the half vector (Blinn), Q30
+  std::int32_t diffuse[3];    // kd Od Il_c, Q16 LSB
 };
 
 struct fast_phong_terms {
-  std::int32_t xc, yc;
-  std::uint8_t specular_lights;
-  quad_poly channel[3];                            // ambient + diffuse, Q40 LSB
-  quad_poly s[fast_phong_max_specular];            // S, Q48
-  std::int32_t weight[fast_phong_max_specular][3]; // ks 255 Il_c, Q16 LSB
+  std::int64_t ambient[3];    // Q24 LSB
+  std::uint8_t lights;        // lit lights (the first `specular` of them with a specular term)
+  std::uint8_t specular;
+  bool blinn;
+  std::int8_t sign;           // -1: a back face (normals flipped)
+  std::int32_t view_l[fast_phong_max_specular];  // L.V, Q30 (R.V)
+  std::int32_t weight[fast_phong_max_specular][3];  // ks 255 Il_c, Q16 LSB
+  std::int32_t max_segment;   // pixels: the longest segment the bound allows
+  fast_phong_light light[fast_phong_max_lights];
   const specular_table* table;
-  std::int64_t bound_q16;                          // the bound used (for tests)
+  std::int64_t bound_q16;     // the bound at max_segment (for tests)
 };
 
 namespace detail {
 
-constexpr std::int64_t m48(std::int64_t a, std::int64_t b) { return mul_shift_round(a, b, fast_phong_bits); }
 constexpr std::int64_t m30(std::int64_t a, std::int64_t b) { return mul_shift_round(a, b, 30); }
 constexpr std::int64_t abs64(std::int64_t v) { return v < 0 ? -v : v; }
 
-// A vector with 48 fraction bits.
-struct v48 {
-  std::int64_t x, y, z;
-};
-constexpr std::int64_t dot48(const v48& a, const v48& b) { return m48(a.x, b.x) + m48(a.y, b.y) + m48(a.z, b.z); }
-
-// The expansion of phi = n.V/|n| (n = n0' + a' s + b' t, |n0'| = 1), Q48.
-struct expansion_frame {
-  v48 n0, a, b;
-  std::int64_t us, ut, qss, qst, qtt;  // n0.a, n0.b, a.a, a.b, b.b
-};
-
-constexpr quad_poly expand_unit_dot(const expansion_frame& f, const v48& v) {
-  const std::int64_t l0 = dot48(f.n0, v), ls = dot48(f.a, v), lt = dot48(f.b, v);
-  const std::int64_t wss = -f.qss / 2 + 3 * m48(f.us, f.us) / 2;
-  const std::int64_t wst = -f.qst + 3 * m48(f.us, f.ut);
-  const std::int64_t wtt = -f.qtt / 2 + 3 * m48(f.ut, f.ut) / 2;
-  return {l0,
-          ls - m48(l0, f.us),
-          lt - m48(l0, f.ut),
-          m48(l0, wss) - m48(ls, f.us),
-          m48(l0, wst) - m48(ls, f.ut) - m48(lt, f.us),
-          m48(l0, wtt) - m48(lt, f.ut)};
-}
-
-// The second-order part of the product of two expansions.
-constexpr quad_poly product_truncated(const quad_poly& x, const quad_poly& z) {
-  return {m48(x.c0, z.c0),
-          m48(x.c0, z.cs) + m48(x.cs, z.c0),
-          m48(x.c0, z.ct) + m48(x.ct, z.c0),
-          m48(x.c0, z.css) + m48(x.cs, z.cs) + m48(x.css, z.c0),
-          m48(x.c0, z.cst) + m48(x.cs, z.ct) + m48(x.ct, z.cs) + m48(x.cst, z.c0),
-          m48(x.c0, z.ctt) + m48(x.ct, z.ct) + m48(x.ctt, z.c0)};
-}
-
 // Derivative bounds of phi = n.V/|n| along unit-speed lines of the plane
-// (Q30): d1, d2, d3, and the remainder bound dr of its expansion.
+// (Q30): d1, d2, d3.
 struct dot_bounds {
-  std::int64_t d1, d2, d3, rem;
+  std::int64_t d1, d2, d3;
 };
 
-// beta: |V x k|; c0, R as above, ih = 1/h, r3 = R^3 (Q30).
-constexpr dot_bounds bounds_of(std::int64_t beta, std::int64_t c0, std::int64_t r, std::int64_t ih, std::int64_t r3) {
+// beta: |V x k|; c0, R as above, ih = 1/h (Q30).
+constexpr dot_bounds bounds_of(std::int64_t beta, std::int64_t c0, std::int64_t r, std::int64_t ih) {
   constexpr std::int64_t one = q30_one;
   const std::int64_t ih2 = m30(ih, ih), ih3 = m30(ih2, ih);
   std::int64_t cm = m30(c0 + r, ih);
   if (cm > one) cm = one;
   const std::int64_t f2 = cm <= (one / 5) * 4 ? one : 2 * one;
   dot_bounds d{};
-  d.d1 = m30(beta + cm, ih);
-  d.d2 = m30(f2 + 2 * m30(beta, cm), ih2);
-  d.d3 = m30(9 * cm + 3 * m30(beta, f2), ih3);
-  const std::int64_t ray = m30(9 * (c0 * 4 + r) / 24, m30(r3, ih)) + m30(m30(beta, f2), r3) / 2;
-  d.rem = m30(ray, ih3) + 1;
+  d.d1 = m30(beta + cm, ih) + 1;
+  d.d2 = m30(f2 + 2 * m30(beta, cm), ih2) + 1;
+  d.d3 = m30(9 * cm + 3 * m30(beta, f2), ih3) + 1;
   return d;
-}
-
-constexpr std::int64_t poly_at(const quad_poly& p, std::int64_t s, std::int64_t t) {
-  return p.c0 + s * (p.cs + p.css * s + p.cst * t) + t * (p.ct + p.ctt * t);
 }
 
 // The table's slope (Q30 per unit of S) in the segment holding S (Q30).
@@ -157,11 +130,23 @@ constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) 
   return static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(x * x + y * y + z * z)));
 }
 
+// The largest L (Q30) with L^3 <= t (Q30), by bisection.
+constexpr std::int64_t cube_root_floor_q30(std::int64_t t) {
+  std::int64_t lo = 0, hi = std::int64_t{1} << 32;
+  while (hi - lo > 1) {
+    const std::int64_t mid = (lo + hi) / 2;
+    const std::int64_t c = mul_shift_round(mul_shift_round(mid, mid, 30) + 1, mid, 30) + 1;  // rounded up
+    if (c <= t) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
 }  // namespace detail
 
 // Tries the fast path for a Phong triangle set up for the exact one: its
 // planes c, gx, gy (attributes 0 depth, 1..3 normal) and vertices (any
-// order). Fills `out` and returns true when the bound holds.
+// order). Fills `out` and returns true when the bound allows segments of 2
+// pixels or more.
 template <features F>
 inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, const std::int64_t* pgx, const std::int64_t* pgy,
                              const polygon_record& pr, const scene& sc, const screen_vertex& va, const screen_vertex& vb,
@@ -179,42 +164,24 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const material& mat = sc.materials[pr.material];
   const std::int64_t sign = pr.back_face ? -1 : 1;
 
-  // the expansion pixel: the one whose centre is nearest the centroid
+  // the normal at the pixel whose centre is nearest the centroid (Q46 planes -> Q30), its length
   const std::int64_t xc = div_floor(std::int64_t{va.x} + vb.x + vc.x, 3 * subpixel_one);
   const std::int64_t yc = div_floor(std::int64_t{va.y} + vb.y + vc.y, 3 * subpixel_one);
-  std::int64_t ext = 1;
-  const screen_vertex* const corners[3] = {&va, &vb, &vc};
-  for (const screen_vertex* v : corners) {
-    const std::int64_t dx = abs64(div_floor(v->x, subpixel_one) - xc) + 1, dy = abs64(div_floor(v->y, subpixel_one) - yc) + 1;
-    ext = dx > ext ? dx : ext;
-    ext = dy > ext ? dy : ext;
-  }
-  // normal at the expansion pixel (Q46 planes -> Q30), its length
-  std::int64_t n0[3], ga[3], gb[3];
+  std::int64_t n0[3];
   for (int k = 0; k < 3; ++k) {
     n0[k] = sign * shift_right_round(pc[1 + k] + pgx[1 + k] * xc + pgy[1 + k] * yc, fast_plane_extra_bits);
-    ga[k] = sign * pgx[1 + k];
-    gb[k] = sign * pgy[1 + k];
-    // gradients below one unit of normal per pixel, times the extent below 2: the expansion's products stay small
-    if (abs64(ga[k]) * ext >= (std::int64_t{1} << 47) || abs64(gb[k]) * ext >= (std::int64_t{1} << 47)) return false;
     if (abs64(n0[k]) > 2 * one) return false;
   }
   const std::int64_t l2 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];  // Q60
   if (l2 < (std::int64_t{1} << 58)) return false;  // |n0| < 1/2: the normals spread too far
   const std::int64_t k0 = rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
-  expansion_frame fr{};
-  fr.n0 = {n0[0] * k0 >> 12, n0[1] * k0 >> 12, n0[2] * k0 >> 12};  // Q48 (|n0 k0| < 2^31)
-  fr.a = {mul_shift_round(ga[0], k0, 28), mul_shift_round(ga[1], k0, 28), mul_shift_round(ga[2], k0, 28)};
-  fr.b = {mul_shift_round(gb[0], k0, 28), mul_shift_round(gb[1], k0, 28), mul_shift_round(gb[2], k0, 28)};
-  fr.us = dot48(fr.n0, fr.a);
-  fr.ut = dot48(fr.n0, fr.b);
-  fr.qss = dot48(fr.a, fr.a);
-  fr.qst = dot48(fr.a, fr.b);
-  fr.qtt = dot48(fr.b, fr.b);
+  const vec3_q30 u0{static_cast<std::int32_t>(m30(n0[0], k0)), static_cast<std::int32_t>(m30(n0[1], k0)),
+                    static_cast<std::int32_t>(m30(n0[2], k0))};
+  // |a'|: the scaled normal's step per pixel along a row (Q46 gradient times k0 -> Q30)
+  const std::int64_t step = vlen_q30(mul_shift_round(pgx[1], k0, 46), mul_shift_round(pgx[2], k0, 46),
+                                     mul_shift_round(pgx[3], k0, 46)) + 1;
 
   // ---- the geometry of the bound (Q30)
-  const vec3_q30 u0{static_cast<std::int32_t>(shift_right_round(fr.n0.x, 18)), static_cast<std::int32_t>(shift_right_round(fr.n0.y, 18)),
-                    static_cast<std::int32_t>(shift_right_round(fr.n0.z, 18))};
   std::int64_t r2 = 0;
   std::int64_t nv[3][3];
   const screen_vertex* vs[3] = {&va, &vb, &vc};
@@ -229,7 +196,6 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   }
   const std::int64_t rr = static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
   if (rr > one / 2) return false;
-  const std::int64_t r3 = m30(m30(rr, rr), rr);
   // the plane's unit normal k (scale-free: the cross product of two edges)
   const std::int64_t e1[3] = {nv[1][0] - nv[0][0], nv[1][1] - nv[0][1], nv[1][2] - nv[0][2]};
   const std::int64_t e2[3] = {nv[2][0] - nv[0][0], nv[2][1] - nv[0][1], nv[2][2] - nv[0][2]};
@@ -258,143 +224,223 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const std::int64_t b = vlen_q30(x, y, z) + (one >> 14);
     return b > one ? one : b;
   };
-  const v48 view48{0, 0, std::int64_t{1} << fast_phong_bits};
   const vec3_q30 view{0, 0, q30_one};
-  const dot_bounds bz = bounds_of(beta_of(view), c0, rr, ih, r3);
-  const std::int64_t fp_margin = (8 * (1 + 2 * ext) * (1 + 2 * ext)) >> 18;  // 2^-48 per unit of s^2 terms, in Q30, rounded up
-  const std::int64_t fixed_margin = (one >> 26) + fp_margin + 1;
+  const dot_bounds bz = bounds_of(beta_of(view), c0, rr, ih);
 
-  // ---- the terms
+  // ---- the terms and the bound's coefficients per channel (Q16 LSB)
   constexpr int channels = F.color ? 3 : 1;
-  quad_poly ch[3]{};
-  constexpr int lsb_down = fast_phong_bits + 16 - fast_phong_lsb_bits;  // Q48 * Q16 -> Q40
-  for (int c = 0; c < channels; ++c) {
-    const std::int64_t amb = mat.ambient[c] > intensity_max_raw ? intensity_max_raw : mat.ambient[c];
-    ch[c].c0 = amb << (fast_phong_lsb_bits - intensity_bits);
+  std::int64_t kc[3] = {0, 0, 0};      // sum of weight times third-derivative bound (Q16 LSB per unit^3)
+  std::int64_t e0[3] = {64, 64, 64};   // the node values' and coefficients' own error (2^-10 LSB of roundings)
+  for (int c = 0; c < 3; ++c) {
+    const std::int64_t amb = mat.ambient[c < channels ? c : 0] > intensity_max_raw ? intensity_max_raw : mat.ambient[c < channels ? c : 0];
+    out.ambient[c] = amb << (fast_node_bits - intensity_bits);
   }
-  std::int64_t err[3] = {8, 8, 8};  // Q16 LSB: the roundings of the sum
-  std::uint32_t ns = 0;
+  std::uint32_t nl = 0;
   const bool spec = F.specular && mat.model != specular_model::none;
+  bool blinn = false;
+  if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
+  else blinn = F.blinn;
   for (std::uint32_t li = 0; li < sc.light_count; ++li) {
     const light& lt = lights[li];
-    const v48 l48{std::int64_t{lt.direction.x} << 18, std::int64_t{lt.direction.y} << 18, std::int64_t{lt.direction.z} << 18};
-    const quad_poly x = expand_unit_dot(fr, l48);
-    const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, ih, r3);
     // N.L has the sign of n.L, linear over the triangle: its extremes are at the vertices
     int lit = 0;
     for (int i = 0; i < 3; ++i) {
       const std::int64_t d = nv[i][0] * lt.direction.x + nv[i][1] * lt.direction.y + nv[i][2] * lt.direction.z;  // Q60
       lit += d > (std::int64_t{1} << 40) ? 1 : (d < -(std::int64_t{1} << 40) ? -1 : 0);
     }
-    if (lit == -3) continue;          // dark on the whole triangle (as the exact path sees it)
-    if (lit != 3) return false;       // the gate N.L > 0 changes inside (or nearly)
-    const std::int64_t dx = bx.rem + fixed_margin;
-    for (int c = 0; c < channels; ++c) {
-      const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[c]} * lt.intensity[c], 16);  // Q16 LSB
-      ch[c].c0 += mul_shift_round(x.c0, w, lsb_down);
-      ch[c].cs += mul_shift_round(x.cs, w, lsb_down);
-      ch[c].ct += mul_shift_round(x.ct, w, lsb_down);
-      ch[c].css += mul_shift_round(x.css, w, lsb_down);
-      ch[c].cst += mul_shift_round(x.cst, w, lsb_down);
-      ch[c].ctt += mul_shift_round(x.ctt, w, lsb_down);
-      err[c] += m30(w, dx) + 1;
+    if (lit == -3) continue;     // dark on the whole triangle (as the exact path sees it)
+    if (lit != 3) return false;  // the gate N.L > 0 changes inside (or nearly)
+    if (nl == fast_phong_max_lights || (spec && nl == fast_phong_max_specular)) return false;
+    fast_phong_light& fl = out.light[nl];
+    fl.l[0] = lt.direction.x; fl.l[1] = lt.direction.y; fl.l[2] = lt.direction.z;
+    fl.h[0] = lt.half_vector.x; fl.h[1] = lt.half_vector.y; fl.h[2] = lt.half_vector.z;
+    const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, ih);
+    for (int c = 0; c < 3; ++c) {
+      const int cc = c < channels ? c : 0;
+      const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[cc]} * lt.intensity[cc], 16);  // Q16 LSB
+      fl.diffuse[c] = static_cast<std::int32_t>(w);
+      kc[c] += m30(w, bx.d3) + 1;
+      e0[c] += (w >> 25) + 1;
     }
-    if (!spec) continue;
-    if (ns == fast_phong_max_specular) return false;
-    quad_poly sp{};
-    std::int64_t ds = 0, s_hi = 0;
-    bool blinn = false;
-    if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
-    else blinn = F.blinn;
-    if (blinn) {
-      const v48 h48{std::int64_t{lt.half_vector.x} << 18, std::int64_t{lt.half_vector.y} << 18, std::int64_t{lt.half_vector.z} << 18};
-      sp = expand_unit_dot(fr, h48);
-      const dot_bounds bh = bounds_of(beta_of(lt.half_vector), c0, rr, ih, r3);
-      ds = bh.rem + fixed_margin;
-      s_hi = shift_right_round(sp.c0, 18) + m30(bh.d1, rr) + ds;
-    } else {
-      // R.V = 2 (N.L)(N.V) - L.V
-      const quad_poly z = expand_unit_dot(fr, view48);
-      quad_poly p = product_truncated(x, z);
-      sp = {2 * p.c0 - (std::int64_t{lt.direction.z} << 18), 2 * p.cs, 2 * p.ct, 2 * p.css, 2 * p.cst, 2 * p.ctt};
-      const std::int64_t d3 = bx.d3 + 3 * m30(bx.d2, bz.d1) + 3 * m30(bx.d1, bz.d2) + bz.d3;
-      ds = 2 * (m30(d3, r3) / 6 + 1) + 3 * fixed_margin;
-      s_hi = shift_right_round(sp.c0, 18) + m30(2 * (bx.d1 + bz.d1), rr) + ds;
+    if (spec) {
+      std::int64_t s0 = 0, s1 = 0, s3 = 0;  // S at n0', bounds of |S'| and |S'''|
+      if (blinn) {
+        const dot_bounds bh = bounds_of(beta_of(lt.half_vector), c0, rr, ih);
+        s0 = dot_q30(u0, lt.half_vector);
+        s1 = bh.d1;
+        s3 = bh.d3;
+      } else {
+        s0 = shift_right_round(2 * std::int64_t{dot_q30(u0, lt.direction)} * u0.z, 30) - lt.direction.z;
+        s1 = 2 * (bx.d1 + bz.d1);
+        s3 = 2 * (bx.d3 + 3 * m30(bx.d2, bz.d1) + 3 * m30(bx.d1, bz.d2) + bz.d3);
+      }
+      const std::int64_t s_hi = s0 + m30(s1, rr) + (one >> 20);
+      const std::int64_t slope = table_slope_q30(mat.table, s_hi);
+      for (int c = 0; c < 3; ++c) {
+        const int cc = c < channels ? c : 0;
+        const std::int64_t w = shift_right_round(std::int64_t{mat.specular} * lt.intensity[cc], 16);  // Q16 LSB
+        out.weight[nl][c] = static_cast<std::int32_t>(w);
+        const std::int64_t ws = m30(w, slope) + 1;  // LSB per unit of S
+        kc[c] += m30(ws, s3) + 1;
+        e0[c] += (ws >> 25) + 1;
+      }
+      out.view_l[nl] = lt.direction.z;
     }
-    const std::int64_t slope = table_slope_q30(mat.table, s_hi);
-    for (int c = 0; c < channels; ++c) {
-      const std::int32_t w = static_cast<std::int32_t>(shift_right_round(std::int64_t{mat.specular} * lt.intensity[c], 16));
-      out.weight[ns][c] = w;
-      err[c] += m30(m30(w, slope), ds) + 1;
-    }
-    out.s[ns++] = sp;
+    ++nl;
   }
+  // the longest segment: E0 + C L^3 within the budget in every channel, C = kc / (72 sqrt 3) (124.7; 124 taken)
+  std::int64_t l3 = std::int64_t{1} << 62;  // L^3, Q30
+  const std::int64_t budget = sc.fast_phong_tolerance_q16 - fast_phong_margin_q16;
+  for (int c = 0; c < 3; ++c) {
+    const std::int64_t room = budget - e0[c];
+    if (room <= 0) return false;
+    const std::int64_t cc = kc[c] / 124 + 1;
+    const std::int64_t t = mul_div_round(room, one, cc);
+    l3 = t < l3 ? t : l3;
+  }
+  const std::int64_t lmax = cube_root_floor_q30(l3);
+  const std::int64_t seg = lmax / step;
+  if (seg < 2) return false;
+  out.max_segment = static_cast<std::int32_t>(seg > fast_phong_max_segment ? fast_phong_max_segment : seg);
   std::int64_t worst = 0;
-  for (int c = 0; c < channels; ++c) worst = err[c] > worst ? err[c] : worst;
-  if (worst > sc.fast_phong_tolerance_q16 - fast_phong_margin_q16) return false;
-  for (int c = 0; c < 3; ++c) out.channel[c] = ch[c < channels ? c : 0];
-  for (std::uint32_t i = 0; i < ns; ++i)
-    for (int c = channels; c < 3; ++c) out.weight[i][c] = out.weight[i][0];
-  out.specular_lights = static_cast<std::uint8_t>(ns);
+  {
+    const std::int64_t len = step * out.max_segment;
+    const std::int64_t len3 = m30(m30(len, len), len);
+    for (int c = 0; c < 3; ++c) {
+      const std::int64_t e = e0[c] + m30(kc[c] / 124 + 1, len3);
+      worst = e > worst ? e : worst;
+    }
+  }
+  out.lights = static_cast<std::uint8_t>(nl);
+  out.specular = static_cast<std::uint8_t>(spec ? nl : 0);
+  out.blinn = blinn;
+  out.sign = static_cast<std::int8_t>(sign);
   out.table = &mat.table;
-  out.xc = static_cast<std::int32_t>(xc);
-  out.yc = static_cast<std::int32_t>(yc);
-  out.bound_q16 = worst;
+  out.bound_q16 = worst + fast_phong_margin_q16;
   return true;
 }
 
 namespace detail {
 
-// One span of a fast Phong triangle: the expansions at the span's first
-// pixel and their first and second differences along the row, exact
-// integers from there on (forward differences of a polynomial with integer
-// coefficients do not drift).
-// Lanes: the three channels and the first specular light's S, stepped
-// together (two vector additions a pixel; SIMD where the target has it).
-typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
+// The channels (Q24 LSB) and each specular light's S (Q30) at one normal
+// (Q30, as interpolated: not unit, not yet flipped for a back face).
+struct fast_node {
+  std::int64_t c[3];
+  std::int64_t s[fast_phong_max_specular];
+};
 
-template <features F, int DepthBits>
-inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
-                                     int xa, int xb, std::int64_t z, std::int64_t dz) {
-  std::uint16_t* zrow = t.depth + row * t.stride;
-  const std::int64_t s0 = xa - q.xc, tt = frame_row - q.yc;
-  const std::uint32_t ns = q.specular_lights;
-  auto first = [&](const quad_poly& p) { return poly_at(p, s0, tt); };
-  auto diff = [&](const quad_poly& p) { return p.cs + p.css * (2 * s0 + 1) + p.cst * tt; };
-  const quad_poly& s_0 = q.s[0];
-  const quad_poly& s_1 = q.s[1];
-  fast_i64x4 v{first(q.channel[0]), first(q.channel[1]), first(q.channel[2]), ns > 0 ? first(s_0) : 0};
-  fast_i64x4 d{diff(q.channel[0]), diff(q.channel[1]), diff(q.channel[2]), ns > 0 ? diff(s_0) : 0};
-  const fast_i64x4 dd{2 * q.channel[0].css, 2 * q.channel[1].css, 2 * q.channel[2].css, ns > 0 ? 2 * s_0.css : 0};
-  // a second specular light, scalar
-  std::int64_t v1 = ns > 1 ? first(s_1) : 0, d1 = ns > 1 ? diff(s_1) : 0;
-  const std::int64_t dd1 = ns > 1 ? 2 * s_1.css : 0;
-  const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
-  const specular_table& table = *q.table;
-  constexpr int down = fast_phong_lsb_bits - intensity_bits;
-  constexpr int sdown = fast_phong_bits - 30;
-  std::uint64_t written = 0;
-  for (int x = xa; x <= xb; ++x, z += dz, v += d, d += dd, v1 += d1, d1 += dd1) {
-    if constexpr (F.depth_test) {
-      const auto z16 = static_cast<int>(clamp_i64((z + (1 << (DepthBits - 1))) >> DepthBits, 0, 65535));
-      if (z16 >= zrow[x]) continue;
-      zrow[x] = static_cast<std::uint16_t>(z16);
-    }
-    // Q16 LSB; every term is below 64 * 255 LSB, so the sums fit int32 after the shift
-    std::int64_t r = v[0] >> down, g = v[1] >> down, b = v[2] >> down;
+template <features F>
+SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
+                                       std::int64_t mz) {
+  const std::int64_t l2 = mx * mx + my * my + mz * mz;  // Q60, below 2^61 (interpolated unit normals)
+  const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+  const std::int64_t ux = (mx * inv) >> 30, uy = (my * inv) >> 30, uz = (mz * inv) >> 30;  // Q30 unit normal
+  out.c[0] = q.ambient[0];
+  out.c[1] = q.ambient[1];
+  out.c[2] = q.ambient[2];
+  constexpr int down = 30 + 16 - fast_node_bits;  // Q16 LSB * Q30 -> Q24 LSB
+  for (std::uint32_t i = 0; i < q.lights; ++i) {
+    const fast_phong_light& fl = q.light[i];
+    const std::int64_t x = (ux * fl.l[0] + uy * fl.l[1] + uz * fl.l[2]) >> 30;  // N.L, Q30
+    out.c[0] += (fl.diffuse[0] * x) >> down;
+    out.c[1] += (fl.diffuse[1] * x) >> down;
+    out.c[2] += (fl.diffuse[2] * x) >> down;
     if constexpr (F.specular) {
-      if (ns > 0) {
-        const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
-        r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
-        if (ns > 1) {
-          const std::int64_t f1 = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
-          r += (q.weight[1][0] * f1) >> 30; g += (q.weight[1][1] * f1) >> 30; b += (q.weight[1][2] * f1) >> 30;
-        }
+      if (i < q.specular) {
+        if (q.blinn) out.s[i] = (ux * fl.h[0] + uy * fl.h[1] + uz * fl.h[2]) >> 30;
+        else out.s[i] = ((2 * x * uz) >> 30) - q.view_l[i];
       }
     }
-    store_pixel<F>(t, x, row, clamp_u8(static_cast<int>((r + (1 << 15)) >> 16)), clamp_u8(static_cast<int>((g + (1 << 15)) >> 16)),
-                   clamp_u8(static_cast<int>((b + (1 << 15)) >> 16)), dither);
-    ++written;
+  }
+}
+
+typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
+
+// One span of a fast Phong triangle, pixels xa..xb of a row: n_first the
+// normal plane's values at xa (Q46), n_step its step per pixel. The span is
+// cut into at most q.max_segment-pixel segments; each one's quadratics go
+// through the exact values at its ends and middle and are stepped by
+// forward differences (integers: no drift beyond the coefficients'
+// rounding, 2^-16 of a node unit per step).
+template <features F, int DepthBits>
+inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
+                                     std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  const std::uint32_t ns = F.specular ? q.specular : 0;
+  const specular_table& table = *q.table;
+  // the node at pixel xa + t2 / 2 (t2 may be odd: a segment's middle)
+  auto node = [&](std::int64_t t2, fast_node& nd) SCANSHADE_HOT_LAMBDA {
+    constexpr int down = fast_plane_extra_bits + 1;
+    fast_node_at<F>(nd, q, shift_right_round(2 * n_first[0] + n_step[0] * t2, down),
+                    shift_right_round(2 * n_first[1] + n_step[1] * t2, down),
+                    shift_right_round(2 * n_first[2] + n_step[2] * t2, down));
+  };
+  constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
+  constexpr int sdown = fast_step_bits;                        // -> Q30
+  std::uint64_t written = 0;
+  fast_node f0{}, fm{}, f1{};
+  node(0, f0);
+  const int n = xb - xa;
+  const int segments = n == 0 ? 1 : (n + q.max_segment - 1) / q.max_segment;
+  const int base = n / segments, extra = n % segments;
+  int xs = xa;
+  for (int j = 0; j < segments; ++j) {
+    const int w = base + (j < extra ? 1 : 0);
+    const int xe = xs + w;
+    fast_i64x4 v{}, d{}, dd{};
+    std::int64_t v1 = 0, d1 = 0, dd1 = 0;
+    constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
+    if (w == 0) {
+      v = fast_i64x4{f0.c[0], f0.c[1], f0.c[2], f0.s[0]} * up;
+      v1 = f0.s[1] * up;
+    } else {
+      node(2 * (xe - xa), f1);
+      if (w == 1) {
+        v = fast_i64x4{f0.c[0], f0.c[1], f0.c[2], f0.s[0]} * up;
+        d = fast_i64x4{f1.c[0] - f0.c[0], f1.c[1] - f0.c[1], f1.c[2] - f0.c[2], f1.s[0] - f0.s[0]} * up;
+        v1 = f0.s[1] * up;
+        d1 = (f1.s[1] - f0.s[1]) * up;
+      } else {
+        node(2 * (xs - xa) + w, fm);
+        // p(t) = f0 + A t + B t^2: A = (4 fm - 3 f0 - f1) / w, B = 2 (f0 - 2 fm + f1) / w^2;
+        // first difference A + B, second 2 B; 2^(62 - 16) / w^2 once per segment
+        const std::int64_t inv = (std::int64_t{1} << 62) / (std::int64_t{w} * w);
+        auto coeffs = [&](std::int64_t a0, std::int64_t am, std::int64_t a1, std::int64_t& cv, std::int64_t& cd,
+                          std::int64_t& cdd) SCANSHADE_HOT_LAMBDA {
+          const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
+          cv = a0 * up;
+          cd = mul_shift_round(sa * w + 2 * s2, inv, 62 - fast_step_bits);
+          cdd = mul_shift_round(4 * s2, inv, 62 - fast_step_bits);
+        };
+        for (int k = 0; k < 3; ++k) coeffs(f0.c[k], fm.c[k], f1.c[k], v[k], d[k], dd[k]);
+        if (ns > 0) coeffs(f0.s[0], fm.s[0], f1.s[0], v[3], d[3], dd[3]);
+        if (ns > 1) coeffs(f0.s[1], fm.s[1], f1.s[1], v1, d1, dd1);
+      }
+    }
+    const int last = j + 1 == segments ? xe : xe - 1;
+    for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd, v1 += d1, d1 += dd1) {
+      if constexpr (F.depth_test) {
+        const auto z16 = static_cast<int>(clamp_i64((z + (1 << (DepthBits - 1))) >> DepthBits, 0, 65535));
+        if (z16 >= zrow[x]) continue;
+        zrow[x] = static_cast<std::uint16_t>(z16);
+      }
+      std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
+      if constexpr (F.specular) {
+        if (ns > 0) {
+          const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+          r += (q.weight[0][0] * f) >> 30; g += (q.weight[0][1] * f) >> 30; b += (q.weight[0][2] * f) >> 30;
+          if (ns > 1) {
+            const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+            r += (q.weight[1][0] * f1s) >> 30; g += (q.weight[1][1] * f1s) >> 30; b += (q.weight[1][2] * f1s) >> 30;
+          }
+        }
+      }
+      store_pixel<F>(t, x, row, clamp_u8(static_cast<int>((r + (1 << 15)) >> 16)), clamp_u8(static_cast<int>((g + (1 << 15)) >> 16)),
+                     clamp_u8(static_cast<int>((b + (1 << 15)) >> 16)), dither);
+      ++written;
+    }
+    f0 = f1;
+    xs = xe;
   }
   return written;
 }
