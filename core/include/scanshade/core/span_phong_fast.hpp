@@ -66,7 +66,7 @@ inline constexpr std::uint32_t fast_phong_max_lights = 4;    // lit lights on th
 inline constexpr std::uint32_t fast_phong_max_specular = 2;  // of them with a specular term
 inline constexpr int fast_node_bits = 24;                    // the channels at the nodes: Q24 LSB
 inline constexpr int fast_step_bits = 16;                    // the forward differences' bits below the nodes' format
-inline constexpr std::int32_t fast_phong_max_segment = 4096; // pixels
+inline constexpr std::int32_t fast_phong_max_segment = 1024; // pixels (a longer span is cut)
 // What the tolerance must leave for the final rounding (0.5) and the exact
 // path's own error (table and 1/sqrt, below 0.05 at any shininess), Q16 LSB.
 inline constexpr std::int64_t fast_phong_margin_q16 = (std::int64_t{55} << 16) / 100;
@@ -130,13 +130,20 @@ constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) 
   return static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(x * x + y * y + z * z)));
 }
 
-// The largest L (Q30) with L^3 <= t (Q30), by bisection.
-constexpr std::int64_t cube_root_floor_q30(std::int64_t t) {
-  std::int64_t lo = 0, hi = std::int64_t{1} << 32;
+// (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step w >= 2.
+constexpr std::int64_t segment_cube_q30(std::int64_t step, std::int64_t w) {
+  const std::int64_t l = step * w;
+  if (l >= (std::int64_t{1} << 31)) return std::int64_t{1} << 62;
+  return ((((l * l) >> 30) + 1) * l >> 30) + 1;
+}
+
+// The longest segment w in [1, fast_phong_max_segment] with (step w)^3 <= t, by bisection (0 when none).
+constexpr std::int64_t longest_segment(std::int64_t step, std::int64_t t) {
+  if (segment_cube_q30(step, 1) > t) return 0;
+  std::int64_t lo = 1, hi = fast_phong_max_segment + 1;  // lo fits, hi does not (or is past the cap)
   while (hi - lo > 1) {
     const std::int64_t mid = (lo + hi) / 2;
-    const std::int64_t c = mul_shift_round(mul_shift_round(mid, mid, 30) + 1, mid, 30) + 1;  // rounded up
-    if (c <= t) lo = mid; else hi = mid;
+    if (segment_cube_q30(step, mid) <= t) lo = mid; else hi = mid;
   }
   return lo;
 }
@@ -237,6 +244,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   }
   std::uint32_t nl = 0;
   const bool spec = F.specular && mat.model != specular_model::none;
+  bool any_specular = false;  // some light's S may pass the table's s_min somewhere on the triangle
   bool blinn = false;
   if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
   else blinn = F.blinn;
@@ -276,6 +284,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       }
       const std::int64_t s_hi = s0 + m30(s1, rr) + (one >> 20);
       const std::int64_t slope = table_slope_q30(mat.table, s_hi);
+      any_specular = any_specular || s_hi > mat.table.s_min;
       for (int c = 0; c < 3; ++c) {
         const int cc = c < channels ? c : 0;
         const std::int64_t w = shift_right_round(std::int64_t{mat.specular} * lt.intensity[cc], 16);  // Q16 LSB
@@ -298,21 +307,20 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const std::int64_t t = mul_div_round(room, one, cc);
     l3 = t < l3 ? t : l3;
   }
-  const std::int64_t lmax = cube_root_floor_q30(l3);
-  const std::int64_t seg = lmax / step;
+  const std::int64_t seg = longest_segment(step, l3);
   if (seg < 2) return false;
-  out.max_segment = static_cast<std::int32_t>(seg > fast_phong_max_segment ? fast_phong_max_segment : seg);
+  out.max_segment = static_cast<std::int32_t>(seg);
   std::int64_t worst = 0;
   {
-    const std::int64_t len = step * out.max_segment;
-    const std::int64_t len3 = m30(m30(len, len), len);
+    const std::int64_t len3 = segment_cube_q30(step, out.max_segment);
     for (int c = 0; c < 3; ++c) {
       const std::int64_t e = e0[c] + m30(kc[c] / 124 + 1, len3);
       worst = e > worst ? e : worst;
     }
   }
   out.lights = static_cast<std::uint8_t>(nl);
-  out.specular = static_cast<std::uint8_t>(spec ? nl : 0);
+  // no S above s_min anywhere: the factor is 0 at every pixel, as on the exact path
+  out.specular = static_cast<std::uint8_t>(spec && any_specular ? nl : 0);
   out.blinn = blinn;
   out.sign = static_cast<std::int8_t>(sign);
   out.table = &mat.table;
@@ -361,13 +369,14 @@ typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
 // cut into at most q.max_segment-pixel segments; each one's quadratics go
 // through the exact values at its ends and middle and are stepped by
 // forward differences (integers: no drift beyond the coefficients'
-// rounding, 2^-16 of a node unit per step).
-template <features F, int DepthBits>
-inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
-                                     std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
+// truncation, one unit of 2^-16 of a node unit per step and difference:
+// below 2^-27 of S and 2^-21 LSB over 1024 pixels, inside E0).
+// NS: the specular lights; Clamp: depth may leave 0..65535 on the span.
+template <features F, int DepthBits, int NS, bool Clamp>
+inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
+                                        std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
   std::uint16_t* zrow = t.depth + row * t.stride;
-  const std::uint32_t ns = F.specular ? q.specular : 0;
-  const specular_table& table = *q.table;
+  [[maybe_unused]] const specular_table& table = *q.table;
   // the node at pixel xa + t2 / 2 (t2 may be odd: a segment's middle)
   auto node = [&](std::int64_t t2, fast_node& nd) SCANSHADE_HOT_LAMBDA {
     constexpr int down = fast_plane_extra_bits + 1;
@@ -377,6 +386,9 @@ inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_term
   };
   constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
   constexpr int sdown = fast_step_bits;                        // -> Q30
+  constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
+  [[maybe_unused]] const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
+  [[maybe_unused]] const std::int64_t w10 = q.weight[1][0], w11 = q.weight[1][1], w12 = q.weight[1][2];
   std::uint64_t written = 0;
   fast_node f0{}, fm{}, f1{};
   node(0, f0);
@@ -387,52 +399,47 @@ inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_term
   for (int j = 0; j < segments; ++j) {
     const int w = base + (j < extra ? 1 : 0);
     const int xe = xs + w;
-    fast_i64x4 v{}, d{}, dd{};
-    std::int64_t v1 = 0, d1 = 0, dd1 = 0;
-    constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
-    if (w == 0) {
-      v = fast_i64x4{f0.c[0], f0.c[1], f0.c[2], f0.s[0]} * up;
-      v1 = f0.s[1] * up;
-    } else {
+    fast_i64x4 v{f0.c[0] * up, f0.c[1] * up, f0.c[2] * up, NS > 0 ? f0.s[0] * up : 0}, d{}, dd{};
+    std::int64_t v1 = NS > 1 ? f0.s[1] * up : 0, d1 = 0, dd1 = 0;
+    if (w == 1) {
       node(2 * (xe - xa), f1);
-      if (w == 1) {
-        v = fast_i64x4{f0.c[0], f0.c[1], f0.c[2], f0.s[0]} * up;
-        d = fast_i64x4{f1.c[0] - f0.c[0], f1.c[1] - f0.c[1], f1.c[2] - f0.c[2], f1.s[0] - f0.s[0]} * up;
-        v1 = f0.s[1] * up;
-        d1 = (f1.s[1] - f0.s[1]) * up;
-      } else {
-        node(2 * (xs - xa) + w, fm);
-        // p(t) = f0 + A t + B t^2: A = (4 fm - 3 f0 - f1) / w, B = 2 (f0 - 2 fm + f1) / w^2;
-        // first difference A + B, second 2 B; 2^(62 - 16) / w^2 once per segment
-        const std::int64_t inv = (std::int64_t{1} << 62) / (std::int64_t{w} * w);
-        auto coeffs = [&](std::int64_t a0, std::int64_t am, std::int64_t a1, std::int64_t& cv, std::int64_t& cd,
-                          std::int64_t& cdd) SCANSHADE_HOT_LAMBDA {
-          const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
-          cv = a0 * up;
-          cd = mul_shift_round(sa * w + 2 * s2, inv, 62 - fast_step_bits);
-          cdd = mul_shift_round(4 * s2, inv, 62 - fast_step_bits);
-        };
-        for (int k = 0; k < 3; ++k) coeffs(f0.c[k], fm.c[k], f1.c[k], v[k], d[k], dd[k]);
-        if (ns > 0) coeffs(f0.s[0], fm.s[0], f1.s[0], v[3], d[3], dd[3]);
-        if (ns > 1) coeffs(f0.s[1], fm.s[1], f1.s[1], v1, d1, dd1);
-      }
+      d = fast_i64x4{f1.c[0] - f0.c[0], f1.c[1] - f0.c[1], f1.c[2] - f0.c[2], NS > 0 ? f1.s[0] - f0.s[0] : 0} * up;
+      if constexpr (NS > 1) d1 = (f1.s[1] - f0.s[1]) * up;
+    } else if (w > 1) {
+      node(2 * (xe - xa), f1);
+      node(2 * (xs - xa) + w, fm);
+      // p(t) = f0 + A t + B t^2: A = (4 fm - 3 f0 - f1) / w, B = 2 (f0 - 2 fm + f1) / w^2;
+      // first difference A + B, second 2 B, in 64 bits (node differences below 2^35,
+      // w at most 2^10: the numerators stay below 2^62), truncated
+      const std::int64_t w2 = std::int64_t{w} * w;
+      auto coeffs = [&](std::int64_t a0, std::int64_t am, std::int64_t a1, std::int64_t& cd, std::int64_t& cdd) SCANSHADE_HOT_LAMBDA {
+        const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
+        cd = (sa * w + 2 * s2) * up / w2;
+        cdd = 4 * s2 * up / w2;
+      };
+      for (int k = 0; k < 3; ++k) coeffs(f0.c[k], fm.c[k], f1.c[k], d[k], dd[k]);
+      if constexpr (NS > 0) coeffs(f0.s[0], fm.s[0], f1.s[0], d[3], dd[3]);
+      if constexpr (NS > 1) coeffs(f0.s[1], fm.s[1], f1.s[1], d1, dd1);
     }
     const int last = j + 1 == segments ? xe : xe - 1;
-    for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd, v1 += d1, d1 += dd1) {
+    for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd) {
       if constexpr (F.depth_test) {
-        const auto z16 = static_cast<int>(clamp_i64((z + (1 << (DepthBits - 1))) >> DepthBits, 0, 65535));
-        if (z16 >= zrow[x]) continue;
+        const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
+        const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
+        if (z16 >= zrow[x]) {
+          if constexpr (NS > 1) { v1 += d1; d1 += dd1; }
+          continue;
+        }
         zrow[x] = static_cast<std::uint16_t>(z16);
       }
       std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
-      if constexpr (F.specular) {
-        if (ns > 0) {
-          const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
-          r += (q.weight[0][0] * f) >> 30; g += (q.weight[0][1] * f) >> 30; b += (q.weight[0][2] * f) >> 30;
-          if (ns > 1) {
-            const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
-            r += (q.weight[1][0] * f1s) >> 30; g += (q.weight[1][1] * f1s) >> 30; b += (q.weight[1][2] * f1s) >> 30;
-          }
+      if constexpr (F.specular && NS > 0) {
+        const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+        r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
+        if constexpr (NS > 1) {
+          const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+          r += (w10 * f1s) >> 30; g += (w11 * f1s) >> 30; b += (w12 * f1s) >> 30;
+          v1 += d1; d1 += dd1;
         }
       }
       store_pixel<F>(t, x, row, clamp_u8(static_cast<int>((r + (1 << 15)) >> 16)), clamp_u8(static_cast<int>((g + (1 << 15)) >> 16)),
@@ -443,6 +450,30 @@ inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_term
     xs = xe;
   }
   return written;
+}
+
+template <features F, int DepthBits>
+inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
+                                     std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
+  // depth inside 0..65535 at both ends: inside on the whole span (linear), no clamping
+  const std::int64_t ze = z + std::int64_t{xb - xa} * dz;
+  constexpr std::int64_t zhi = (std::int64_t{65535} << DepthBits) + (1 << (DepthBits - 1)) - 1;
+  const bool clamp = !(z >= 0 && ze >= 0 && z <= zhi && ze <= zhi);
+  const std::uint32_t ns = F.specular ? q.specular : 0;
+  if (clamp) {
+    if (ns == 0) return phong_fast_span_of<F, DepthBits, 0, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    if constexpr (F.specular) {
+      if (ns == 1) return phong_fast_span_of<F, DepthBits, 1, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+      return phong_fast_span_of<F, DepthBits, 2, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    }
+  } else {
+    if (ns == 0) return phong_fast_span_of<F, DepthBits, 0, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    if constexpr (F.specular) {
+      if (ns == 1) return phong_fast_span_of<F, DepthBits, 1, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+      return phong_fast_span_of<F, DepthBits, 2, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    }
+  }
+  return 0;
 }
 
 }  // namespace detail
