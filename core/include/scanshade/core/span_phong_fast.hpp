@@ -364,6 +364,50 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
 
 typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
 
+// The pixels xs..last of one segment: its quadratics' values v and
+// differences d, dd (channels and the first light's S; the second light's
+// S in v1, d1, dd1); z stepped past them.
+template <features F, int DepthBits, int NS, bool Clamp>
+SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xs, int last,
+                                               std::int64_t& z, std::int64_t dz, fast_i64x4 v, fast_i64x4 d, const fast_i64x4 dd,
+                                               std::int64_t v1, std::int64_t d1, const std::int64_t dd1) {
+  std::uint16_t* zrow = t.depth + row * t.stride;
+  [[maybe_unused]] const specular_table& table = *q.table;
+  constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
+  constexpr int sdown = fast_step_bits;                        // -> Q30
+  [[maybe_unused]] const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
+  [[maybe_unused]] const std::int64_t w10 = q.weight[1][0], w11 = q.weight[1][1], w12 = q.weight[1][2];
+  std::uint64_t written = 0;
+  for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd) {
+    if constexpr (F.depth_test) {
+      const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
+      const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
+      if (z16 >= zrow[x]) {
+        if constexpr (NS > 1) { v1 += d1; d1 += dd1; }
+        continue;
+      }
+      zrow[x] = static_cast<std::uint16_t>(z16);
+    }
+    std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
+    if constexpr (F.specular && NS > 0) {
+      const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+      r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
+      if constexpr (NS > 1) {
+        const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+        r += (w10 * f1s) >> 30; g += (w11 * f1s) >> 30; b += (w12 * f1s) >> 30;
+        v1 += d1; d1 += dd1;
+      }
+    }
+    const auto ri = static_cast<int>((r + (1 << 15)) >> 16), gi = static_cast<int>((g + (1 << 15)) >> 16),
+               bi = static_cast<int>((b + (1 << 15)) >> 16);
+    // one test for the common case: all three inside 0..255 (no clamping)
+    if (((ri | gi | bi) & ~0xff) == 0) store_pixel<F>(t, x, row, ri, gi, bi, dither);
+    else store_pixel<F>(t, x, row, clamp_u8(ri), clamp_u8(gi), clamp_u8(bi), dither);
+    ++written;
+  }
+  return written;
+}
+
 // One span of a fast Phong triangle, pixels xa..xb of a row: n_first the
 // normal plane's values at xa (Q46), n_step its step per pixel. The span is
 // cut into at most q.max_segment-pixel segments; each one's quadratics go
@@ -375,7 +419,6 @@ typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
 template <features F, int DepthBits, int NS, bool Clamp>
 inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
                                         std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
-  std::uint16_t* zrow = t.depth + row * t.stride;
   [[maybe_unused]] const specular_table& table = *q.table;
   // the node at pixel xa + t2 / 2 (t2 may be odd: a segment's middle)
   auto node = [&](std::int64_t t2, fast_node& nd) SCANSHADE_HOT_LAMBDA {
@@ -384,11 +427,7 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
                     shift_right_round(2 * n_first[1] + n_step[1] * t2, down),
                     shift_right_round(2 * n_first[2] + n_step[2] * t2, down));
   };
-  constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
-  constexpr int sdown = fast_step_bits;                        // -> Q30
   constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
-  [[maybe_unused]] const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
-  [[maybe_unused]] const std::int64_t w10 = q.weight[1][0], w11 = q.weight[1][1], w12 = q.weight[1][2];
   std::uint64_t written = 0;
   fast_node f0{}, fm{}, f1{};
   node(0, f0);
@@ -422,30 +461,22 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
       if constexpr (NS > 1) coeffs(f0.s[1], fm.s[1], f1.s[1], d1, dd1);
     }
     const int last = j + 1 == segments ? xe : xe - 1;
-    for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd) {
-      if constexpr (F.depth_test) {
-        const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
-        const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
-        if (z16 >= zrow[x]) {
-          if constexpr (NS > 1) { v1 += d1; d1 += dd1; }
-          continue;
-        }
-        zrow[x] = static_cast<std::uint16_t>(z16);
-      }
-      std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
-      if constexpr (F.specular && NS > 0) {
-        const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
-        r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
-        if constexpr (NS > 1) {
-          const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
-          r += (w10 * f1s) >> 30; g += (w11 * f1s) >> 30; b += (w12 * f1s) >> 30;
-          v1 += d1; d1 += dd1;
-        }
-      }
-      store_pixel<F>(t, x, row, clamp_u8(static_cast<int>((r + (1 << 15)) >> 16)), clamp_u8(static_cast<int>((g + (1 << 15)) >> 16)),
-                     clamp_u8(static_cast<int>((b + (1 << 15)) >> 16)), dither);
-      ++written;
+    // a segment whose S stays at or below s_min (the quadratic is within |f0 - 2 fm + f1| / 2 of
+    // the chord) has a specular factor of 0 at every pixel: the loop without it writes the same pixels
+    bool lit = NS > 0;
+    if constexpr (NS > 0) {
+      const std::int64_t smin = table.s_min;
+      auto below = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) {
+        const std::int64_t s2 = a0 - 2 * am + a1;
+        return (a0 > a1 ? a0 : a1) + ((s2 < 0 ? -s2 : s2) + 1) / 2 <= smin;
+      };
+      const bool quiet0 = w > 1 ? below(f0.s[0], fm.s[0], f1.s[0]) : (f0.s[0] <= smin && (w == 0 || f1.s[0] <= smin));
+      bool quiet1 = true;
+      if constexpr (NS > 1) quiet1 = w > 1 ? below(f0.s[1], fm.s[1], f1.s[1]) : (f0.s[1] <= smin && (w == 0 || f1.s[1] <= smin));
+      lit = !(quiet0 && quiet1);
     }
+    if (lit) written += fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
+    else written += fast_pixels<F, DepthBits, 0, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
     f0 = f1;
     xs = xe;
   }
