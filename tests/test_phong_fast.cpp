@@ -36,6 +36,7 @@ namespace {
 // Phong triangles and other polygons), from the core's own set-up records.
 struct path_counts {
   std::uint32_t fast = 0, other = 0;
+  std::int32_t shortest_segment = 0;  // the shortest longest-segment of a fast triangle (0: none)
 };
 path_counts count_paths(const scene_desc& d, double tol) {
   quantised_scene q(d, quantise_options{1024, tol});
@@ -52,7 +53,11 @@ path_counts count_paths(const scene_desc& d, double tol) {
   const core::frame_geometry geo = core::build_frame<core::generic_rgb888>(sc, 0, mem, 0, st);
   path_counts c;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    if (setups[i].k == core::kernel::triangle_phong_fast) ++c.fast;
+    if (setups[i].k == core::kernel::triangle_phong_fast) {
+      ++c.fast;
+      const std::int32_t seg = setups[i].fast.terms.max_segment;
+      if (c.shortest_segment == 0 || seg < c.shortest_segment) c.shortest_segment = seg;
+    }
     else if (setups[i].k != core::kernel::none) ++c.other;
   }
   return c;
@@ -63,6 +68,7 @@ struct outcome {
   int vs_exact = 0;           // largest channel difference against the exact path
   std::uint64_t changed = 0;  // pixels that differ from the exact path
   std::uint32_t fast = 0;     // polygons on the fast path
+  std::int32_t shortest_segment = 0;
 };
 
 // Renders `s` exactly and with tolerance `tol`, compares both ways, asserts.
@@ -76,6 +82,7 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
   outcome o;
   const path_counts paths = count_paths(s, tol);
   o.fast = paths.fast;
+  o.shortest_segment = paths.shortest_segment;
   o.vs_reference = c.same_model.max_abs_err;
   EXPECT_EQ(c.core.rgb.size(), e.core.rgb.size());
   for (std::size_t i = 0; i + 2 < c.core.rgb.size() && i + 2 < e.core.rgb.size(); i += 3) {
@@ -85,10 +92,10 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
     if (d > 0) ++o.changed;
   }
   std::printf("[ measured ] %s tolerance %g: max_abs_err vs per-pixel Phong %.4f (exact path %.4f), vs exact path %d LSB, "
-              "%llu pixels changed, coverage_mismatch %llu; polygons fast %u, other %u\n",
+              "%llu pixels changed, coverage_mismatch %llu; polygons fast %u, other %u; shortest segment %d px\n",
               name.c_str(), tol, o.vs_reference, e.same_model.max_abs_err, o.vs_exact,
               static_cast<unsigned long long>(o.changed), static_cast<unsigned long long>(c.same_model.coverage_mismatch),
-              paths.fast, paths.other);
+              paths.fast, paths.other, paths.shortest_segment);
   EXPECT_LE(o.vs_reference, tol) << name;
   // Against the exact path: both are rounded, the fast value from within tol
   // of per-pixel Phong and the exact one from within its measured error, so
@@ -174,6 +181,7 @@ TEST(PhongFast, ProjectScenes) {
 }
 
 TEST(PhongFast, Shininess1To10000) {
+  std::int32_t shortest = 0;
   for (specular_model sm : {specular_model::phong, specular_model::blinn})
     for (double ns : {1.0, 10.0, 100.0, 1000.0, 10000.0}) {
       scene_desc s = screen_scene(192, 96);
@@ -181,9 +189,14 @@ TEST(PhongFast, Shininess1To10000) {
       const int mi = add_material(s, ns, sm);
       add_quad(s, 8.0, 8.0, 80.0, 80.0, std::min(0.8, 2.0 * std::sqrt(3.0 / ns)), mi);
       add_quad(s, 104.0, 8.0, 80.0, 80.0, 0.02, mi);
-      for (double tol : {1.0, 2.0, 8.0})
-        check(s, tol, std::string("shininess ") + std::to_string(static_cast<int>(ns)) + (sm == specular_model::blinn ? " blinn" : " phong"));
+      for (double tol : {1.0, 2.0, 8.0}) {
+        const outcome o = check(s, tol, std::string("shininess ") + std::to_string(static_cast<int>(ns)) + (sm == specular_model::blinn ? " blinn" : " phong"));
+        if (o.shortest_segment > 0 && (shortest == 0 || o.shortest_segment < shortest)) shortest = o.shortest_segment;
+      }
     }
+  // some fast triangle had its rows (up to 80 px) cut into several segments: the cutting was tested too
+  EXPECT_GT(shortest, 1);
+  EXPECT_LT(shortest, 40);
 }
 
 TEST(PhongFast, LargeTrianglesAndHighlightInsideOneFace) {
@@ -193,8 +206,9 @@ TEST(PhongFast, LargeTrianglesAndHighlightInsideOneFace) {
     const int mi = add_material(s, 50.0, sm, 0.9);
     // one large triangle whose normals surround the light: the highlight is inside it
     add_triangle(s, {{4.0, 4.0}, {236.0, 30.0}, {60.0, 236.0}}, {{-0.1, 0.1, 1.0}, {0.12, 0.05, 1.0}, {0.0, -0.12, 1.0}}, mi);
-    check(s, 2.0, std::string("large triangle, highlight inside") + (sm == specular_model::blinn ? " blinn" : " phong"));
+    const outcome o2 = check(s, 2.0, std::string("large triangle, highlight inside") + (sm == specular_model::blinn ? " blinn" : " phong"));
     check(s, 8.0, std::string("large triangle, highlight inside") + (sm == specular_model::blinn ? " blinn" : " phong"));
+    EXPECT_EQ(o2.fast, 1u);  // drawn fast (else nothing above was tested)
   }
 }
 
