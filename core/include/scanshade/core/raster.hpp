@@ -815,6 +815,7 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
       return 0;
     case kernel::concave:
       if constexpr (F.polygon_vertices > 3) return detail::draw_concave<F>(ctx, pr, s, sv);
+      return 0;
     case kernel::triangle_phong_fast:
       if constexpr (F.fast_phong && F.phong) return draw_triangle<F, 4>(ctx, pr, s, ps.fast.tri, &ps.fast.terms);
       return 0;
