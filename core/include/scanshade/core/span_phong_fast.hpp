@@ -451,14 +451,26 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
       // first difference A + B, second 2 B, in 64 bits (node differences below 2^35,
       // w at most 2^10: the numerators stay below 2^62), truncated
       const std::int64_t w2 = std::int64_t{w} * w;
-      auto coeffs = [&](std::int64_t a0, std::int64_t am, std::int64_t a1, std::int64_t& cd, std::int64_t& cdd) SCANSHADE_HOT_LAMBDA {
+      // (values, not references: a vector element binds to no reference in Clang)
+      auto first_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
         const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
-        cd = (sa * w + 2 * s2) * up / w2;
-        cdd = 4 * s2 * up / w2;
+        return (sa * w + 2 * s2) * up / w2;
       };
-      for (int k = 0; k < 3; ++k) coeffs(f0.c[k], fm.c[k], f1.c[k], d[k], dd[k]);
-      if constexpr (NS > 0) coeffs(f0.s[0], fm.s[0], f1.s[0], d[3], dd[3]);
-      if constexpr (NS > 1) coeffs(f0.s[1], fm.s[1], f1.s[1], d1, dd1);
+      auto second_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
+        return 4 * (a0 - 2 * am + a1) * up / w2;
+      };
+      for (int k = 0; k < 3; ++k) {
+        d[k] = first_difference(f0.c[k], fm.c[k], f1.c[k]);
+        dd[k] = second_difference(f0.c[k], fm.c[k], f1.c[k]);
+      }
+      if constexpr (NS > 0) {
+        d[3] = first_difference(f0.s[0], fm.s[0], f1.s[0]);
+        dd[3] = second_difference(f0.s[0], fm.s[0], f1.s[0]);
+      }
+      if constexpr (NS > 1) {
+        d1 = first_difference(f0.s[1], fm.s[1], f1.s[1]);
+        dd1 = second_difference(f0.s[1], fm.s[1], f1.s[1]);
+      }
     }
     const int last = j + 1 == segments ? xe : xe - 1;
     // a segment whose S stays at or below s_min (the quadratic is within |f0 - 2 fm + f1| / 2 of
