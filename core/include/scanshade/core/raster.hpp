@@ -657,20 +657,22 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
         constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
         constexpr std::int32_t half = std::int32_t{1} << (sb - 1);
         constexpr std::int64_t zhalf = std::int64_t{1} << (depth_span_bits - 1);
-        // (v in [lo, hi] as one unsigned comparison of v - lo with hi - lo)
+        // (v in [lo, hi] as one unsigned comparison of v - lo with hi - lo; 0 or 1, and-ed
+        // without branches)
         auto within = [](std::int64_t v, std::int64_t lo, std::int64_t hi) SCANSHADE_HOT_LAMBDA {
-          return static_cast<std::uint64_t>(v - lo) <= static_cast<std::uint64_t>(hi - lo);
+          return static_cast<std::uint32_t>(static_cast<std::uint64_t>(v - lo) <= static_cast<std::uint64_t>(hi - lo));
         };
         const std::int64_t last = x1 - x0;
         const std::int64_t z = shift_right_round(a_first[0], zdown);
         std::int32_t c[3];
         constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
         constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
-        fast = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
+        std::uint32_t in_range = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
         for (int k = 0; k < 3; ++k) {
           c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
-          fast = fast & within(c[k], -half, hi) & within(std::int64_t{c[k]} + last * steps.dc[k], -half, hi);
+          in_range &= within(c[k], -half, hi) & within(std::int64_t{c[k]} + last * steps.dc[k], -half, hi);
         }
+        fast = in_range != 0;
         if (fast) {
           if constexpr (F.span_lanes > 1) {
             constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
