@@ -116,6 +116,8 @@ TEST_F(view_window_test, ShowsTheRenderOfTheSameFrameScaled) {
   SKIP_WITHOUT_X();
   start({"--paused", "--frame", "3", "--scale", "3"});
   const std::string title = session->wait_title(win, "frame 3");
+  ASSERT_NE(title.find("frame 3"), std::string::npos)
+      << title << "\nwindows:\n" << session->windows() << "view.log: " << log();
   EXPECT_NE(title.find("mode scene"), std::string::npos) << title;
   EXPECT_NE(title.find("ms/frame"), std::string::npos) << title;
   EXPECT_EQ(screenshot_difference(*session, win, test::scale_image(rendered("--frame 3"), 3)), 0);
@@ -124,7 +126,9 @@ TEST_F(view_window_test, ShowsTheRenderOfTheSameFrameScaled) {
 TEST_F(view_window_test, KeysChangeTheModeTheFrameAndTheErrorMap) {
   SKIP_WITHOUT_X();
   start({"--paused", "--frame", "3", "--scale", "2"});
-  ASSERT_NE(session->wait_title(win, "frame 3").find("frame 3"), std::string::npos);
+  const std::string first = session->wait_title(win, "frame 3");
+  ASSERT_NE(first.find("frame 3"), std::string::npos)
+      << first << "\nwindows:\n" << session->windows() << "view.log: " << log();
   const sim::rgb_image scene_own = test::scale_image(rendered("--frame 3"), 2);
   ASSERT_EQ(screenshot_difference(*session, win, scene_own), 0);
 

@@ -250,15 +250,37 @@ class x11_session {
     return t;
   }
   // Waits until the window's title contains `part`; returns the last title seen.
-  std::string wait_title(const std::string& window, const std::string& part, double seconds = 20) const {
+  // A program may map more than one window of its name (CI once saw the one
+  // found first keep its first title for 20 s): when another visible window's
+  // title has `part`, `window` becomes that one.
+  std::string wait_title(std::string& window, const std::string& part, double seconds = 20) const {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     std::string t;
     while (std::chrono::steady_clock::now() < deadline) {
       t = title(window);
       if (t.find(part) != std::string::npos) break;
+      const command_result r = x("xdotool search --onlyvisible --name '" + part + "'");
+      if (r.status == 0 && !r.out.empty()) {
+        window = r.out.substr(0, r.out.find('\n'));
+        t = title(window);
+        if (t.find(part) != std::string::npos) break;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     return t;
+  }
+  // Every visible window and its title, one a line (for failure messages).
+  std::string windows() const {
+    std::string all;
+    const command_result r = x("xdotool search --onlyvisible --name '.'");
+    std::size_t at = 0;
+    while (at < r.out.size()) {
+      const std::size_t end = std::min(r.out.find('\n', at), r.out.size());
+      const std::string id = r.out.substr(at, end - at);
+      if (!id.empty()) all += id + ": " + title(id) + "\n";
+      at = end + 1;
+    }
+    return all;
   }
   // A key as a keyboard types it: focus on the window, then XTEST.
   bool key(const std::string& window, const std::string& keysym) const {
