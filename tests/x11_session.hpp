@@ -190,14 +190,17 @@ inline long differing_pixels(const sim::rgb_image& a, const sim::rgb_image& b) {
 }
 
 // An Xvfb server on a display number it picks itself (-displayfd), so tests
-// running at the same time never share one.
+// running at the same time never share one. -noreset: an X server resets
+// when its last client leaves, and a client connecting during the reset is
+// refused (the sanitize lap saw the viewer's XOpenDisplay fail right after
+// the readiness probe below had disconnected).
 class x11_session {
  public:
   explicit x11_session(std::string dir) : dir_(std::move(dir)) {
     int fds[2];
     if (::pipe(fds) != 0) return;
     server_ = child_process({find_program("Xvfb"), "-displayfd", std::to_string(fds[1]), "-screen", "0",
-                             "1280x1024x24", "-nolisten", "tcp"},
+                             "1280x1024x24", "-nolisten", "tcp", "-noreset"},
                             {}, fds[1], dir_ + "/xvfb.log");
     ::close(fds[1]);
     std::string number;
