@@ -185,23 +185,65 @@ struct triangle_frame {
   std::int32_t ax, ay;
 };
 
-// The frame of triangle (a, b, c) for plane_of; false when a vertex is 2^16
-// (4096 px) or more from the origin, outside the bounds the planes are proved
-// for. cross (twice the signed area, 1/256 px^2; > 0: b is right of a-c) may
-// be 0, and then nothing else is set.
+// The planes' bound chain. Each link is a constant tied to the ones before by
+// a static_assert, so a change of any of them that breaks a later one stops
+// the build (the prose of NUMERICS.md, "Coordinates and edges", as code).
 //
-// Bounds (else the triangle is drawn as a convex polygon): vertex
-// coordinates below 2^16 in magnitude, so differences are below 2^17 and the
-// doubled area below 2^35; attributes below 2^35 (depth raw 2^32,
-// intensities Q16 2^24, normals Q30, positions Q24 below 2^33). Then the
-// numerators d1 dy2 - d2 dy1 stay below 2^53, and the gradients are checked
-// below 2^44 per pixel, so c (< 2^61), c + gy row and gx x0 (rows and columns
-// below 2^12) fit int64. inv = 2^62 / |area2| has at least 27 significant
-// bits; a gradient's relative error 2^-27 over the triangle moves a value by
-// less than 2^-8 of its unit, and the values at covered pixel centres, convex
-// combinations of the vertex values, stay in range.
+// A triangle is drawn with planes only when its snapped vertices lie below
+// 2^plane_coordinate_bits (1/16 px) in magnitude: every vertex of the image
+// (max_image_px) does; one in the guard band beyond may not, and then the
+// triangle takes the convex polygon walk.
+inline constexpr int plane_coordinate_bits = 16;
+static_assert((std::int64_t{max_image_px} << subpixel_bits) <= (std::int64_t{1} << plane_coordinate_bits));
+static_assert(plane_coordinate_bits <= screen_coordinate_bits);
+// differences of two coordinates, and twice a triangle's area (cross)
+inline constexpr int plane_difference_bits = plane_coordinate_bits + 1;
+inline constexpr int plane_area_bits = 2 * plane_difference_bits + 1;
+static_assert(plane_area_bits == 35);
+// an attribute's magnitude: depth raw (uint32), intensities (Q16, 0..255),
+// normals (Q30, unit), eye positions (Q24, at most max_world_extent)
+inline constexpr int plane_attribute_bits = 35;
+static_assert(plane_attribute_bits >= 33 && plane_attribute_bits > intensity_bits + 8 &&
+              plane_attribute_bits > 30 + 1 &&
+              (std::int64_t{1} << plane_attribute_bits) > (max_world_extent << position_bits));
+// a gradient's numerator d1 dy2 - d2 dy1: attribute differences times
+// coordinate differences, two of them
+inline constexpr int plane_numerator_bits = (plane_attribute_bits + 1) + plane_difference_bits + 1;
+static_assert(plane_numerator_bits <= 63);
+// a gradient per pixel, at edge precision (edge_extra_bits below the
+// attribute's unit): n 2^(edge_extra_bits + subpixel_bits) / area2, accepted
+// below 2^plane_gradient_bits (gradient_fits checks the numerator against
+// area2 << plane_gradient_margin_bits, which must not overflow either)
+inline constexpr int plane_gradient_bits = 44;
+inline constexpr int plane_gradient_margin_bits = plane_gradient_bits - edge_extra_bits - subpixel_bits;
+static_assert(plane_gradient_margin_bits == 24 && plane_area_bits + plane_gradient_margin_bits <= 62);
+// the plane's constant c = a 2^edge_extra_bits - (gx (x - 8) + gy (y - 8)) /
+// 16 at the first vertex (the products before the shift: plane_offset_bits),
+// and c + gx px + gy py at a pixel (px, py below max_image_px): int64 with
+// bits to spare
+inline constexpr int plane_offset_bits = plane_gradient_bits + plane_coordinate_bits + 1;
+static_assert(plane_offset_bits <= 62);
+inline constexpr int plane_constant_bits =
+    1 + (plane_offset_bits - subpixel_bits > plane_attribute_bits + edge_extra_bits ? plane_offset_bits - subpixel_bits
+                                                                                     : plane_attribute_bits + edge_extra_bits);
+inline constexpr int image_bits = 12;
+static_assert(std::int64_t{max_image_px} <= (std::int64_t{1} << image_bits));
+inline constexpr int plane_pixel_bits =
+    1 + (plane_constant_bits > plane_gradient_bits + image_bits + 1 ? plane_constant_bits : plane_gradient_bits + image_bits + 1);
+static_assert(plane_constant_bits == 58 && plane_pixel_bits <= 62);
+// inv = 2^62 / |area2| keeps at least 62 - plane_area_bits significant bits:
+// a gradient's relative error 2^-27 over the triangle moves a value by less
+// than 2^-8 of its unit, and the values at covered pixel centres, convex
+// combinations of the vertex values, stay in range
+inline constexpr int plane_reciprocal_bits = 62;
+static_assert(plane_reciprocal_bits - plane_area_bits == 27);
+
+// The frame of triangle (a, b, c) for plane_of; false when a vertex is
+// outside plane_coordinate_bits (see the chain above). cross (twice the
+// signed area, 1/256 px^2; > 0: b is right of a-c) may be 0, and then
+// nothing else is set.
 SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
-  constexpr std::int32_t lim = std::int32_t{1} << 16;
+  constexpr std::int32_t lim = std::int32_t{1} << plane_coordinate_bits;
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
   if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
   f = {std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x, std::int64_t{c.y} - a.y, 0, 0, 1, 0, a.x, a.y};
@@ -209,15 +251,15 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
   if (f.cross == 0) return true;
   f.sign = f.cross < 0 ? -1 : 1;
   f.cabs = f.cross < 0 ? -f.cross : f.cross;
-  f.inv = (std::int64_t{1} << 62) / f.cabs;
+  f.inv = (std::int64_t{1} << plane_reciprocal_bits) / f.cabs;
   return true;
 }
 
 // A gradient is n 2^20 / area2 per pixel (16 extra bits, 16 subpixels): below
-// 2^44 exactly when |n| < 2^24 |area2|. Checked on n, before any product that
-// a larger gradient would overflow.
+// 2^plane_gradient_bits exactly when |n| < 2^plane_gradient_margin_bits |area2|.
+// Checked on n, before any product that a larger gradient would overflow.
 constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
-  const std::int64_t lim = cabs << 24;  // cabs < 2^35
+  const std::int64_t lim = cabs << plane_gradient_margin_bits;  // cabs < 2^plane_area_bits
   return n < lim && n > -lim;
 }
 
@@ -225,9 +267,9 @@ constexpr bool gradient_fits(std::int64_t n, std::int64_t cabs) {
 // is outside the bounds above.
 SCANSHADE_HOT constexpr bool plane_of(const triangle_frame& f, std::int64_t va, std::int64_t vb, std::int64_t vc,
                                               std::int64_t& c, std::int64_t& gx, std::int64_t& gy) {
-  constexpr int to_px = 62 - edge_extra_bits - subpixel_bits;
+  constexpr int to_px = plane_reciprocal_bits - edge_extra_bits - subpixel_bits;
   const std::int64_t d1 = vb - va, d2 = vc - va;
-  const std::int64_t nx = f.sign * (d1 * f.dy2 - d2 * f.dy1), ny = f.sign * (f.dx1 * d2 - f.dx2 * d1);  // < 2^53
+  const std::int64_t nx = f.sign * (d1 * f.dy2 - d2 * f.dy1), ny = f.sign * (f.dx1 * d2 - f.dx2 * d1);  // < 2^plane_numerator_bits
   if (!(gradient_fits(nx, f.cabs) && gradient_fits(ny, f.cabs))) return false;
   gx = mul_shift_half_up(nx, f.inv, to_px);
   gy = mul_shift_half_up(ny, f.inv, to_px);
