@@ -75,6 +75,28 @@ TEST(Divisions, FloorCeilRoundOnNegatives) {
   }
 }
 
+// div_floor's 32-bit road (both operands inside int32) and the 64-bit one
+// meet at the int32 bounds: each quotient checked by its definition, at
+// every width and on both sides of the bounds.
+TEST(Divisions, FloorAcrossTheInt32Bounds) {
+  constexpr std::int64_t lo = std::numeric_limits<std::int32_t>::min(), hi = std::numeric_limits<std::int32_t>::max();
+  const std::int64_t edges[] = {lo - 1, lo, lo + 1, -1, 0, 1, hi - 1, hi, hi + 1};
+  const std::int64_t dens[] = {1, 2, 3, 16, 255, hi - 1, hi, hi + 1, std::int64_t{1} << 40};
+  auto check = [](std::int64_t n, std::int64_t d) {  // |n|, d < 2^62: f d and the remainder fit
+    const std::int64_t f = div_floor(n, d), r = n - f * d;
+    ASSERT_GE(r, 0) << n << " / " << d;
+    ASSERT_LT(r, d) << n << " / " << d;
+  };
+  for (std::int64_t n : edges)
+    for (std::int64_t d : dens) check(n, d);
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 200000; ++i) {
+    const auto n = static_cast<std::int64_t>(rng()) >> (2 + rng() % 62);  // every width below 2^62, both signs
+    const auto d = (static_cast<std::int64_t>(rng() >> 2) >> (rng() % 62)) | 1;
+    check(n, d);
+  }
+}
+
 TEST(Saturation, SaturateTo) {
   EXPECT_EQ(saturate_to<std::int16_t>(40000), 32767);
   EXPECT_EQ(saturate_to<std::int16_t>(-40000), -32768);

@@ -21,7 +21,17 @@ constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
 }
 
 // Floor division and ceiling division for a positive divisor.
+//
+// div_floor divides in 32 bits when both operands fit them (an edge's
+// crossing on a small screen always does): the same quotient, and on a
+// 32-bit target one 32-bit division (an instruction on a Cortex-M4, a short
+// library call on a Cortex-M0+) instead of the 64-bit library call.
 constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
+  if (n == static_cast<std::int32_t>(n) && d == static_cast<std::int32_t>(d)) {
+    const auto n32 = static_cast<std::int32_t>(n), d32 = static_cast<std::int32_t>(d);  // d > 0: no INT32_MIN / -1
+    const std::int32_t q = n32 / d32, r = n32 - q * d32;
+    return q - (r < 0 ? 1 : 0);
+  }
   const std::int64_t q = n / d, r = n - q * d;
   return q - (r < 0 ? 1 : 0);  // truncation went up for a negative remainder; no branch
 }
