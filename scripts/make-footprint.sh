@@ -113,8 +113,9 @@ with open(out + ".tmp", "w") as f:
     # the numbers issue 10 asks for, against what was measured here
     def pick(mode, bands="16", cpu="cortex-m0plus"):
         return next(r for r in rows if r["name"] == f"bench-sphere-{mode}-{cpu}" and r["bands"] == bands and r["fset"] == "scene")
-    fl, go, ph, go8 = pick("flat"), pick("gouraud"), pick("phong"), pick("gouraud", "8")
-    f.write("\nAgainst the targets of issue 10 (Cortex-M0+, the bench sphere, the scene's features):\n\n")
+    fl, go, ph, go8, pf = pick("flat"), pick("gouraud"), pick("phong"), pick("gouraud", "8"), pick("phong-fast")
+    f.write("\nAgainst the targets of issue 10 and issue 11 (fast Phong: `bench-sphere-phong-fast`, the Phong bench\n"
+            "sphere with `[render] phong_tolerance = 1.0`) (Cortex-M0+, the bench sphere, the scene's features):\n\n")
     f.write("| what | target | measured |\n| --- | ---: | ---: |\n")
     f.write(f"| flat-only code (.text) | 8 KiB | {kib(fl['code'])} KiB |\n")
     f.write(f"| Gouraud code (.text) | 12 KiB | {kib(go['code'])} KiB |\n")
@@ -124,6 +125,10 @@ with open(out + ".tmp", "w") as f:
     f.write(f"| Gouraud instructions per frame (frame 0) | 4 M | {go['i0']/1e6:.2f} M |\n")
     f.write(f"| flat instructions per frame (frame 0) | 3 M | {fl['i0']/1e6:.2f} M |\n")
     f.write(f"| Phong instructions per frame (frame 0) | - | {ph['i0']/1e6:.2f} M |\n")
+    f.write(f"| fast Phong (1 LSB) code (.text) | - | {kib(pf['code'])} KiB |\n")
+    f.write(f"| fast Phong (1 LSB) instructions per frame (frame 0) | - | {pf['i0']/1e6:.2f} M |\n")
+    f.write(f"| fast Phong / Gouraud instructions per frame (frame 0; issue 11) | 2.5x | {pf['i0'] / go['i0']:.2f}x |\n")
+    f.write(f"| fast Phong / exact Phong instructions per frame (frame 0) | - | {pf['i0'] / ph['i0']:.2f}x |\n")
     f.write(f"| frames identical to the host's, every ELF | all | {sum(r['match'] == 'yes' for r in rows)} of {len(rows)} |\n")
 
     # where the RAM goes: the static arrays of firmware/mcu/target/main.cpp

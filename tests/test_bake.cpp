@@ -101,6 +101,56 @@ TEST(Bake, BakedSceneRendersTheHostsPixels) {
   }
 }
 
+// The bake emits fast Phong's tolerance and its feature, and the feature only
+// where set-up can take the fast path: the microcontroller bench spheres
+// (scenes/mcu: exact Phong, fast Phong at 1 LSB, Gouraud) and variants of
+// the fast one (a tolerance inside the margin, a point light, a local viewer,
+// Gouraud with a tolerance).
+TEST(Bake, FastPhongOnlyWhereTheSceneAsksForIt) {
+  const fs::path d = fs::path(testing::TempDir()) / ("scanshade-bake-fast-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const fs::path mcu = fs::path(SCANSHADE_SOURCE_DIR) / "scenes" / "mcu";
+  const std::string fast_scene = slurp(mcu / "bench-sphere-phong-fast.toml");
+  ASSERT_NE(fast_scene.find("phong_tolerance = 1.0"), std::string::npos);
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = fast_scene;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << name;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    std::ofstream(d / (name + ".toml")) << text;
+    return d / (name + ".toml");
+  };
+  struct bake_case {
+    fs::path scene;
+    bool fast;
+    std::int32_t tolerance_q16;
+  };
+  const bake_case cases[] = {
+      {mcu / "bench-sphere-phong-fast.toml", true, 65536},
+      {mcu / "bench-sphere-phong.toml", false, 0},
+      {mcu / "bench-sphere-gouraud.toml", false, 0},
+      {variant("inside-margin", "phong_tolerance = 1.0", "phong_tolerance = 0.5"), false, 32768},
+      {variant("gouraud", "shading = \"phong\"", "shading = \"gouraud\""), false, 65536},
+      {variant("point", "kind = \"directional\"\ndirection = [-0.5, -0.5, -1.0]",
+               "kind = \"point\"\nposition = [-2.0, -2.0, 4.0]"), false, 65536},
+      {variant("local", "fov_y_deg = 36.87", "fov_y_deg = 36.87\nlocal_viewer = true"), false, 65536},
+  };
+  for (const bake_case& c : cases) {
+    const fs::path out = d / (c.scene.stem().string() + ".hpp");
+    const std::string line = scanshade::test::target_command(std::string("'") + SCANSHADE_BAKE + "'") + " '" + c.scene.string() +
+                             "' -o '" + out.string() + "'";
+    const int rc = std::system(line.c_str());
+    ASSERT_TRUE(rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << c.scene;
+    const std::string h = slurp(out);
+    EXPECT_NE(h.find(std::string("f.fast_phong = ") + (c.fast ? "true;" : "false;")), std::string::npos) << c.scene;
+    EXPECT_NE(h.find(".fast_phong_tolerance_q16 = " + std::to_string(c.tolerance_q16) + ","), std::string::npos) << c.scene;
+    // the host's derivation says the same
+    EXPECT_EQ(quantised_scene(load_scene(c.scene.string())).needed_features(core::pixel_format::rgb565).fast_phong, c.fast) << c.scene;
+  }
+  fs::remove_all(d);
+}
+
 TEST(Bake, BadSceneOneErrorLineExit2NoOutput) {
   const fs::path d = fs::path(testing::TempDir()) / ("scanshade-bake-" + std::to_string(::getpid()));
   fs::remove_all(d);

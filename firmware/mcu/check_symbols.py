@@ -9,7 +9,11 @@
   (draw_triangle_565<F, true>, gouraud_span_565) and no raster instance with
   more than the depth attribute (draw_triangle/draw_convex/chain_to/inner_steps
   with K > 1); the other ELFs must have such code, so a renamed function makes
-  this check fail rather than pass for nothing.
+  this check fail rather than pass for nothing;
+- fast Phong's code (setup_phong_fast, phong_fast_span, fast_node_at,
+  fast_pixels) in the ELF of a scene that sets a Phong tolerance (its file
+  name contains "phong-fast") and in no other (the bake leaves
+  features.fast_phong off there, so none of it may be compiled in).
 
 Prints what it found; exit status 0 when every check holds, 1 when one does not.
 """
@@ -25,6 +29,8 @@ HEAP = re.compile(r"^(_?malloc|_?free|_?calloc|_?realloc|_malloc_r|_free_r|_sbrk
                   r"_Znw[jm].*|_Zna[jm].*|_Zdl.*|_Zda.*|__cxa_allocate_exception)$")
 INTERPOLATING = re.compile(r"draw_triangle_565<[^>]*, true>|gouraud_span_565|"
                            r"(draw_triangle|draw_convex|inner_steps)<[^>]*, ([2-9]|\d\d)[,>]|chain_to<([2-9]|\d\d)>")
+# a function of fast Phong's own (its name, not a parameter type: draw_triangle takes a fast_phong_terms pointer in every build)
+FAST_PHONG = re.compile(r"(^|[ :])(setup_phong_fast|phong_fast_span|phong_fast_span_of|fast_node_at|fast_pixels)<")
 
 
 def main():
@@ -55,8 +61,18 @@ def main():
     if not flat_only and not interpolating:
         print("no colour/normal interpolation code found in a Gouraud/Phong ELF: the names this check looks for changed")
         ok = False
+    fast = sorted({m.group(2) for f in functions for m in [FAST_PHONG.search(f)] if m})
+    fast_scene = "phong-fast" in args.elf.rsplit("/", 1)[-1]
+    if fast_scene and not {"setup_phong_fast", "fast_node_at"} <= set(fast):
+        print("fast Phong ELF without fast Phong's set-up and node functions (found: " + (", ".join(fast) or "none") +
+              "): the feature is off or the names this check looks for changed")
+        ok = False
+    if not fast_scene and fast:
+        print("ELF of a scene without a Phong tolerance with fast Phong code: " + ", ".join(fast))
+        ok = False
     print(f"{args.elf}: {len(names)} symbols; float: {len(floats)}, heap: {len(heap)}, "
-          f"interpolation instances: {len(interpolating)} ({'flat-only' if flat_only else 'shaded'}): {'ok' if ok else 'FAILED'}")
+          f"interpolation instances: {len(interpolating)} ({'flat-only' if flat_only else 'shaded'}), "
+          f"fast Phong functions: {len(fast)} ({'expected' if fast_scene else 'none expected'}): {'ok' if ok else 'FAILED'}")
     return 0 if ok else 1
 
 

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "scanshade/core/span_phong_fast.hpp"
 #include "scanshade/core/validate.hpp"
 
 namespace scanshade::sim {
@@ -397,7 +398,9 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
     for (const auto& fc : mesh_faces_[o.mesh]) most = std::max(most, fc.count + (f.clipping ? core::clip_planes : 0));
   for (const auto& p : polygons_) most = std::max(most, p.count);
   f.polygon_vertices = static_cast<int>(std::min(most, core::max_polygon_vertices));
-  f.fast_phong = f.phong && scene_.fast_phong_tolerance_q16 > 0;
+  // fast Phong only where set-up can take it (setup_phong_fast): a Phong scene whose tolerance
+  // passes the margin, directional lights only, the viewer at infinity; elsewhere it is dead code
+  f.fast_phong = f.phong && scene_.fast_phong_tolerance_q16 > core::fast_phong_margin_q16 && !f.point && !f.local_viewer;
   return f;
 }
 
