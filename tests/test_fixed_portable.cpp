@@ -5,7 +5,9 @@
 // link time. Tested by test_fixed.cpp (Wide/*.Portable) and below.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 
 #include "wide_reference.hpp"
 
@@ -61,5 +63,55 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
       ASSERT_EQ(w::mul_i64_i32(big, sb), want) << big << " * " << sb;
     }
   }
+}
+
+// div_by (one divisor's reciprocal, then a high product and one correction
+// per quotient: fast Phong's per-segment coefficients) against the division,
+// at the edges of the numerator and divisor ranges and on a sweep of every
+// magnitude, both signs.
+TEST(WidePieces, DivByMatchesTheDivision) {
+  const std::uint32_t divisors[] = {1u, 2u, 3u, 4u, 7u, 255u, 1023u * 1023u, 1024u * 1024u, 0xffffu, 0x10000u, 0x10001u,
+                                    0x7fffffffu, 0x80000000u, 0xfffffffbu, 0xffffffffu};
+  const std::int64_t edges[] = {0, 1, -1, 2, -2, INT64_MAX, -INT64_MAX, INT64_MAX - 1, std::int64_t{1} << 62,
+                                -(std::int64_t{1} << 62), (std::int64_t{1} << 32) - 1, std::int64_t{1} << 32};
+  std::uint64_t state = 0x2545f4914f6cdd1du;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  };
+  std::uint64_t checked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const std::uint64_t r = next();
+    const std::uint32_t d = i < 15 ? divisors[i] : std::max<std::uint32_t>(1u, static_cast<std::uint32_t>(r >> (32 + (r & 31))));
+    const w::divisor_u32 dv = w::divisor_of(d);
+    for (const std::int64_t n : edges) {
+      ASSERT_EQ(w::div_by(n, dv), n / std::int64_t{d}) << n << " / " << d;
+      ++checked;
+    }
+    for (int k = 0; k < 64; ++k) {
+      const std::uint64_t v = next();
+      const auto n = static_cast<std::int64_t>(v >> (1 + (v & 63))) * ((v >> 7) & 1 ? -1 : 1);
+      ASSERT_EQ(w::div_by(n, dv), n / std::int64_t{d}) << n << " / " << d;
+      // and the multiples of d and their neighbours (where the correction decides)
+      const std::int64_t m = (n / std::int64_t{d}) * std::int64_t{d};
+      for (const std::int64_t e : {m, m - 1, m + 1})
+        if (e != INT64_MIN) {
+          ASSERT_EQ(w::div_by(e, dv), e / std::int64_t{d}) << e << " / " << d;
+        }
+      checked += 4;
+    }
+  }
+  std::printf("[ measured ] %llu quotients checked\n", static_cast<unsigned long long>(checked));
+}
+
+// mul_div_round's 64-bit road (a product below 2^63) and the 128-bit one
+// meet at 2^63: products on both sides of it against the exact quotient
+TEST(WidePieces, MulDivRoundOnBothSidesOf2To63) {
+  const std::int64_t cs[] = {1, 2, 3, 7, 1000, (std::int64_t{1} << 31) + 1, (std::int64_t{1} << 62) - 1};
+  for (const std::int64_t c : cs)
+    for (const std::int64_t a : {(std::int64_t{1} << 31) - 1, std::int64_t{1} << 31, (std::int64_t{1} << 31) + 1, std::int64_t{3037000499},
+                                 std::int64_t{3037000500}})
+      for (const std::int64_t b : {a - 1, a, a + 1, 2 * a, 2 * a + 1})
+        for (const std::int64_t sa : {a, -a}) ASSERT_EQ(w::mul_div_round(sa, b, c), test_ref::mul_div_exact(sa, b, c)) << sa << " * " << b << " / " << c;
 }
 }  // namespace

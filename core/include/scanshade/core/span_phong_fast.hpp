@@ -337,29 +337,63 @@ struct fast_node {
   std::int64_t s[fast_phong_max_specular];
 };
 
-template <features F>
-SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
-                                       std::int64_t mz) {
-  const std::int64_t l2 = mx * mx + my * my + mz * mz;  // Q60, below 2^61 (interpolated unit normals)
-  const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
-  const std::int64_t ux = (mx * inv) >> 30, uy = (my * inv) >> 30, uz = (mz * inv) >> 30;  // Q30 unit normal
+// a b for a and b inside int32: the exact 32 x 32 -> 64 product (wide.hpp:
+// four 16-bit pieces inline on ARMv6-M, where a 64-bit product is a
+// __aeabi_lmul call; the plain product elsewhere)
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul32(std::int64_t a, std::int64_t b) {
+  return mul_i32_wide(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+}
+constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+
+// P: the product of two values (plain, or mul32 where both fit int32).
+template <features F, typename P>
+SCANSHADE_HOT inline void fast_node_with(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
+                                         std::int64_t mz, std::int64_t inv, P prod) {
+  const std::int64_t ux = prod(mx, inv) >> 30, uy = prod(my, inv) >> 30, uz = prod(mz, inv) >> 30;  // Q30 unit normal
   out.c[0] = q.ambient[0];
   out.c[1] = q.ambient[1];
   out.c[2] = q.ambient[2];
   constexpr int down = 30 + 16 - fast_node_bits;  // Q16 LSB * Q30 -> Q24 LSB
   for (std::uint32_t i = 0; i < q.lights; ++i) {
     const fast_phong_light& fl = q.light[i];
-    const std::int64_t x = (ux * fl.l[0] + uy * fl.l[1] + uz * fl.l[2]) >> 30;  // N.L, Q30
-    out.c[0] += (fl.diffuse[0] * x) >> down;
-    out.c[1] += (fl.diffuse[1] * x) >> down;
-    out.c[2] += (fl.diffuse[2] * x) >> down;
+    const std::int64_t x = (prod(ux, fl.l[0]) + prod(uy, fl.l[1]) + prod(uz, fl.l[2])) >> 30;  // N.L, Q30
+    out.c[0] += prod(fl.diffuse[0], x) >> down;
+    out.c[1] += prod(fl.diffuse[1], x) >> down;
+    out.c[2] += prod(fl.diffuse[2], x) >> down;
     if constexpr (F.specular) {
       if (i < q.specular) {
-        if (q.blinn) out.s[i] = (ux * fl.h[0] + uy * fl.h[1] + uz * fl.h[2]) >> 30;
-        else out.s[i] = ((2 * x * uz) >> 30) - q.view_l[i];
+        if (q.blinn) out.s[i] = (prod(ux, fl.h[0]) + prod(uy, fl.h[1]) + prod(uz, fl.h[2])) >> 30;
+        else out.s[i] = ((2 * prod(x, uz)) >> 30) - q.view_l[i];
       }
     }
   }
+}
+
+template <features F>
+SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
+                                       std::int64_t mz) {
+  auto plain = [](std::int64_t a, std::int64_t b) SCANSHADE_HOT_LAMBDA { return a * b; };
+  if constexpr (wide_mul16) {
+    // The interpolated normal's components, 1/|n| and so the unit normal's
+    // components and N.L, N.H are inside int32 (|n| about 1 in Q30; the
+    // weights are int32): each product is then a 32 x 32 one, the same
+    // integer. Any operand outside (checked: the normal and 1/|n|) takes the
+    // plain products.
+    if (fits_i32(mx) && fits_i32(my) && fits_i32(mz)) {
+      const std::int64_t l2 = mul32(mx, mx) + mul32(my, my) + mul32(mz, mz);  // Q60, below 2^61 (interpolated unit normals)
+      const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+      // |inv| < 2^31 - 2^30 (so |n| > 2/3): the unit normal's components then stay inside int32
+      if (inv < (std::int64_t{3} << 29) && inv > -(std::int64_t{3} << 29)) {
+        fast_node_with<F>(out, q, mx, my, mz, inv, [](std::int64_t a, std::int64_t b) SCANSHADE_HOT_LAMBDA { return mul32(a, b); });
+        return;
+      }
+      fast_node_with<F>(out, q, mx, my, mz, inv, plain);
+      return;
+    }
+  }
+  const std::int64_t l2 = mx * mx + my * my + mz * mz;  // Q60, below 2^61 (interpolated unit normals)
+  const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+  fast_node_with<F>(out, q, mx, my, mz, inv, plain);
 }
 
 typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
@@ -391,10 +425,11 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
     std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
     if constexpr (F.specular && NS > 0) {
       const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
-      r += (w00 * f) >> 30; g += (w01 * f) >> 30; b += (w02 * f) >> 30;
+      // the weights are int32 and the factor is in [0, 2^30]: 32 x 32 products
+      r += mul32(w00, f) >> 30; g += mul32(w01, f) >> 30; b += mul32(w02, f) >> 30;
       if constexpr (NS > 1) {
         const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
-        r += (w10 * f1s) >> 30; g += (w11 * f1s) >> 30; b += (w12 * f1s) >> 30;
+        r += mul32(w10, f1s) >> 30; g += mul32(w11, f1s) >> 30; b += mul32(w12, f1s) >> 30;
         v1 += d1; d1 += dd1;
       }
     }
@@ -423,9 +458,11 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   // the node at pixel xa + t2 / 2 (t2 may be odd: a segment's middle)
   auto node = [&](std::int64_t t2, fast_node& nd) SCANSHADE_HOT_LAMBDA {
     constexpr int down = fast_plane_extra_bits + 1;
-    fast_node_at<F>(nd, q, shift_right_round(2 * n_first[0] + n_step[0] * t2, down),
-                    shift_right_round(2 * n_first[1] + n_step[1] * t2, down),
-                    shift_right_round(2 * n_first[2] + n_step[2] * t2, down));
+    // t2 is below 2^12 (twice a span's length): 64 x 32 products (wide.hpp), the plain ones' integers
+    const auto t2n = static_cast<std::int32_t>(t2);
+    fast_node_at<F>(nd, q, shift_right_round(2 * n_first[0] + mul_i64_i32(n_step[0], t2n), down),
+                    shift_right_round(2 * n_first[1] + mul_i64_i32(n_step[1], t2n), down),
+                    shift_right_round(2 * n_first[2] + mul_i64_i32(n_step[2], t2n), down));
   };
   constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
   std::uint64_t written = 0;
@@ -450,14 +487,16 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
       // p(t) = f0 + A t + B t^2: A = (4 fm - 3 f0 - f1) / w, B = 2 (f0 - 2 fm + f1) / w^2;
       // first difference A + B, second 2 B, in 64 bits (node differences below 2^35,
       // w at most 2^10: the numerators stay below 2^62), truncated
-      const std::int64_t w2 = std::int64_t{w} * w;
+      // w^2 at most 2^20: one reciprocal for the segment's divisions (wide.hpp: div_by, the
+      // same truncated quotients; the division itself where a 64-bit divide is cheap)
+      const divisor_u32 w2 = divisor_of(static_cast<std::uint32_t>(w) * static_cast<std::uint32_t>(w));
       // (values, not references: a vector element binds to no reference in Clang)
       auto first_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
         const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
-        return (sa * w + 2 * s2) * up / w2;
+        return div_by((mul_i64_i32(sa, w) + 2 * s2) * up, w2);
       };
       auto second_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
-        return 4 * (a0 - 2 * am + a1) * up / w2;
+        return div_by(4 * (a0 - 2 * am + a1) * up, w2);
       };
       for (int k = 0; k < 3; ++k) {
         d[k] = first_difference(f0.c[k], fm.c[k], f1.c[k]);

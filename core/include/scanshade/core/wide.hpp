@@ -181,10 +181,20 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
 }
 
+// A product below 2^63 (every set-up call but span_between's reciprocal) is
+// divided in 64 bits, the same quotient as the 128-bit long division (its
+// sum with c / 2 < 2^63 cannot carry): one __aeabi_uldivmod instead of 128
+// restoring steps, each a 64-bit shift call on ARMv6-M (about 4,000
+// instructions a call in Unicorn; fast Phong's set-up makes three a triangle).
 constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_t c) {
   const bool neg = (a < 0) != (b < 0);
   detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
-  p = detail::div_u64(detail::add_u64(p, static_cast<std::uint64_t>(c / 2)), static_cast<std::uint64_t>(c));
+  const auto half = static_cast<std::uint64_t>(c / 2);
+  if (p.hi == 0 && (p.lo >> 63) == 0) {
+    const std::uint64_t q = (p.lo + half) / static_cast<std::uint64_t>(c);
+    return neg && q != 0 ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
+  }
+  p = detail::div_u64(detail::add_u64(p, half), static_cast<std::uint64_t>(c));
   return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
 }
 constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) {
@@ -201,5 +211,45 @@ constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) 
 }
 #endif
 
+// ---- One divisor, many quotients --------------------------------------------
+// n / d truncated (C++ division) for a 32-bit d > 0 that divides several
+// numerators. On a CPU without a long multiply each 64-bit division is a
+// __aeabi_ldivmod call (about 500 instructions in Unicorn on the Cortex-M0+);
+// there the divisor's reciprocal inv = floor((2^64 - 1) / d), one division,
+// gives each quotient by a high product and one correction: with m = |n|,
+// q' = floor(m inv / 2^64) satisfies m / d - 1 < q' <= m / d (inv is within
+// 1 + 1/d of 2^64 / d and m < 2^64 / 2), so q' is q or q - 1, and the
+// remainder m - q' d says which: the same integer as the division.
+// Elsewhere it is the division.
+struct divisor_u32 {
+  std::uint32_t d;
+  std::uint64_t inv;  // floor((2^64 - 1) / d) where wide_mul16 (0 elsewhere)
+};
+constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_mul16 ? ~std::uint64_t{0} / d : 0}; }
+
+// floor(a b / 2^64), by four 32 x 32 products
+SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std::uint64_t b) {
+  const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
+  const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
+  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = mul_u32_wide(a0, b1), p10 = mul_u32_wide(a1, b0),
+                      p11 = mul_u32_wide(a1, b1);
+  const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+  return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+}
+
+// n / d, truncated toward zero, for |n| < 2^63
+SCANSHADE_WIDE_CALL constexpr std::int64_t div_by(std::int64_t n, const divisor_u32& dv) {
+  if constexpr (!wide_mul16) {
+    return n / static_cast<std::int64_t>(dv.d);
+  } else {
+    const std::uint64_t m = n < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
+    std::uint64_t q = mul_u64_high(m, dv.inv);
+    // q d modulo 2^64 (it is at most m): the low half's wide product and the high half's low word
+    const std::uint64_t qd = mul_u32_wide(static_cast<std::uint32_t>(q), dv.d) +
+                             (std::uint64_t{static_cast<std::uint32_t>(q >> 32) * dv.d} << 32);
+    if (m - qd >= dv.d) ++q;
+    return n < 0 ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
+  }
+}
 
 }  // namespace scanshade
