@@ -104,6 +104,27 @@ TEST(WidePieces, DivByMatchesTheDivision) {
   std::printf("[ measured ] %llu quotients checked\n", static_cast<unsigned long long>(checked));
 }
 
+// isqrt_digits_u64 is floor(sqrt(v)): r^2 <= v < (r + 1)^2, at the squares
+// and their neighbours of every width and on a sweep
+TEST(WidePieces, IsqrtDigitsIsTheFloorOfTheRoot) {
+  auto check = [](std::uint64_t v) {
+    const std::uint64_t r = w::isqrt_digits_u64(v);
+    const test_ref::i128 r2 = static_cast<test_ref::i128>(r) * r, n2 = static_cast<test_ref::i128>(r + 1) * (r + 1);
+    return r2 <= static_cast<test_ref::i128>(v) && static_cast<test_ref::i128>(v) < n2;
+  };
+  for (std::uint64_t k = 0; k < (std::uint64_t{1} << 32); k = k * 3 + 1)
+    for (const std::uint64_t v : {k * k, k * k + 1, k * k - 1, k * k + 2 * k}) ASSERT_TRUE(check(v)) << v;
+  for (const std::uint64_t v : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{3}, ~std::uint64_t{0},
+                                std::uint64_t{0xfffffffe00000001u}, std::uint64_t{1} << 63, std::uint64_t{1} << 62})
+    ASSERT_TRUE(check(v)) << v;
+  std::uint64_t state = 0x853c49e6748fea9bu;
+  for (int i = 0; i < 200000; ++i) {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    const std::uint64_t v = state >> (state & 63);
+    ASSERT_TRUE(check(v)) << v;
+  }
+}
+
 // mul_div_round's 64-bit road (a product below 2^63) and the 128-bit one
 // meet at 2^63: products on both sides of it against the exact quotient
 TEST(WidePieces, MulDivRoundOnBothSidesOf2To63) {

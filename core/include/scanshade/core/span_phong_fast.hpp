@@ -93,7 +93,27 @@ struct fast_phong_terms {
 
 namespace detail {
 
-constexpr std::int64_t m30(std::int64_t a, std::int64_t b) { return mul_shift_round(a, b, 30); }
+// a b for a and b inside int32: the exact 32 x 32 -> 64 product (wide.hpp:
+// four 16-bit pieces inline on ARMv6-M, where a 64-bit product is a
+// __aeabi_lmul call; the plain product elsewhere)
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul32(std::int64_t a, std::int64_t b) {
+  return mul_i32_wide(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+}
+constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+
+// round(a b / 2^30), ties away from zero (mul_shift_round); on ARMv6-M two
+// operands inside int32 take their exact 32 x 32 product and the rounding
+// mul_shift_round applies to it (its 128-bit product and 64-bit shift calls
+// cost about 150 instructions): the same integer
+constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
+  if constexpr (wide_mul16) {
+    if (fits_i32(a) && fits_i32(b)) {
+      const std::int64_t p = mul32(a, b);
+      return (p + (std::int64_t{1} << 29) + (p >> 63)) >> 30;
+    }
+  }
+  return mul_shift_round(a, b, 30);
+}
 constexpr std::int64_t abs64(std::int64_t v) { return v < 0 ? -v : v; }
 
 // Derivative bounds of phi = n.V/|n| along unit-speed lines of the plane
@@ -127,7 +147,9 @@ constexpr std::int64_t table_slope_q30(const specular_table& t, std::int64_t s) 
 }
 
 constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) {  // |v| of a Q30 vector, Q30
-  return static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(x * x + y * y + z * z)));
+  const auto v2 = static_cast<std::uint64_t>(x * x + y * y + z * z);
+  // the same floor(sqrt) without a division where one is a library call (wide.hpp)
+  return static_cast<std::int64_t>(wide_mul16 ? isqrt_digits_u64(v2) : isqrt_u64(v2));
 }
 
 // (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step w >= 2.
@@ -201,7 +223,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const std::int64_t d2 = dx * dx + dy * dy + dz * dz;
     r2 = d2 > r2 ? d2 : r2;
   }
-  const std::int64_t rr = static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
+  const std::int64_t rr = static_cast<std::int64_t>(wide_mul16 ? isqrt_digits_u64(static_cast<std::uint64_t>(r2))
+                                                               : isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
   if (rr > one / 2) return false;
   // the plane's unit normal k (scale-free: the cross product of two edges)
   const std::int64_t e1[3] = {nv[1][0] - nv[0][0], nv[1][1] - nv[0][1], nv[1][2] - nv[0][2]};
@@ -337,19 +360,12 @@ struct fast_node {
   std::int64_t s[fast_phong_max_specular];
 };
 
-// a b for a and b inside int32: the exact 32 x 32 -> 64 product (wide.hpp:
-// four 16-bit pieces inline on ARMv6-M, where a 64-bit product is a
-// __aeabi_lmul call; the plain product elsewhere)
-SCANSHADE_WIDE_INLINE constexpr std::int64_t mul32(std::int64_t a, std::int64_t b) {
-  return mul_i32_wide(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
-}
-constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
-
 // P: the product of two values (plain, or mul32 where both fit int32).
 template <features F, typename P>
 SCANSHADE_HOT inline void fast_node_with(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
                                          std::int64_t mz, std::int64_t inv, P prod) {
   const std::int64_t ux = prod(mx, inv) >> 30, uy = prod(my, inv) >> 30, uz = prod(mz, inv) >> 30;  // Q30 unit normal
+  for (std::int64_t& v : out.s) v = 0;  // every field written (the span's nodes are not zero-filled)
   out.c[0] = q.ambient[0];
   out.c[1] = q.ambient[1];
   out.c[2] = q.ambient[2];
@@ -398,6 +414,24 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
 
 typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
 
+// specular_factor_q30's integers with its two products narrowed on ARMv6-M:
+// (S - s_min) is inside int32 (S and s_min are) against the 64-bit index
+// scale, and the table step g1 - g0 (Q30 values) against a 16-bit fraction
+SCANSHADE_HOT inline std::int64_t fast_specular_q30(const specular_table& t, std::int32_t s_q30) {
+  if constexpr (!wide_mul16) {
+    return specular_factor_q30(t, s_q30);
+  } else {
+    if (s_q30 <= t.s_min) return 0;
+    if (s_q30 >= q30_one) return q30_one;
+    const std::int64_t u = mul_i64_i32(t.index_scale, s_q30 - t.s_min) >> 30;  // Q16 index
+    const auto i = static_cast<std::uint32_t>(u >> 16);
+    if (i >= t.entries) return q30_one;
+    const std::int64_t frac = u & 0xffff;
+    const std::int64_t g0 = t.g[i], g1 = t.g[i + 1];
+    return g0 + shift_right_round(mul32(g1 - g0, frac), 16);
+  }
+}
+
 // The pixels xs..last of one segment: its quadratics' values v and
 // differences d, dd (channels and the first light's S; the second light's
 // S in v1, d1, dd1); z stepped past them.
@@ -424,11 +458,11 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
     }
     std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
     if constexpr (F.specular && NS > 0) {
-      const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+      const std::int64_t f = fast_specular_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
       // the weights are int32 and the factor is in [0, 2^30]: 32 x 32 products
       r += mul32(w00, f) >> 30; g += mul32(w01, f) >> 30; b += mul32(w02, f) >> 30;
       if constexpr (NS > 1) {
-        const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+        const std::int64_t f1s = fast_specular_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
         r += mul32(w10, f1s) >> 30; g += mul32(w11, f1s) >> 30; b += mul32(w12, f1s) >> 30;
         v1 += d1; d1 += dd1;
       }
@@ -466,11 +500,18 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   };
   constexpr std::int64_t up = std::int64_t{1} << fast_step_bits;
   std::uint64_t written = 0;
-  fast_node f0{}, fm{}, f1{};
+  // (not zero-filled: node() writes every field; on ARMv6-M the three
+  // fills were a memset call each a span)
+  fast_node f0, fm, f1;
   node(0, f0);
   const int n = xb - xa;
-  const int segments = n == 0 ? 1 : (n + q.max_segment - 1) / q.max_segment;
-  const int base = n / segments, extra = n % segments;
+  // most spans are one segment: no division for them (the same segments)
+  int segments = 1, base = n, extra = 0;
+  if (n > q.max_segment) {
+    segments = (n + q.max_segment - 1) / q.max_segment;
+    base = n / segments;
+    extra = n % segments;
+  }
   int xs = xa;
   for (int j = 0; j < segments; ++j) {
     const int w = base + (j < extra ? 1 : 0);
@@ -528,7 +569,7 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
     }
     if (lit) written += fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
     else written += fast_pixels<F, DepthBits, 0, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
-    f0 = f1;
+    if (j + 1 < segments) f0 = f1;
     xs = xe;
   }
   return written;

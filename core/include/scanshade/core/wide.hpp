@@ -211,6 +211,26 @@ constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) 
 }
 #endif
 
+// ---- Square root without division ------------------------------------------
+// floor(sqrt(v)) digit by digit: 32 steps of a compare, a subtraction and
+// shifts. The floor is unique, so this is isqrt_u64's integer (math.hpp),
+// whose Newton steps are each a 64-bit division: a __aeabi_uldivmod call on
+// ARMv6-M (about 500 instructions in Unicorn).
+constexpr std::uint64_t isqrt_digits_u64(std::uint64_t v) {
+  std::uint64_t r = 0, bit = std::uint64_t{1} << 62;
+  while (bit > v) bit >>= 2;
+  while (bit != 0) {
+    if (v >= r + bit) {
+      v -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return r;
+}
+
 // ---- One divisor, many quotients --------------------------------------------
 // n / d truncated (C++ division) for a 32-bit d > 0 that divides several
 // numerators. On a CPU without a long multiply each 64-bit division is a
