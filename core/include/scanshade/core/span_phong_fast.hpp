@@ -149,7 +149,7 @@ constexpr std::int64_t table_slope_q30(const specular_table& t, std::int64_t s) 
 constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) {  // |v| of a Q30 vector, Q30
   const auto v2 = static_cast<std::uint64_t>(x * x + y * y + z * z);
   // the same floor(sqrt) without a division where one is a library call (wide.hpp)
-  return static_cast<std::int64_t>(wide_mul16 ? isqrt_digits_u64(v2) : isqrt_u64(v2));
+  return static_cast<std::int64_t>(wide_div_call ? isqrt_digits_u64(v2) : isqrt_u64(v2));
 }
 
 // (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step w >= 2.
@@ -223,8 +223,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const std::int64_t d2 = dx * dx + dy * dy + dz * dz;
     r2 = d2 > r2 ? d2 : r2;
   }
-  const std::int64_t rr = static_cast<std::int64_t>(wide_mul16 ? isqrt_digits_u64(static_cast<std::uint64_t>(r2))
-                                                               : isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
+  const auto r2u = static_cast<std::uint64_t>(r2);
+  const std::int64_t rr = static_cast<std::int64_t>(wide_div_call ? isqrt_digits_u64(r2u) : isqrt_u64(r2u)) + 2;  // R, Q30
   if (rr > one / 2) return false;
   // the plane's unit normal k (scale-free: the cross product of two edges)
   const std::int64_t e1[3] = {nv[1][0] - nv[0][0], nv[1][1] - nv[0][1], nv[1][2] - nv[0][2]};

@@ -32,6 +32,16 @@ inline constexpr bool wide_mul16 = true;
 inline constexpr bool wide_mul16 = false;
 #endif
 
+// A CPU without a 64-bit divide instruction (32-bit Arm: the Cortex-M0+ and
+// M4, ARMv7-A) makes each 64-bit division a __aeabi_ldivmod / uldivmod call;
+// div_by and isqrt_digits_u64 below avoid them there. SCANSHADE_WIDE_MUL16
+// selects them on any CPU (the host tests).
+#if defined(__ARM_ARCH_6M__) || defined(SCANSHADE_WIDE_MUL16) || (defined(__arm__) && !defined(__aarch64__))
+inline constexpr bool wide_div_call = true;
+#else
+inline constexpr bool wide_div_call = false;
+#endif
+
 // a b, 32 x 32 -> 64 bits, exact: four 16 x 16 -> 32 products (each below 2^32).
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u32_wide(std::uint32_t a, std::uint32_t b) {
   if constexpr (!wide_mul16) {
@@ -215,7 +225,7 @@ constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) 
 // floor(sqrt(v)) digit by digit: 32 steps of a compare, a subtraction and
 // shifts. The floor is unique, so this is isqrt_u64's integer (math.hpp),
 // whose Newton steps are each a 64-bit division: a __aeabi_uldivmod call on
-// ARMv6-M (about 500 instructions in Unicorn).
+// ARMv6-M (about 500 instructions in Unicorn; wide_div_call).
 constexpr std::uint64_t isqrt_digits_u64(std::uint64_t v) {
   std::uint64_t r = 0, bit = std::uint64_t{1} << 62;
   while (bit > v) bit >>= 2;
@@ -233,19 +243,21 @@ constexpr std::uint64_t isqrt_digits_u64(std::uint64_t v) {
 
 // ---- One divisor, many quotients --------------------------------------------
 // n / d truncated (C++ division) for a 32-bit d > 0 that divides several
-// numerators. On a CPU without a long multiply each 64-bit division is a
-// __aeabi_ldivmod call (about 500 instructions in Unicorn on the Cortex-M0+);
+// numerators. On a CPU without a 64-bit divide (wide_div_call) each 64-bit
+// division is a __aeabi_ldivmod call (about 500 instructions in Unicorn on
+// the Cortex-M0+);
 // there the divisor's reciprocal inv = floor((2^64 - 1) / d), one division,
 // gives each quotient by a high product and one correction: with m = |n|,
 // q' = floor(m inv / 2^64) satisfies m / d - 1 < q' <= m / d (inv is within
 // 1 + 1/d of 2^64 / d and m < 2^64 / 2), so q' is q or q - 1, and the
 // remainder m - q' d says which: the same integer as the division.
-// Elsewhere it is the division.
+// Elsewhere (a CPU that divides 64-bit integers: wide_div_call false) it is
+// the division.
 struct divisor_u32 {
   std::uint32_t d;
-  std::uint64_t inv;  // floor((2^64 - 1) / d) where wide_mul16 (0 elsewhere)
+  std::uint64_t inv;  // floor((2^64 - 1) / d) where wide_div_call (0 elsewhere)
 };
-constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_mul16 ? ~std::uint64_t{0} / d : 0}; }
+constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~std::uint64_t{0} / d : 0}; }
 
 // floor(a b / 2^64), by four 32 x 32 products
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std::uint64_t b) {
@@ -259,7 +271,7 @@ SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std:
 
 // n / d, truncated toward zero, for |n| < 2^63
 SCANSHADE_WIDE_CALL constexpr std::int64_t div_by(std::int64_t n, const divisor_u32& dv) {
-  if constexpr (!wide_mul16) {
+  if constexpr (!wide_div_call) {
     return n / static_cast<std::int64_t>(dv.d);
   } else {
     const std::uint64_t m = n < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(n) : static_cast<std::uint64_t>(n);
