@@ -192,6 +192,51 @@ TEST(ReciprocalFixed, RelativeErrorOverASweep) {
   EXPECT_NEAR(static_cast<double>(reciprocal_fixed<16, 30>(3 * 65536)), two30 / 3, 1.0);
 }
 
+// The Newton steps of rsqrt_fixed and reciprocal_fixed with plain 64-bit
+// products, as the header had them before its products became 32 x 32 -> 64
+// ones (mul_u32_wide): the same integers for every seed cell's edges and
+// 2,000,000 random mantissas each (a product past 32 bits would differ).
+std::int64_t rsqrt_steps_wide(std::uint64_t m, int steps) {
+  const auto r = static_cast<std::int64_t>(m >> 30);
+  std::int64_t y = detail::rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)];
+  for (int step = 0; step < steps; ++step) {
+    const std::int64_t y2 = shift_right_round(y * y, 30);
+    const std::int64_t ry2 = shift_right_round(r * y2, 30);
+    y = shift_right_round(y * ((std::int64_t{3} << 30) - ry2), 31);
+  }
+  return y;
+}
+std::int64_t recip_steps_wide(std::uint64_t m) {
+  const auto r = static_cast<std::int64_t>(m >> 31);
+  std::int64_t y = detail::recip_seeds.v[static_cast<std::size_t>((m >> 54) - 128)];
+  for (int step = 0; step < 2; ++step) {
+    const std::int64_t ry = shift_right_round(r * y, 30);
+    y = shift_right_round(y * ((std::int64_t{2} << 30) - ry), 30);
+  }
+  return y;
+}
+
+TEST(RsqrtFixed, NarrowProductsGiveTheWideIntegers) {
+  // x = m (Q60, mantissa in [2^60, 2^62)) gives y itself: s = 60 - 30 - 30 = 0
+  auto check = [](std::uint64_t m) {
+    ASSERT_EQ((rsqrt_fixed<60, 30>(m)), rsqrt_steps_wide(m, 2)) << m;
+    ASSERT_EQ((rsqrt_fixed<60, 30, 1>(m)), rsqrt_steps_wide(m, 1)) << m;
+  };
+  for (std::uint64_t c = 64; c < 256; ++c)
+    for (std::uint64_t d : {std::uint64_t{0}, std::uint64_t{1}, (std::uint64_t{1} << 54) - 1}) check((c << 54) + d);
+  std::mt19937_64 rng(21);
+  for (int i = 0; i < 2000000; ++i) check((std::uint64_t{1} << 60) + rng() % (std::uint64_t{3} << 60));
+}
+
+TEST(ReciprocalFixed, NarrowProductsGiveTheWideIntegers) {
+  // x = m (mantissa in [2^61, 2^62)) with FX = 61, FO = 30 gives y: s = 91 - 61 - 30 = 0
+  auto check = [](std::uint64_t m) { ASSERT_EQ((reciprocal_fixed<61, 30>(m)), recip_steps_wide(m)) << m; };
+  for (std::uint64_t c = 128; c < 256; ++c)
+    for (std::uint64_t d : {std::uint64_t{0}, std::uint64_t{1}, (std::uint64_t{1} << 54) - 1}) check((c << 54) + d);
+  std::mt19937_64 rng(22);
+  for (int i = 0; i < 2000000; ++i) check((std::uint64_t{1} << 61) + rng() % (std::uint64_t{1} << 61));
+}
+
 TEST(Dot, Q30AndQ60) {
   const vec3_q30 x{q30_one, 0, 0}, d{q30_one / 2, q30_one / 2, -q30_one / 2};
   EXPECT_EQ(dot_q30(x, x), q30_one);

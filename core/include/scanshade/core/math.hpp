@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "scanshade/core/fixed.hpp"
+#include "scanshade/core/wide.hpp"
 
 namespace scanshade {
 
@@ -90,10 +91,16 @@ constexpr std::int64_t rsqrt_fixed(std::uint64_t x) {
   const std::uint64_t m = k >= 0 ? (x >> (2 * k)) : (x << (-2 * k));
   const std::int64_t r = static_cast<std::int64_t>(m >> 30);  // Q30 in [1, 4)
   std::int64_t y = detail::rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)];
+  // every operand is positive and below 2^32 (y in (1/2, 1] and r in [1, 4)
+  // as Q30, ry2 near 1, 3 - ry2 near 2): each product is a 32 x 32 -> 64 one
+  // (mul_u32_wide: no 64-bit multiply call on ARMv6-M), the same integers
+  auto mul = [](std::int64_t a, std::int64_t b) {
+    return static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)));
+  };
   for (int step = 0; step < Steps; ++step) {
-    const std::int64_t y2 = shift_right_round(y * y, 30);       // Q30
-    const std::int64_t ry2 = shift_right_round(r * y2, 30);     // Q30, near 1
-    y = shift_right_round(y * ((std::int64_t{3} << 30) - ry2), 31);
+    const std::int64_t y2 = shift_right_round(mul(y, y), 30);       // Q30
+    const std::int64_t ry2 = shift_right_round(mul(r, y2), 30);     // Q30, near 1
+    y = shift_right_round(mul(y, (std::int64_t{3} << 30) - ry2), 31);
   }
   // 1/sqrt(x) = y / 2^30 * 2^-30 * 2^-k * 2^(FX/2); times 2^FO
   const int s = 60 + k - FX / 2 - FO;
@@ -111,9 +118,13 @@ constexpr std::int64_t reciprocal_fixed(std::uint64_t x) {
   const std::uint64_t m = k >= 0 ? (x >> k) : (x << (-k));
   const std::int64_t r = static_cast<std::int64_t>(m >> 31);  // Q30 in [1, 2)
   std::int64_t y = detail::recip_seeds.v[static_cast<std::size_t>((m >> 54) - 128)];
+  // positive operands below 2^32 (y in (1/2, 1], r in [1, 2), 2 - ry near 1, as Q30)
+  auto mul = [](std::int64_t a, std::int64_t b) {
+    return static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)));
+  };
   for (int step = 0; step < 2; ++step) {
-    const std::int64_t ry = shift_right_round(r * y, 30);
-    y = shift_right_round(y * ((std::int64_t{2} << 30) - ry), 30);
+    const std::int64_t ry = shift_right_round(mul(r, y), 30);
+    y = shift_right_round(mul(y, (std::int64_t{2} << 30) - ry), 30);
   }
   // 1/x = y / 2^30 * 2^-61 * 2^-k * 2^FX; times 2^FO
   const int s = 91 + k - FX - FO;
