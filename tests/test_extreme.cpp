@@ -213,7 +213,7 @@ std::uint64_t count(const std::vector<std::uint8_t>& v) {
 // the vertex stage of frame `frame` run directly on the quantised scene.
 core::frame_stats core_vertex_stats(const scene_desc& d, std::uint64_t frame) {
   quantised_scene q(d);
-  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.total_object_vertices()));
   std::vector<core::screen_vertex> screen(q.total_face_vertices());
   std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(polygons.size());

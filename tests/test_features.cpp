@@ -34,7 +34,7 @@ struct frame_buffers {
   core::frame_memory mem{};
 
   explicit frame_buffers(const sim::quantised_scene& q) {
-    vertices.resize(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+    vertices.resize(std::max<std::uint32_t>(1, q.total_object_vertices()));
     screen_vertices.resize(q.total_face_vertices());
     polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
     setups.resize(polygons.size());

@@ -206,7 +206,7 @@ TEST(FrameDriver, CapacityIsTheFacadeSizing) {
       const std::uint32_t h = static_cast<std::uint32_t>(sc.out.height);
       const std::uint32_t bl = lines == 0 || lines > h ? h : lines;
       const std::uint32_t bands = (h + bl - 1) / bl;
-      EXPECT_EQ(c.vertices, std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+      EXPECT_EQ(c.vertices, std::max<std::uint32_t>(1, q.total_object_vertices()));
       EXPECT_EQ(c.screen_vertices, q.total_face_vertices());
       EXPECT_EQ(c.polygons, std::max<std::uint32_t>(1, q.total_polygons()));
       EXPECT_EQ(c.bands, bands);
@@ -215,6 +215,58 @@ TEST(FrameDriver, CapacityIsTheFacadeSizing) {
       EXPECT_EQ(c.band_pixels, static_cast<std::uint32_t>(sc.out.width) * bl);
     }
   }
+}
+
+// Memory sized as the bake sizes a scene that no face clips (may_clip
+// false): a face's record names its object's transformed vertices, and only
+// a Gouraud back face (lit with flipped normals) has corners of its own, so
+// the screen vertices hold the two-sided objects' faces' corners and no more.
+// A two-sided plane seen from both sides (frame 7 turns it over), a
+// two-sided flat cube, a mirrored Phong sphere, through a small pool: the
+// frames equal the facade's, nothing dropped.
+TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("scanshade-corners-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "s.toml";
+  std::ofstream(file) << "[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0.0, 1.0, 7.0]\nfov_y_deg = 40.0\n"
+                         "[[light]]\nkind = \"point\"\nposition = [2.0, 3.0, 4.0]\nintensity = [0.9, 0.8, 0.7]\n"
+                         "[[material]]\nname = \"m\"\ncolor = [200, 160, 60]\nkd = 0.7\nks = 0.4\nshininess = 16.0\n"
+                         "[[object]]\nprimitive = \"plane\"\nsize = 2.0\nsubdivisions = 4\nmaterial = \"m\"\n"
+                         "shading = \"gouraud\"\ntwo_sided = true\nrotate_deg = [70.0, 0.0, 0.0]\n"
+                         "spin_deg_per_frame = [25.0, 0.0, 0.0]\ntranslate = [-1.5, 0.0, 0.0]\n"
+                         "[[object]]\nprimitive = \"cube\"\nsize = 1.0\nmaterial = \"m\"\nshading = \"flat\"\n"
+                         "two_sided = true\ntranslate = [1.5, 0.5, 0.0]\nspin_deg_per_frame = [0.0, 10.0, 0.0]\n"
+                         "[[object]]\nprimitive = \"sphere\"\nmaterial = \"m\"\nshading = \"phong\"\n"
+                         "scale = [-0.6, 0.6, 0.6]\ntranslate = [0.0, -1.0, 0.0]\n";
+  const sim::scene_desc d = sim::load_scene(file.string());
+  fs::remove_all(dir);
+  const sim::quantised_scene q(d);
+  const core::scene& sc = q.scene();
+  core::scene_limits l = core::limits_of(sc, 16);
+  l.may_clip = false;
+  l.active_polygons = 6;
+  ASSERT_GT(l.two_sided_face_vertices, 0u);
+  ASSERT_LT(l.two_sided_face_vertices, l.face_vertices);
+  sim::host_frame_memory work(l, f_host.format);
+  EXPECT_EQ(work.capacity().screen_vertices, l.two_sided_face_vertices);
+  EXPECT_EQ(work.capacity().vertices, q.total_object_vertices());
+  std::uint32_t backs = 0, own = 0;
+  for (std::uint64_t frame : {0u, 7u}) {
+    SCOPED_TRACE(frame);
+    core::frame_stats st{};
+    const std::vector<std::uint16_t> px = driver_frame<f_host>(sc, frame, work, st);
+    EXPECT_EQ(st.dropped, 0u);
+    EXPECT_EQ(st.clipped, 0u);
+    EXPECT_EQ(px, facade_frame(d, frame, 16));
+    for (std::uint32_t i = 0; i < st.polygons_emitted; ++i) {
+      const core::polygon_record& r = work.memory().polygons[i];
+      backs += r.back_face;
+      own += r.corners == nullptr;
+      EXPECT_EQ(r.corners == nullptr, r.back_face && r.mode == core::shading::gouraud) << "polygon " << i;
+    }
+  }
+  EXPECT_GT(own, 0u) << "the plane's back faces";
+  EXPECT_GT(backs, own) << "and the cube's";
 }
 
 // Memory sized below the scene: the stages count what they drop and write

@@ -41,7 +41,7 @@ struct path_counts {
 path_counts count_paths(const scene_desc& d, double tol) {
   quantised_scene q(d, quantise_options{1024, tol});
   const core::scene& sc = q.scene();
-  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.total_object_vertices()));
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(polygons.size());
@@ -58,7 +58,7 @@ path_counts count_paths(const scene_desc& d, double tol) {
   path_counts c;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     if (polygons[i].row_max < 0 || polygons[i].row_min >= sc.out.height) continue;
-    core::setup_polygon<core::generic_rgb888>(setups[0], polygons[i], sc, sv.data());
+    core::setup_polygon<core::generic_rgb888>(setups[0], polygons[i], sc, core::corners_of(polygons[i], sv.data(), vertices.data()));
     if (setups[0].k == core::kernel::triangle_phong_fast) {
       ++c.fast;
       const std::int32_t seg = setups[0].fast.terms.max_segment;

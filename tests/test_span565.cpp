@@ -38,7 +38,7 @@ template <core::features F>
 frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
   const core::scene& sc = q.scene();
   const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
-  std::vector<core::transformed_vertex> tv(std::max<std::uint32_t>(1, q.max_mesh_vertices()));
+  std::vector<core::transformed_vertex> tv(std::max<std::uint32_t>(1, q.total_object_vertices()));
   std::vector<core::screen_vertex> sv(q.total_face_vertices());
   std::vector<core::polygon_record> pr(std::max<std::uint32_t>(1, q.total_polygons()));
   std::vector<core::polygon_setup> setups(pr.size());

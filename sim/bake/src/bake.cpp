@@ -96,7 +96,8 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "constexpr scanshade::core::scene_limits limits(std::uint32_t band_lines) {\n"
     << "  scanshade::core::scene_limits l{" << lim.mesh_vertices << ", " << lim.faces << ", " << lim.face_vertices << ", "
     << lim.screen_polygons << ", " << lim.screen_vertices << ", " << lim.width << ", " << lim.height << ", band_lines};\n"
-    << "  l.may_clip = " << b(f.clipping) << ";\n  return l;\n}\n\n";
+    << "  l.may_clip = " << b(f.clipping) << ";\n  l.two_sided_face_vertices = " << lim.two_sided_face_vertices
+    << ";\n  return l;\n}\n\n";
 
   // Materials and their specular tables (a material without specular has none).
   for (std::uint32_t i = 0; i < s.material_count; ++i) {

@@ -294,10 +294,10 @@ void quantised_scene::link() {
   scene_.polygon_vertices = polygon_vertices_.data();
 }
 
-std::uint32_t quantised_scene::max_mesh_vertices() const {
-  std::uint32_t m = 0;
-  for (const auto& v : mesh_vertices_) m = std::max(m, static_cast<std::uint32_t>(v.size()));
-  return m;
+std::uint32_t quantised_scene::total_object_vertices() const {
+  std::uint32_t n = 0;
+  for (const auto& o : objects_) n += static_cast<std::uint32_t>(mesh_vertices_[o.mesh].size());
+  return n;
 }
 
 std::uint32_t quantised_scene::total_face_vertices() const {

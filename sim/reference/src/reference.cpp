@@ -328,12 +328,13 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
     for (std::uint32_t pi = 0; pi < geo.polygon_count; ++pi) {
       const core::polygon_record& rec = geo.polygons[pi];
       if (rec.object >= sd.objects.size()) continue;
+      const core::polygon_corners corners = core::corners_of(rec, geo.vertices, geo.transformed);
       const mesh_desc& mesh = sd.objects[rec.object].mesh;
       const std::int32_t o = mesh.faces[rec.face].outline;
       if (o < 0) continue;
       const void* key = &mesh.outlines[static_cast<std::size_t>(o)];
       for (std::uint32_t k = 0; k < rec.count; ++k) {
-        const core::screen_vertex& sv = geo.vertices[rec.first_vertex + k];
+        const core::screen_vertex& sv = corners[k];
         if (sv.source == core::no_source) clipped[key] = true;
         else seen[key][sv.source] = {sv.x, sv.y};
       }
@@ -361,9 +362,10 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
   auto seen_from_behind = [&](const core::polygon_record& rec) {
     if (rec.object >= n_objects) return false;
     std::int64_t a2 = 0;
+    const core::polygon_corners corners = core::corners_of(rec, geo.vertices, geo.transformed);
     for (std::uint32_t k = 0, j = rec.count - 1; k < rec.count; j = k++) {
-      const core::screen_vertex& p = geo.vertices[rec.first_vertex + j];
-      const core::screen_vertex& q = geo.vertices[rec.first_vertex + k];
+      const core::screen_vertex& p = corners[j];
+      const core::screen_vertex& q = corners[k];
       a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
     }
     const glm::dvec3& sc = sd.objects[rec.object].scale;
@@ -378,6 +380,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
   for (std::size_t oi = 0; oi < order.size(); ++oi) {
     const core::polygon_record& rec = geo.polygons[order[oi]];
     const bool is_object = rec.object < n_objects;
+    const core::polygon_corners corners = core::corners_of(rec, geo.vertices, geo.transformed);
     const bool lit = is_object || rec.lit;
     const material_desc& mat = lit ? sd.materials[rec.material] : unlit_material;
     const std::vector<eye_light>& lts = is_object ? lights : polygon_lights;
@@ -406,7 +409,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
         fi.push_back(model(fn.back(), fp.back()));
       }
       for (std::uint32_t k = 0; k < rec.count; ++k) {
-        const core::screen_vertex& sv = geo.vertices[rec.first_vertex + k];
+        const core::screen_vertex& sv = corners[k];
         ref_vertex& rv = verts[k];
         rv.x = sv.x; rv.y = sv.y;
         rv.a[0] = static_cast<double>(sv.z);
@@ -453,7 +456,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
       const std::uint32_t pidx = rec.object - n_objects;
       const screen_polygon_desc& pd = sd.polygons[pidx];
       for (std::uint32_t k = 0; k < rec.count; ++k) {
-        const core::screen_vertex& sv = geo.vertices[rec.first_vertex + k];
+        const core::screen_vertex& sv = corners[k];
         ref_vertex& rv = verts[k];
         rv.x = sv.x; rv.y = sv.y;
         rv.a[0] = static_cast<double>(sv.z);
@@ -481,7 +484,7 @@ reference_frame render_reference(const scene_desc& sd, const frame_geometry_view
       const std::size_t at = static_cast<std::size_t>(row0) * static_cast<std::size_t>(w);
       const core::band_target t{fragment_rgb.data() + 3 * at, fragment_z.data() + at, w, w, row0, row1 - row0 + 1};
       core::frame_stats st{};
-      core::raster_polygon<core::generic_rgb888>(core::raster_context{geo.scene, t, &st}, rec, geo.vertices);
+      core::raster_polygon<core::generic_rgb888>(core::raster_context{geo.scene, t, &st}, rec, corners);
     }
     for (const std::vector<ref_vertex>& piece : convex_pieces(verts)) {
       const std::size_t n = piece.size();

@@ -105,7 +105,7 @@ frame_stats frame_renderer::render(std::uint64_t frame, const std::function<void
 
 frame_geometry_view frame_renderer::last_geometry() const {
   const core::frame_memory& m = impl_->frame.memory();
-  return {&impl_->q.scene(), m.polygons, impl_->geo.polygon_count, m.screen_vertices};
+  return {&impl_->q.scene(), m.polygons, impl_->geo.polygon_count, m.screen_vertices, m.vertices};
 }
 
 const char* frame_renderer::instantiation() const { return impl_->name; }

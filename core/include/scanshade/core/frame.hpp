@@ -20,17 +20,22 @@ inline constexpr std::uint32_t no_source = 0xffffffffu;
 // A vertex after the vertex stage, in screen space (snapped) with what the
 // shading mode interpolates.
 struct screen_vertex {
+  std::int64_t p[3];     // eye-space position, Q24 (Phong with point lights / local viewer)
   std::int32_t x, y;     // 1/16 px
   std::uint32_t z;       // depth raw
   std::int32_t rgb[3];   // Q16 intensity (Gouraud)
   vec3_q30 n;            // unit eye-space normal (Phong)
-  std::int64_t p[3];     // eye-space position, Q24 (Phong with point lights / local viewer)
   std::uint32_t source;  // mesh vertex index (or polygon vertex), no_source for a clip vertex
 };
 
 struct polygon_record {
-  std::uint32_t first_vertex;  // into frame_memory::screen_vertices
+  // the corners: corners == nullptr, screen_vertices[first_vertex + k]; else
+  // (a face whose corners are its mesh vertices' own: inside every clip
+  // plane, not a Gouraud back face) vertices[first_vertex + corners[k]], the
+  // object's transformed vertices named by its mesh's indices (no copy)
+  std::uint32_t first_vertex;
   std::uint32_t count;
+  const std::uint32_t* corners;
   shading mode;
   bool lit;                    // false: intensities given (screen polygons)
   std::uint32_t material;
@@ -56,16 +61,25 @@ constexpr bool draws(const features& f, const polygon_record& pr) { return draws
 
 struct polygon_setup;  // setup.hpp
 
-// Per mesh vertex, per frame.
-struct transformed_vertex {
-  std::int64_t p[3];     // eye space, Q24
-  vec3_q30 n;            // eye space, unit
-  std::int32_t x, y;     // snapped, when inside every clip plane
-  std::uint32_t z;
+// Per object vertex, per frame: the screen vertex a face inside every clip
+// plane uses as its corner (x, y, z snapped then; rgb once lit; n and p eye
+// space; source the mesh vertex index), and what the vertex stage asks of it.
+struct transformed_vertex : screen_vertex {
   std::uint8_t outside;  // bit per clip plane the vertex is outside of
-  std::uint8_t lit;      // rgb below computed (Gouraud)
-  rgb_q16 rgb;
+  std::uint8_t lit;      // rgb computed (Gouraud)
 };
+
+// A polygon's corners, wherever they are (polygon_record::corners).
+struct polygon_corners {
+  const screen_vertex* own;          // corner k: own[k]
+  const transformed_vertex* shared;  // or, with index, shared[index[k]]
+  const std::uint32_t* index;
+  const screen_vertex& operator[](std::uint32_t k) const { return index != nullptr ? shared[index[k]] : own[k]; }
+};
+inline polygon_corners corners_of(const polygon_record& pr, const screen_vertex* sv, const transformed_vertex* tv) {
+  if (pr.corners != nullptr) return {nullptr, tv + pr.first_vertex, pr.corners};
+  return {sv + pr.first_vertex, nullptr, nullptr};
+}
 
 // A polygon in the active list: crossing the band being drawn, set up in
 // pool slot `slot` of frame_memory::setups.
@@ -76,7 +90,7 @@ struct active_polygon {
 };
 
 struct frame_memory {
-  transformed_vertex* vertices;        // capacity: the largest mesh's vertex count
+  transformed_vertex* vertices;        // every object's vertices, object after object
   std::uint32_t vertex_capacity;
   screen_vertex* screen_vertices;
   std::uint32_t screen_vertex_capacity;

@@ -26,7 +26,7 @@ namespace scanshade::core {
 // What a scene asks of frame memory. A structural type, so a baked scene's
 // limits can be a template argument.
 struct scene_limits {
-  std::uint32_t mesh_vertices;     // the largest mesh's vertex count
+  std::uint32_t mesh_vertices;     // the vertices of every object's mesh, summed (a frame keeps them all)
   std::uint32_t faces;             // mesh faces over all objects (as stored: a large face is cut into pieces)
   std::uint32_t face_vertices;     // the sum of their vertex counts
   std::uint32_t screen_polygons;
@@ -40,6 +40,10 @@ struct scene_limits {
   // whether a face may cross a clip plane (false where the bake proved none
   // does, features::clipping): without, a face emits only its own vertices
   bool may_clip = true;
+  // the vertex counts of two-sided objects' faces: a Gouraud back face,
+  // lit with flipped normals, has corners of its own (with may_clip, room
+  // for every face's corners is counted anyway)
+  std::uint32_t two_sided_face_vertices = 0;
   constexpr bool operator==(const scene_limits&) const = default;
 };
 
@@ -59,10 +63,13 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
   return band_lines == 0 || band_lines > height ? height : band_lines;
 }
 
-// Enough that no stage drops a polygon: a face inside every clip plane
-// emits its own vertices, a clipped one at most 6 more (one per plane), and a
-// polygon that needs clipping is only emitted where max_polygon_vertices more
-// still fit (with no face that may clip, that room is not needed); each
+// Enough that no stage drops a polygon: every object's vertices are
+// transformed once into the frame; a face inside every clip plane names them
+// as its corners (but a Gouraud back face, which copies its own), a clipped
+// one copies at most 6 more than its own (one per plane), and a polygon that
+// needs clipping is only emitted where max_polygon_vertices more still fit
+// (with no face that may clip, only two-sided objects' faces and the screen
+// polygons have corners of their own); each
 // polygon is binned once, under the band of its first row; the pool holds
 // active_polygons set-ups (every polygon's when 0).
 constexpr frame_capacity capacity(const scene_limits& l) {
@@ -70,7 +77,9 @@ constexpr frame_capacity capacity(const scene_limits& l) {
   c.band_lines = band_lines_for(l.band_lines, l.height);
   c.bands = c.band_lines == 0 ? 1 : (l.height + c.band_lines - 1) / c.band_lines;
   c.vertices = l.mesh_vertices > 0 ? l.mesh_vertices : 1;
-  c.screen_vertices = l.face_vertices + l.screen_vertices + (l.may_clip ? l.faces * clip_planes + max_polygon_vertices : 0);
+  const std::uint32_t own = l.screen_vertices + (l.may_clip ? l.face_vertices + l.faces * clip_planes + max_polygon_vertices
+                                                            : l.two_sided_face_vertices);
+  c.screen_vertices = own > 0 ? own : 1;
   const std::uint32_t polygons = l.faces + l.screen_polygons;
   c.polygons = polygons > 0 ? polygons : 1;
   c.setups = l.active_polygons == 0 || l.active_polygons > c.polygons ? c.polygons : l.active_polygons;
@@ -84,9 +93,12 @@ constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
   scene_limits l{};
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
     const mesh& me = sc.meshes[sc.objects[oi].mesh];
-    if (me.vertex_count > l.mesh_vertices) l.mesh_vertices = me.vertex_count;
+    l.mesh_vertices += me.vertex_count;
     l.faces += me.face_count;
-    for (std::uint32_t fi = 0; fi < me.face_count; ++fi) l.face_vertices += me.faces[fi].count;
+    for (std::uint32_t fi = 0; fi < me.face_count; ++fi) {
+      l.face_vertices += me.faces[fi].count;
+      if (sc.objects[oi].two_sided) l.two_sided_face_vertices += me.faces[fi].count;
+    }
   }
   l.screen_polygons = sc.polygon_count;
   for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) l.screen_vertices += sc.polygons[pi].count;

@@ -502,7 +502,7 @@ namespace detail {
 // whole-frame walk starts it) and is jumped from there; false when the chain
 // ran out.
 template <int K>
-inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const screen_vertex* base, const attribute_set& s,
+inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const polygon_corners& base, const attribute_set& s,
                      std::int64_t row) {
   const std::int32_t yc = sample_line(row);
   auto vert = [&](std::uint8_t i) -> const screen_vertex& { return base[cs.order[i]]; };
@@ -617,7 +617,7 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l,
 // where the target has them); the others to shade_span.
 template <features F, int K, bool Lean565>
 SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const polygon_record& pr,
-                                           const attribute_set& s, convex_setup& cs, const screen_vertex* base) {
+                                           const attribute_set& s, convex_setup& cs, const polygon_corners& base) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, cs.row_top, cs.row_bottom, row0, row1)) return 0;
@@ -706,7 +706,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
 
 template <features F>
 inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
-                                  const screen_vertex* sv);
+                                  const polygon_corners& base);
 
 namespace detail {
 
@@ -714,9 +714,8 @@ namespace detail {
 // (the reference cuts it the same way); each ear is set up as it is drawn.
 template <features F>
 SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const polygon_record& pr,
-                                            const attribute_set& s, const screen_vertex* sv) {
-  const screen_vertex* base = sv + pr.first_vertex;
-  std::uint8_t order[max_polygon_vertices];
+                                            const attribute_set& s, const polygon_corners& base) {
+  std::uint8_t order[max_polygon_vertices] = {};  // (GCC cannot see that n bounds the reads)
   std::uint32_t n = 0;
   for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
     if (n > 0 && base[i].x == base[order[n - 1]].x && base[i].y == base[order[n - 1]].y) continue;
@@ -733,7 +732,7 @@ SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const pol
     es.attributes = s;
     const std::uint8_t tri[3] = {a, b, c};
     setup_triangle<F>(es, pr, base, tri, cr, lean);
-    covered += draw_polygon<F>(ctx, pr, es, sv);
+    covered += draw_polygon<F>(ctx, pr, es, base);
   };
   auto vert = [&](std::uint32_t i) -> const screen_vertex& { return base[order[i]]; };
   while (n > 3) {
@@ -769,9 +768,8 @@ SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const pol
 // general loops the attribute count. Returns the pixels covered.
 template <features F>
 inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
-                                  const screen_vertex* sv) {
+                                  const polygon_corners& base) {
   const attribute_set& s = ps.attributes;
-  const screen_vertex* base = sv + pr.first_vertex;
   // Which attribute counts reach the general loops (attributes_for: 1 flat,
   // 4 intensities or normals, 7 positions too). Where every scene of the set
   // takes the RGB565 kernels (lean_565: no dither), set-up gives those a flat
@@ -816,7 +814,7 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
       }
       return 0;
     case kernel::concave:
-      if constexpr (F.polygon_vertices > 3) return detail::draw_concave<F>(ctx, pr, s, sv);
+      if constexpr (F.polygon_vertices > 3) return detail::draw_concave<F>(ctx, pr, s, base);
       return 0;
     case kernel::triangle_phong_fast:
       if constexpr (F.fast_phong && F.phong) return draw_triangle<F, 4>(ctx, pr, s, ps.fast.tri, &ps.fast.terms);
@@ -828,10 +826,21 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
 // One polygon on its own (vertices in either winding; no frame memory): set
 // up and drawn into the band. Returns the pixels covered.
 template <features F>
-inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const screen_vertex* sv) {
+inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const polygon_corners& base) {
   polygon_setup ps{};
-  setup_polygon<F>(ps, pr, *ctx.sc, sv);
-  return draw_polygon<F>(ctx, pr, ps, sv);
+  setup_polygon<F>(ps, pr, *ctx.sc, base);
+  return draw_polygon<F>(ctx, pr, ps, base);
+}
+
+// The same for a record whose corners are its own, sv[first_vertex ..].
+template <features F>
+inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
+                                  const screen_vertex* sv) {
+  return draw_polygon<F>(ctx, pr, ps, polygon_corners{sv + pr.first_vertex, nullptr, nullptr});
+}
+template <features F>
+inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const screen_vertex* sv) {
+  return raster_polygon<F>(ctx, pr, polygon_corners{sv + pr.first_vertex, nullptr, nullptr});
 }
 
 }  // namespace scanshade::core

@@ -28,24 +28,40 @@ struct emitter {
   frame_memory* mem;
   frame_geometry* geo;
   frame_stats* stats;
+  std::uint32_t vertex_count = 0;  // transformed vertices of the objects emitted so far
 
   screen_vertex* reserve(std::uint32_t n) {
     if (geo->screen_vertex_count + n > mem->screen_vertex_capacity || geo->polygon_count >= mem->polygon_capacity)
       return nullptr;
     return mem->screen_vertices + geo->screen_vertex_count;
   }
+  // room for a record whose corners are transformed vertices (no copy)
+  bool record_room() const { return geo->polygon_count < mem->polygon_capacity; }
   // The record the next commit keeps, filled in place (valid once reserve
-  // has succeeded): a record built elsewhere and copied in costs more than
-  // the rest of a small triangle's emission.
+  // or record_room has succeeded): a record built elsewhere and copied in
+  // costs more than the rest of a small triangle's emission.
   polygon_record& slot() { return mem->polygons[geo->polygon_count]; }
+  // n corners of its own, the ones reserve returned
   SCANSHADE_HOT void commit(std::uint32_t n) {
     polygon_record& r = slot();
     r.first_vertex = geo->screen_vertex_count;
     r.count = n;
+    r.corners = nullptr;
     polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
     r.drawn = false;
     ++geo->polygon_count;
     geo->screen_vertex_count += n;
+    ++stats->polygons_emitted;
+  }
+  // n corners that are the transformed vertices vertices[base + index[k]]
+  SCANSHADE_HOT void commit_shared(std::uint32_t n, std::uint32_t base, const std::uint32_t* index) {
+    polygon_record& r = slot();
+    r.first_vertex = base;
+    r.count = n;
+    r.corners = index;
+    polygon_rows(polygon_corners{nullptr, mem->vertices + base, index}, n, r.row_min, r.row_max);
+    r.drawn = false;
+    ++geo->polygon_count;
     ++stats->polygons_emitted;
   }
 };
@@ -56,7 +72,6 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const mesh& me = sc.meshes[ob.mesh];
   const material& mat = sc.materials[ob.material];
   const object_pose pose = pose_at_frame(sc, ob, frame);
-  const std::uint32_t nv = me.vertex_count <= mem.vertex_capacity ? me.vertex_count : mem.vertex_capacity;
   const shading mode = ob.mode;
   // an object that needs code this build does not have is not drawn (the scene loader never asks)
   if (!draws(F, mode, true) || (ob.two_sided && !F.two_sided) || (!ob.uniform_scale && !F.non_uniform_scale)) {
@@ -64,6 +79,12 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     em.stats->dropped += me.face_count;
     return;
   }
+  // the object's vertices follow the previous objects' (a face's record may
+  // name them as its corners until the frame is drawn)
+  const std::uint32_t base = em.vertex_count;
+  const std::uint32_t room = mem.vertex_capacity - base;
+  const std::uint32_t nv = me.vertex_count <= room ? me.vertex_count : room;
+  transformed_vertex* const tvs = mem.vertices + base;
   // A negative determinant (an odd number of negative scale components)
   // mirrors the mesh: its front faces then wind clockwise as seen, so the
   // snapped winding is read the other way round. (Normals need nothing: the
@@ -73,7 +94,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const bool uniform = !F.non_uniform_scale || pose.uniform;
   const bool fast_gouraud = mode == shading::gouraud && !mirrored;
   for (std::uint32_t i = 0; i < nv; ++i) {
-    transformed_vertex& tv = mem.vertices[i];
+    transformed_vertex& tv = tvs[i];
     transform_position(pose, me.vertices[i].position, tv.p);
     if constexpr (F.gouraud || F.phong) {
       if (mode != shading::flat) {
@@ -83,9 +104,18 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     }
     tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
     if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
+    tv.source = i;
     tv.lit = 0;
   }
+  em.vertex_count += nv;
   em.stats->polygons += me.face_count;
+  // a vertex's Gouraud intensities, once per frame
+  auto light = [&](transformed_vertex& t) {
+    if (t.lit) return;
+    const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p);
+    for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
+    t.lit = 1;
+  };
   auto face_record = [&](polygon_record& rec, const mesh_face& face) {
     rec = polygon_record{};
     rec.mode = mode;
@@ -104,29 +134,22 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     if constexpr (F.gouraud) {
       // The common case first, in few instructions: a Gouraud triangle inside
       // every clip plane of an object that is not mirrored. Culled here when
-      // it faces away; emitted here when it faces the eye; anything else
-      // takes the general path below.
+      // it faces away; emitted here when it faces the eye (its corners are
+      // its mesh vertices, lit once); anything else takes the general path below.
       if (cn == 3 && fast_gouraud && idx[0] < nv && idx[1] < nv && idx[2] < nv) {
-        transformed_vertex& v0 = mem.vertices[idx[0]];
-        transformed_vertex& v1 = mem.vertices[idx[1]];
-        transformed_vertex& v2 = mem.vertices[idx[2]];
+        transformed_vertex& v0 = tvs[idx[0]];
+        transformed_vertex& v1 = tvs[idx[1]];
+        transformed_vertex& v2 = tvs[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
           const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
           if (a2 < 0) {
-            screen_vertex* out = em.reserve(3);
-            if (out == nullptr) { ++em.stats->dropped; continue; }
-            transformed_vertex* tv[3] = {&v0, &v1, &v2};
-            for (int k = 0; k < 3; ++k) {
-              transformed_vertex& t = *tv[k];
-              if (!t.lit) { t.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p); t.lit = 1; }
-              screen_vertex& sv = out[k];
-              sv.x = t.x; sv.y = t.y; sv.z = t.z;
-              sv.rgb[0] = t.rgb.c[0]; sv.rgb[1] = t.rgb.c[1]; sv.rgb[2] = t.rgb.c[2];
-              sv.source = idx[k];
-            }
+            if (!em.record_room()) { ++em.stats->dropped; continue; }
+            light(v0);
+            light(v1);
+            light(v2);
             face_record(em.slot(), face);
-            em.commit(3);
+            em.commit_shared(3, base, idx);
             continue;
           }
         }
@@ -136,50 +159,61 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     bool in_range = true;
     for (std::uint32_t k = 0; k < cn; ++k) {
       if (idx[k] >= nv) { in_range = false; break; }
-      any = static_cast<std::uint8_t>(any | mem.vertices[idx[k]].outside);
-      all = static_cast<std::uint8_t>(all & mem.vertices[idx[k]].outside);
+      any = static_cast<std::uint8_t>(any | tvs[idx[k]].outside);
+      all = static_cast<std::uint8_t>(all & tvs[idx[k]].outside);
     }
     if (!in_range || all != 0) continue;
 
-    screen_vertex* out = em.reserve(any == 0 ? cn : max_polygon_vertices);
-    if (out == nullptr) { ++em.stats->dropped; continue; }
-    polygon_record& rec = em.slot();
-    face_record(rec, face);
-
     bool back = false;
     std::uint32_t n = 0;
+    screen_vertex* out = nullptr;  // corners of its own; none: the record names its mesh vertices
     if (any == 0) {
-      std::int64_t a2 = 0;  // facing first, from the snapped positions: a culled face copies nothing
+      std::int64_t a2 = 0;  // facing first, from the snapped positions: a culled face takes no memory
       for (std::uint32_t k = 0, j = cn - 1; k < cn; j = k++) {
-        const transformed_vertex& p = mem.vertices[idx[j]];
-        const transformed_vertex& q = mem.vertices[idx[k]];
+        const transformed_vertex& p = tvs[idx[j]];
+        const transformed_vertex& q = tvs[idx[k]];
         a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
       }
       if (mirrored) a2 = -a2;
       if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
       back = a2 > 0;
-      for (std::uint32_t k = 0; k < cn; ++k) {
-        const transformed_vertex& tv = mem.vertices[idx[k]];
-        screen_vertex& s = out[k];
-        s.x = tv.x; s.y = tv.y; s.z = tv.z;
-        s.source = idx[k];
-      }
       n = cn;
+      if (F.gouraud && back && mode == shading::gouraud) {
+        // a Gouraud back face is lit with flipped normals: corners of its own
+        out = em.reserve(cn);
+        if (out == nullptr) { ++em.stats->dropped; continue; }
+        for (std::uint32_t k = 0; k < cn; ++k) {
+          const transformed_vertex& tv = tvs[idx[k]];
+          screen_vertex& s = out[k];
+          s.x = tv.x; s.y = tv.y; s.z = tv.z;
+          s.source = idx[k];
+          const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+          for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+        }
+      } else {
+        if (!em.record_room()) { ++em.stats->dropped; continue; }
+        if constexpr (F.gouraud) {
+          if (mode == shading::gouraud)
+            for (std::uint32_t k = 0; k < cn; ++k) light(tvs[idx[k]]);
+        }
+      }
     } else if constexpr (!F.clipping) {
       ++em.stats->dropped;  // the set has no clipper (the scene loader proved no polygon needs it)
       continue;
     } else {
+      out = em.reserve(max_polygon_vertices);
+      if (out == nullptr) { ++em.stats->dropped; continue; }
       // facing from the eye-space plane, then clip, project, snap
       ++em.stats->clipped;
       clip_vertex cv[max_polygon_vertices], scratch[max_polygon_vertices];
       vec3_q30 fnormal = mat_apply(pose.normal, face.normal);
-      const transformed_vertex& t0 = mem.vertices[idx[0]];
+      const transformed_vertex& t0 = tvs[idx[0]];
       const std::int64_t facing = mul_shift_round(fnormal.x, t0.p[0], 30) + mul_shift_round(fnormal.y, t0.p[1], 30) +
                                   mul_shift_round(fnormal.z, t0.p[2], 30);
       if (facing >= 0 && !two_sided) continue;
       back = facing >= 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
-        transformed_vertex& tv = mem.vertices[idx[k]];
+        transformed_vertex& tv = tvs[idx[k]];
         clip_vertex& c = cv[k];
         for (int j = 0; j < 3; ++j) c.p[j] = tv.p[j];
         c.n = tv.n;
@@ -190,8 +224,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
               const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
               for (int j = 0; j < 3; ++j) c.rgb[j] = l.c[j];
             } else {
-              if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
-              for (int j = 0; j < 3; ++j) c.rgb[j] = tv.rgb.c[j];
+              light(tv);
+              for (int j = 0; j < 3; ++j) c.rgb[j] = tv.rgb[j];
             }
           }
         }
@@ -208,6 +242,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       const std::int64_t a2 = signed_area2(out, n);
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
+    polygon_record& rec = em.slot();
+    face_record(rec, face);
     rec.back_face = back;
     if (back) ++em.geo->back_faces;
 
@@ -220,31 +256,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         transform_position(pose, face.centroid, centroid);
         rec.flat = illuminate<F>(sc, sc.lights, sc.light_count, mat, fn, centroid);
       }
-    } else if (any == 0) {
-      if constexpr (F.gouraud || F.phong) {
-        for (std::uint32_t k = 0; k < n; ++k) {
-          transformed_vertex& tv = mem.vertices[idx[k]];
-          screen_vertex& s = out[k];
-          if (mode == shading::gouraud) {
-            if constexpr (F.gouraud) {
-              if (back) {
-                const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
-                for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
-              } else {
-                if (!tv.lit) { tv.rgb = illuminate<F>(sc, sc.lights, sc.light_count, mat, tv.n, tv.p); tv.lit = 1; }
-                for (int j = 0; j < 3; ++j) s.rgb[j] = tv.rgb.c[j];
-              }
-            }
-          } else {
-            if constexpr (F.phong) {
-              s.n = tv.n;
-              for (int j = 0; j < 3; ++j) s.p[j] = tv.p[j];
-            }
-          }
-        }
-      }
     }
-    em.commit(n);
+    if (out != nullptr) em.commit(n);
+    else em.commit_shared(n, base, idx);
   }
 }
 
@@ -398,7 +412,7 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
                                       std::uint32_t n, frame_stats& stats) {
   for (std::uint32_t e = 0; e < n; ++e) {
     polygon_record& pr = mem.polygons[list[e].polygon];
-    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[list[e].slot], mem.screen_vertices);
+    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[list[e].slot], corners_of(pr, mem.screen_vertices, mem.vertices));
     if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
   }
 }
@@ -425,7 +439,7 @@ template <features F>
       split = true;
       n = 0;
     }
-    setup_polygon<F>(mem.setups[n], mem.polygons[i], sc, mem.screen_vertices);
+    setup_polygon<F>(mem.setups[n], mem.polygons[i], sc, corners_of(mem.polygons[i], mem.screen_vertices, mem.vertices));
     mem.active[n] = {i, n, static_cast<std::uint32_t>(b1)};
     ++n;
     ++total;
@@ -497,7 +511,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     }
     const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
     const polygon_record& r = mem.polygons[p];
-    setup_polygon<F>(mem.setups[slot], r, sc, mem.screen_vertices);
+    setup_polygon<F>(mem.setups[slot], r, sc, corners_of(r, mem.screen_vertices, mem.vertices));
     std::int64_t b0, b1;
     detail::band_range(r, geo, sc.out.height, b0, b1);
     list[--w] = {p, slot, static_cast<std::uint32_t>(b1)};

@@ -325,7 +325,7 @@ inline std::uint8_t chain_step(std::uint8_t i, int dir, std::uint8_t n) {
   return static_cast<std::uint8_t>(dir > 0 ? (i + 1 == n ? 0 : i + 1) : (i == 0 ? n - 1 : i - 1));
 }
 
-inline void setup_convex(polygon_setup& ps, const screen_vertex* base, const std::uint8_t* order, std::uint32_t n,
+inline void setup_convex(polygon_setup& ps, const polygon_corners& base, const std::uint8_t* order, std::uint32_t n,
                          std::int64_t area2, bool lean) {
   convex_setup& cs = ps.poly;
   cs.n = static_cast<std::uint8_t>(n);
@@ -354,7 +354,7 @@ inline void setup_convex(polygon_setup& ps, const screen_vertex* base, const std
 // (lean_565): the Gouraud one when it interpolates intensities, the flat one
 // for a flat triangle.
 template <features F>
-inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const screen_vertex* base,
+inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const polygon_corners& base,
                            const std::uint8_t* order, std::int64_t area2, bool lean) {
   const screen_vertex* v[3] = {&base[order[0]], &base[order[1]], &base[order[2]]};
   std::uint32_t top = 0, bottom = 0;
@@ -398,7 +398,7 @@ namespace detail {
 // A Phong triangle on the plane kernel moves to the fast one when its bound
 // holds (only in builds with the fast_phong feature).
 template <features F>
-inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* base,
+inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base,
                             const std::uint8_t* order) {
   if constexpr (F.fast_phong && F.phong) {
     if (ps.k != kernel::triangle || pr.mode != shading::phong || !pr.lit || ps.attributes.count != 4 ||
@@ -420,11 +420,10 @@ inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const s
 // dropped, a polygon without area draws nothing, a convex one gets its
 // kernel, one that snapping made concave is cut into ears when drawn.
 template <features F>
-inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
+inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base) {
   ps.k = kernel::none;
   if (!draws(F, pr)) return;  // the vertex stage drops these; nothing in this build draws them
   ps.attributes = attributes_for(pr, sc, F);
-  const screen_vertex* base = sv + pr.first_vertex;
   const bool lean = lean_565<F>(sc);
   std::uint8_t order[max_polygon_vertices];
   if (pr.count == 3) {
@@ -469,6 +468,12 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
       detail::setup_convex(ps, base, order, n, area2, lean);
     }
   }
+}
+
+// A record whose corners are its own, screen_vertices sv[first_vertex ..].
+template <features F>
+inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
+  setup_polygon<F>(ps, pr, sc, polygon_corners{sv + pr.first_vertex, nullptr, nullptr});
 }
 
 }  // namespace scanshade::core

@@ -234,7 +234,8 @@ constexpr std::int64_t first_row_from(std::int32_t y) {
 }
 
 // Rows whose sample points y_min <= 16 j + 8 < y_max may be covered.
-SCANSHADE_HOT constexpr void polygon_rows(const screen_vertex* v, std::uint32_t n, std::int32_t& row_min, std::int32_t& row_max) {
+template <class V>  // screen_vertex*, or polygon_corners
+SCANSHADE_HOT constexpr void polygon_rows(const V& v, std::uint32_t n, std::int32_t& row_min, std::int32_t& row_max) {
   std::int32_t lo = v[0].y, hi = v[0].y;
   for (std::uint32_t i = 1; i < n; ++i) { lo = v[i].y < lo ? v[i].y : lo; hi = v[i].y > hi ? v[i].y : hi; }
   row_min = static_cast<std::int32_t>(first_row_from(lo));

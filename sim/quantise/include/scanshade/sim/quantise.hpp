@@ -29,7 +29,7 @@ class quantised_scene {
   const core::scene& scene() const { return scene_; }
   // What this scene uses (the `generic` set serves it too).
   core::features needed_features(core::pixel_format format) const;
-  std::uint32_t max_mesh_vertices() const;
+  std::uint32_t total_object_vertices() const;  // sum over objects of their mesh's vertex count
   std::uint32_t total_face_vertices() const;  // sum over faces and polygons of their vertex counts
   std::uint32_t total_polygons() const;
 

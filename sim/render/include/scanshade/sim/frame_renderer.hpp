@@ -48,6 +48,7 @@ namespace scanshade::core {
 struct scene;
 struct polygon_record;
 struct screen_vertex;
+struct transformed_vertex;
 }  // namespace scanshade::core
 namespace scanshade::sim {
 
@@ -58,6 +59,8 @@ struct frame_geometry_view {
   const core::polygon_record* polygons = nullptr;
   std::uint32_t polygon_count = 0;
   const core::screen_vertex* vertices = nullptr;
+  // a record's corners: core::corners_of(record, vertices, transformed)
+  const core::transformed_vertex* transformed = nullptr;
 };
 
 class frame_renderer {
