@@ -269,6 +269,49 @@ TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
   EXPECT_GT(backs, own) << "and the cube's";
 }
 
+// Set-ups sized by the feature set (setup.hpp, polygon_setup_of): a set of
+// lit Gouraud triangles that never clip has four attribute slots, a convex
+// walk of three vertices (a triangle outside the planes' bounds) and no fast
+// Phong terms, a slot far smaller than every set's. A pool of such slots draws
+// the bench sphere as the facade does; a set whose set-ups do not fit the
+// slots draws nothing and counts every polygon as dropped.
+constexpr core::features gouraud_triangles = [] {
+  core::features f = f_host;
+  f.phong = false;
+  f.fast_phong = false;
+  f.clipping = false;
+  f.polygon_vertices = 3;
+  return f;
+}();
+constexpr core::scene_limits small_pool = [] {
+  core::scene_limits l = big;
+  l.active_polygons = 12;
+  return l;
+}();
+constinit core::frame_work<small_pool, core::pixel_format::rgb565, 1, core::setup_bytes<gouraud_triangles>> work_tri;
+
+TEST(FrameDriver, SetUpsSizedByTheFeatureSet) {
+  static_assert(core::setup_bytes<gouraud_triangles> * 5 < sizeof(core::polygon_setup) * 3);  // below 60 %
+  static_assert(core::setup_bytes<core::generic_rgb888> == sizeof(core::polygon_setup));
+  const sim::scene_desc d = sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/bench-sphere-gouraud.toml");
+  const sim::quantised_scene q(d);
+  const core::scene& sc = q.scene();
+  const core::features need = q.needed_features(core::pixel_format::rgb565);
+  ASSERT_FALSE(need.phong || need.fast_phong || need.clipping || need.polygon_vertices > 3);
+  ASSERT_TRUE(core::fits(small_pool, core::limits_of(sc, 16)));
+  for (std::uint64_t frame : {0u, 37u}) {
+    core::frame_stats st{};
+    EXPECT_EQ(driver_frame<gouraud_triangles>(sc, frame, work_tri, st), facade_frame(d, frame, 16)) << "frame " << frame;
+    EXPECT_EQ(st.dropped, 0u);
+  }
+  core::frame_stats st{};
+  core::frame_memory mem = work_tri.memory();
+  const core::frame_geometry geo = core::build_frame<f_host>(sc, 0, mem, 16, st);
+  EXPECT_EQ(geo.polygon_count, 0u);
+  EXPECT_GT(st.dropped, 0u);
+  EXPECT_EQ(st.dropped, st.polygons_emitted);
+}
+
 // Memory sized below the scene: the stages count what they drop and write
 // nothing past it (the vectors are exactly the capacity).
 TEST(FrameDriver, TooLittleMemoryDropsAndCounts) {

@@ -59,8 +59,6 @@ constexpr bool draws(const features& f, shading mode, bool lit) {
 }
 constexpr bool draws(const features& f, const polygon_record& pr) { return draws(f, pr.mode, pr.lit); }
 
-struct polygon_setup;  // setup.hpp
-
 // Per object vertex, per frame: the screen vertex a face inside every clip
 // plane uses as its corner (x, y, z snapped then; rgb once lit; n and p eye
 // space; source the mesh vertex index), and what the vertex stage asks of it.
@@ -96,7 +94,8 @@ struct frame_memory {
   std::uint32_t screen_vertex_capacity;
   polygon_record* polygons;
   std::uint32_t polygon_capacity;
-  polygon_setup* setups;               // the active pool: set-ups of the polygons crossing the current band
+  void* setups;                        // the active pool: set-ups of the polygons crossing the current band,
+                                       // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
   active_polygon* active;              // the active list, in draw order
   std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
@@ -104,6 +103,10 @@ struct frame_memory {
   std::uint32_t bin_entry_capacity;    // at least the polygon count
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
   std::uint32_t band_capacity;
+  // bytes a pool slot holds, setup_bytes<F> of the set it was sized for; 0:
+  // sizeof(polygon_setup), every set's (build_frame draws nothing with a
+  // set whose set-ups do not fit)
+  std::uint32_t setup_bytes = 0;
 };
 
 struct frame_stats {

@@ -121,7 +121,10 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
 // (arrays of the element types would not be: vec3_q30's member initialisers
 // give screen_vertex and transformed_vertex non-trivial constructors). The
 // elements are implicit-lifetime types, which the byte arrays create.
-template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1>
+// SetupBytes: setup_bytes<F> of the feature set that draws (the pool's
+// slots); the default serves every set.
+template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1,
+          std::uint32_t SetupBytes = sizeof(polygon_setup)>
 struct frame_work {
   static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
   static constexpr frame_capacity cap = capacity(L);
@@ -130,7 +133,7 @@ struct frame_work {
   alignas(transformed_vertex) unsigned char vertices[sizeof(transformed_vertex) * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
-  alignas(polygon_setup) unsigned char setups[sizeof(polygon_setup) * cap.setups];
+  alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
   alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
   std::uint32_t free_slots[cap.setups];
   std::uint32_t bin_entries[cap.bin_entries];
@@ -142,8 +145,8 @@ struct frame_work {
     return {reinterpret_cast<transformed_vertex*>(vertices), cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
-            reinterpret_cast<polygon_setup*>(setups), cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
-            bin_entries, cap.bin_entries, bin_starts, cap.bands};
+            setups, cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
+            bin_entries, cap.bin_entries, bin_starts, cap.bands, SetupBytes};
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };

@@ -221,7 +221,8 @@ constexpr bool band_rows(const band_target& t, std::int32_t top, std::int32_t bo
 // A triangle's edges at the band's first row: the long edge a-c, and a-b
 // above the middle vertex or b-c from it down (no division when the previous
 // band left them there).
-SCANSHADE_HOT inline void triangle_edges_at(const triangle_setup& ts, std::int64_t row0, edge_cover& lng,
+template <class TS>
+SCANSHADE_HOT inline void triangle_edges_at(const TS& ts, std::int64_t row0, edge_cover& lng,
                                                      edge_cover& sht) {
   lng = ts.lng;
   cover_jump(lng, row0 - ts.lng_row);
@@ -235,14 +236,16 @@ SCANSHADE_HOT inline void triangle_edges_at(const triangle_setup& ts, std::int64
 }
 
 // b-c at its first row, row_b + 1.
-SCANSHADE_HOT inline edge_cover triangle_lower(const triangle_setup& ts) {
+template <class TS>
+SCANSHADE_HOT inline edge_cover triangle_lower(const TS& ts) {
   edge_cover e = ts.lower;
   cover_jump(e, ts.row_b + 1 - ts.lower_row);
   return e;
 }
 
 // Leaves the edges, stepped past the band's last row row1, for the next band.
-SCANSHADE_HOT inline void triangle_edges_leave(triangle_setup& ts, std::int64_t row1, const edge_cover& lng,
+template <class TS>
+SCANSHADE_HOT inline void triangle_edges_leave(TS& ts, std::int64_t row1, const edge_cover& lng,
                                                         const edge_cover& sht) {
   const auto next = static_cast<std::int32_t>(row1 + 1);
   ts.lng = lng;
@@ -264,7 +267,7 @@ constexpr std::uint16_t flat_pixel_of(const polygon_record& pr) {
 // that it stays in registers.
 template <features F, bool Gouraud>
 SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, const polygon_record& pr,
-                                                 triangle_setup& ts) {
+                                                 triangle_setup_of<F>& ts) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
@@ -449,7 +452,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
 // With `fast` (kernel::triangle_phong_fast) the spans are fast Phong's.
 template <features F, int K>
 SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const polygon_record& pr,
-                                             const attribute_set& s, triangle_setup& ts,
+                                             const attribute_set& s, triangle_setup_of<F>& ts,
                                              const fast_phong_terms* fast = nullptr) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
@@ -501,8 +504,8 @@ namespace detail {
 // edge. An edge starts at the first row whose sample line reaches it (as a
 // whole-frame walk starts it) and is jumped from there; false when the chain
 // ran out.
-template <int K>
-inline bool chain_to(edge_chain& ch, int dir, const convex_setup& cs, const polygon_corners& base, const attribute_set& s,
+template <int K, class CH, class CS>
+inline bool chain_to(CH& ch, int dir, const CS& cs, const polygon_corners& base, const attribute_set& s,
                      std::int64_t row) {
   const std::int32_t yc = sample_line(row);
   auto vert = [&](std::uint8_t i) -> const screen_vertex& { return base[cs.order[i]]; };
@@ -537,8 +540,8 @@ namespace detail {
 // the span starting at pixel x0: the convex combination A_l + (A_r - A_l) d / w,
 // exact however narrow the span (its gradient is huge when it covers a single
 // pixel), with one reciprocal inv = 2^(61+e) / w.
-template <int K>
-inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0, std::int64_t* grad,
+template <int K, class EW>
+inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t* grad,
                          std::int64_t* first) {
   const std::int64_t w = r.x - l.x;  // Q32 px, > 0 when a pixel is covered
   const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;  // Q32 px
@@ -565,8 +568,8 @@ inline void span_between(const edge_walk& l, const edge_walk& r, std::int64_t x0
 // - [p < 0], taken as floor(floor(q / 2^61) / 2^(s-61)) (floors compose), a
 // fixed 128-bit shift and a 64-bit one. False (nothing written) outside the
 // bounds, or where the host has no 128-bit integers.
-template <int K>
-SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l, [[maybe_unused]] const edge_walk& r,
+template <int K, class EW>
+SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const EW& l, [[maybe_unused]] const EW& r,
                                             [[maybe_unused]] std::int64_t x0, [[maybe_unused]] std::int64_t* grad,
                                             [[maybe_unused]] std::int64_t* first) {
 #if defined(__SIZEOF_INT128__)
@@ -617,13 +620,13 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const edge_walk& l,
 // where the target has them); the others to shade_span.
 template <features F, int K, bool Lean565>
 SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const polygon_record& pr,
-                                           const attribute_set& s, convex_setup& cs, const polygon_corners& base) {
+                                           const attribute_set& s, convex_setup_of<F>& cs, const polygon_corners& base) {
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, cs.row_top, cs.row_bottom, row0, row1)) return 0;
   const int ldir = cs.forward_is_right ? -1 : 1;
-  edge_chain& left = cs.left;
-  edge_chain& right = cs.right;
+  auto& left = cs.left;
+  auto& right = cs.right;
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   std::int64_t span_grad[max_attributes] = {};
@@ -705,7 +708,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
 }
 
 template <features F>
-inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
+inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup_of<F>& ps,
                                   const polygon_corners& base);
 
 namespace detail {
@@ -728,7 +731,7 @@ SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const pol
   const bool lean = lean_565<F>(*ctx.sc);
   std::uint64_t covered = 0;
   auto ear = [&](std::uint8_t a, std::uint8_t b, std::uint8_t c, std::int64_t cr) {
-    polygon_setup es{};
+    polygon_setup_of<F> es{};
     es.attributes = s;
     const std::uint8_t tri[3] = {a, b, c};
     setup_triangle<F>(es, pr, base, tri, cr, lean);
@@ -767,7 +770,7 @@ SCANSHADE_KERNEL std::uint64_t draw_concave(const raster_context& ctx, const pol
 // Which loop draws a polygon: the kernel its set-up chose, and for the
 // general loops the attribute count. Returns the pixels covered.
 template <features F>
-inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
+inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup_of<F>& ps,
                                   const polygon_corners& base) {
   const attribute_set& s = ps.attributes;
   // Which attribute counts reach the general loops (attributes_for: 1 flat,
@@ -827,14 +830,14 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
 // up and drawn into the band. Returns the pixels covered.
 template <features F>
 inline std::uint64_t raster_polygon(const raster_context& ctx, const polygon_record& pr, const polygon_corners& base) {
-  polygon_setup ps{};
+  polygon_setup_of<F> ps{};
   setup_polygon<F>(ps, pr, *ctx.sc, base);
   return draw_polygon<F>(ctx, pr, ps, base);
 }
 
 // The same for a record whose corners are its own, sv[first_vertex ..].
 template <features F>
-inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup& ps,
+inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_record& pr, polygon_setup_of<F>& ps,
                                   const screen_vertex* sv) {
   return draw_polygon<F>(ctx, pr, ps, polygon_corners{sv + pr.first_vertex, nullptr, nullptr});
 }

@@ -20,6 +20,12 @@
 
 namespace scanshade::core {
 
+// Pool slot i of frame memory, for feature set F.
+template <features F>
+inline polygon_setup_of<F>& setup_slot(const frame_memory& mem, std::uint32_t i) {
+  return static_cast<polygon_setup_of<F>*>(mem.setups)[i];
+}
+
 namespace detail {
 
 constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
@@ -366,7 +372,8 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
-  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0) {
+  const std::uint32_t slot_bytes = mem.setup_bytes != 0 ? mem.setup_bytes : static_cast<std::uint32_t>(sizeof(polygon_setup));
+  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || slot_bytes < setup_bytes<F>) {
     // cannot bin or set up: keep nothing rather than write past the caller's memory
     stats.dropped += geo.polygon_count;
     geo.polygon_count = 0;
@@ -412,7 +419,7 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
                                       std::uint32_t n, frame_stats& stats) {
   for (std::uint32_t e = 0; e < n; ++e) {
     polygon_record& pr = mem.polygons[list[e].polygon];
-    const std::uint64_t covered = draw_polygon<F>(ctx, pr, mem.setups[list[e].slot], corners_of(pr, mem.screen_vertices, mem.vertices));
+    const std::uint64_t covered = draw_polygon<F>(ctx, pr, setup_slot<F>(mem, list[e].slot), corners_of(pr, mem.screen_vertices, mem.vertices));
     if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
   }
 }
@@ -439,7 +446,7 @@ template <features F>
       split = true;
       n = 0;
     }
-    setup_polygon<F>(mem.setups[n], mem.polygons[i], sc, corners_of(mem.polygons[i], mem.screen_vertices, mem.vertices));
+    setup_polygon<F>(setup_slot<F>(mem, n), mem.polygons[i], sc, corners_of(mem.polygons[i], mem.screen_vertices, mem.vertices));
     mem.active[n] = {i, n, static_cast<std::uint32_t>(b1)};
     ++n;
     ++total;
@@ -511,7 +518,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     }
     const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
     const polygon_record& r = mem.polygons[p];
-    setup_polygon<F>(mem.setups[slot], r, sc, corners_of(r, mem.screen_vertices, mem.vertices));
+    setup_polygon<F>(setup_slot<F>(mem, slot), r, sc, corners_of(r, mem.screen_vertices, mem.vertices));
     std::int64_t b0, b1;
     detail::band_range(r, geo, sc.out.height, b0, b1);
     list[--w] = {p, slot, static_cast<std::uint32_t>(b1)};

@@ -118,16 +118,19 @@ SCANSHADE_HOT inline void cover_jump(edge_cover& e, std::int64_t k) {
 }
 
 // An edge with its Q32 crossing and attributes stepped down it (polygons with
-// more than three vertices interpolate between their two crossings).
-struct edge_walk {
+// more than three vertices interpolate between their two crossings); N
+// attribute slots (max_attributes_of the feature set).
+template <int N>
+struct edge_walk_n {
   edge_cover c;
   std::int64_t x, dx;  // crossing in Q32 pixels (for interpolation only)
-  std::int64_t a[max_attributes], da[max_attributes];
+  std::int64_t a[N], da[N];
 };
+using edge_walk = edge_walk_n<max_attributes>;
 
 // K: the attribute count (s.count), so that the attributes' loop unrolls.
-template <int K>
-inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
+template <int K, int N>
+inline void edge_start(edge_walk_n<N>& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
                        const attribute_set& s) {
   cover_start(e.c, va, vb, yc);
   const std::int64_t dy = std::int64_t{vb.y} - va.y;
@@ -143,16 +146,16 @@ inline void edge_start(edge_walk& e, const screen_vertex& va, const screen_verte
   }
 }
 
-template <int K>
-SCANSHADE_HOT inline void edge_step(edge_walk& e) {
+template <int K, int N>
+SCANSHADE_HOT inline void edge_step(edge_walk_n<N>& e) {
   cover_step(e.c);
   e.x += e.dx;
   for (int k = 0; k < K; ++k) e.a[k] += e.da[k];
 }
 
 // k edge_steps at once (the attributes only add, so exactly).
-template <int K>
-SCANSHADE_HOT inline void edge_jump(edge_walk& e, std::int64_t k) {
+template <int K, int N>
+SCANSHADE_HOT inline void edge_jump(edge_walk_n<N>& e, std::int64_t k) {
   if (k == 0) return;
   cover_jump(e.c, k);
   e.x += k * e.dx;
@@ -257,13 +260,14 @@ enum class kernel : std::uint8_t {
 // have sample lines in [a.y, c.y), rows up to row_b are above b. The long edge
 // a-c and the short chain's edges a-b and b-c, each positioned at a row (set
 // up at the edge's first row; a band leaves them where the next band starts);
-// the planes of the attributes.
-struct triangle_setup {
+// the planes of the attributes (N slots).
+template <int N>
+struct triangle_setup_n {
   std::int32_t row_top, row_b, row_bottom;
   bool long_left;  // b is right of a-c: the long edge is the left one
   edge_cover lng, upper, lower;
   std::int32_t lng_row, upper_row, lower_row;
-  std::int64_t c[max_attributes], gx[max_attributes], gy[max_attributes];
+  std::int64_t c[N], gx[N], gy[N];
   span_steps steps;
 };
 
@@ -272,34 +276,69 @@ struct triangle_setup {
 // A band's walker continues the chains from where they are (the previous
 // band left them there) or repositions them; either way each edge starts at
 // the first row whose sample line reaches it, as a whole-frame walk would.
-struct edge_chain {
+template <int N>
+struct edge_chain_n {
   std::uint8_t cur, next;
   std::int32_t row;    // the row e is positioned at
   std::int32_t y_end;  // the edge's lower end (1/16 px): a row whose sample line reaches it moves the chain on
-  edge_walk e;
+  edge_walk_n<N> e;
 };
-struct convex_setup {
+// V: the most vertices a polygon of the set has (3 for a set of triangles:
+// a triangle outside the planes' bounds is walked as a convex polygon)
+template <int N, int V>
+struct convex_setup_n {
+  static constexpr std::uint32_t max_vertices = V;
   std::int32_t row_top, row_bottom;
   std::uint8_t n, top, bottom;
   bool forward_is_right;  // area2 > 0: walking forward from the top follows the right chain
-  edge_chain left, right;
-  std::uint8_t order[max_polygon_vertices];
+  edge_chain_n<N> left, right;
+  std::uint8_t order[V];
 };
 
-struct phong_fast_setup {
-  triangle_setup tri;
+template <int N, bool Fast>
+struct phong_fast_setup_n {
+  triangle_setup_n<N> tri;
   fast_phong_terms terms;
 };
+template <int N>
+struct phong_fast_setup_n<N, false> {  // a set without fast Phong: no terms
+  triangle_setup_n<N> tri;
+};
 
-struct polygon_setup {
+template <int N, int V, bool Fast>
+struct polygon_setup_n {
   kernel k;
   attribute_set attributes;
   union {
-    triangle_setup tri;
-    convex_setup poly;
-    phong_fast_setup fast;  // kernel::triangle_phong_fast
+    triangle_setup_n<N> tri;
+    convex_setup_n<N, V> poly;
+    phong_fast_setup_n<N, Fast> fast;  // kernel::triangle_phong_fast
   };
 };
+
+// The set-up records of feature set f, sized by what it draws: the
+// attribute slots its polygons interpolate, the vertices of its largest
+// polygon (after clipping), the fast Phong terms only where it has fast
+// Phong. The one place that sizes them: frame memory's pool slots are
+// polygon_setup_of<F> (frame_work, setup_bytes).
+constexpr int polygon_order_of(const features& f) {
+  constexpr int most = static_cast<int>(max_polygon_vertices);
+  if (f.clipping || f.polygon_vertices >= most) return most;
+  return f.polygon_vertices > 3 ? f.polygon_vertices : 3;
+}
+template <features F>
+using polygon_setup_of = polygon_setup_n<max_attributes_of(F), polygon_order_of(F), F.fast_phong && F.phong>;
+template <features F>
+using triangle_setup_of = triangle_setup_n<max_attributes_of(F)>;
+template <features F>
+using convex_setup_of = convex_setup_n<max_attributes_of(F), polygon_order_of(F)>;
+// every set's: memory of these serves any feature set
+using polygon_setup = polygon_setup_of<generic_rgb565>;
+using triangle_setup = triangle_setup_of<generic_rgb565>;
+using convex_setup = convex_setup_of<generic_rgb565>;
+template <features F>
+inline constexpr std::uint32_t setup_bytes = sizeof(polygon_setup_of<F>);
+static_assert(alignof(polygon_setup_of<features{}>) == alignof(polygon_setup));
 
 // The RGB565 + depth kernels serve this build (the 8-lane spans need 16 or
 // more span bits) and, without dither, this scene.
@@ -325,9 +364,12 @@ inline std::uint8_t chain_step(std::uint8_t i, int dir, std::uint8_t n) {
   return static_cast<std::uint8_t>(dir > 0 ? (i + 1 == n ? 0 : i + 1) : (i == 0 ? n - 1 : i - 1));
 }
 
-inline void setup_convex(polygon_setup& ps, const polygon_corners& base, const std::uint8_t* order, std::uint32_t n,
+template <class PS>
+inline void setup_convex(PS& ps, const polygon_corners& base, const std::uint8_t* order, std::uint32_t n,
                          std::int64_t area2, bool lean) {
-  convex_setup& cs = ps.poly;
+  auto& cs = ps.poly;
+  // no polygon of the set has more vertices (the vertex stage drops larger ones)
+  if (n > decltype(ps.poly)::max_vertices) { ps.k = kernel::none; return; }
   cs.n = static_cast<std::uint8_t>(n);
   cs.top = 0;
   cs.bottom = 0;
@@ -341,8 +383,8 @@ inline void setup_convex(polygon_setup& ps, const polygon_corners& base, const s
   cs.forward_is_right = area2 > 0;
   if (cs.row_top > cs.row_bottom) { ps.k = kernel::none; return; }
   // the chains start on no edge (next == cur): the walker positions them
-  cs.left = edge_chain{cs.top, cs.top, 0, 0, {}};
-  cs.right = edge_chain{cs.top, cs.top, 0, 0, {}};
+  cs.left = {cs.top, cs.top, 0, 0, {}};
+  cs.right = {cs.top, cs.top, 0, 0, {}};
   ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;  // rgb: the set has Gouraud
 }
 
@@ -354,7 +396,7 @@ inline void setup_convex(polygon_setup& ps, const polygon_corners& base, const s
 // (lean_565): the Gouraud one when it interpolates intensities, the flat one
 // for a flat triangle.
 template <features F>
-inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const polygon_corners& base,
+inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, const polygon_corners& base,
                            const std::uint8_t* order, std::int64_t area2, bool lean) {
   const screen_vertex* v[3] = {&base[order[0]], &base[order[1]], &base[order[2]]};
   std::uint32_t top = 0, bottom = 0;
@@ -366,7 +408,7 @@ inline void setup_triangle(polygon_setup& ps, const polygon_record& pr, const po
   const screen_vertex& a = *v[top];
   const screen_vertex& b = *v[3 - top - bottom];
   const screen_vertex& c = *v[bottom];
-  triangle_setup& ts = ps.tri;
+  triangle_setup_of<F>& ts = ps.tri;
   ts.row_top = first_row(a.y);
   ts.row_bottom = last_row(c.y);
   if (ts.row_top > ts.row_bottom) { ps.k = kernel::none; return; }
@@ -398,16 +440,16 @@ namespace detail {
 // A Phong triangle on the plane kernel moves to the fast one when its bound
 // holds (only in builds with the fast_phong feature).
 template <features F>
-inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base,
+inline void phong_fast_hook(polygon_setup_of<F>& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base,
                             const std::uint8_t* order) {
   if constexpr (F.fast_phong && F.phong) {
     if (ps.k != kernel::triangle || pr.mode != shading::phong || !pr.lit || ps.attributes.count != 4 ||
         sc.fast_phong_tolerance_q16 <= 0)
       return;
     fast_phong_terms q{};
-    const triangle_setup& t = ps.tri;
+    const triangle_setup_of<F>& t = ps.tri;
     if (!setup_phong_fast<F>(q, t.c, t.gx, t.gy, pr, sc, base[order[0]], base[order[1]], base[order[2]])) return;
-    const triangle_setup copy = t;
+    const triangle_setup_of<F> copy = t;
     ps.fast.tri = copy;
     ps.fast.terms = q;
     ps.k = kernel::triangle_phong_fast;
@@ -420,15 +462,14 @@ inline void phong_fast_hook(polygon_setup& ps, const polygon_record& pr, const s
 // dropped, a polygon without area draws nothing, a convex one gets its
 // kernel, one that snapping made concave is cut into ears when drawn.
 template <features F>
-inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base) {
+inline void setup_polygon(polygon_setup_of<F>& ps, const polygon_record& pr, const scene& sc, const polygon_corners& base) {
   ps.k = kernel::none;
   if (!draws(F, pr)) return;  // the vertex stage drops these; nothing in this build draws them
   ps.attributes = attributes_for(pr, sc, F);
   const bool lean = lean_565<F>(sc);
-  std::uint8_t order[max_polygon_vertices];
   if (pr.count == 3) {
     // a triangle is convex; repeated vertices leave it without area
-    order[0] = 0; order[1] = 1; order[2] = 2;
+    const std::uint8_t order[3] = {0, 1, 2};
     const std::int64_t a2 = cross3(base[0], base[1], base[2]);
     if (a2 != 0) setup_triangle<F>(ps, pr, base, order, a2, lean);
     detail::phong_fast_hook<F>(ps, pr, sc, base, order);
@@ -436,6 +477,7 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
   }
   // more than three vertices: only a set with polygons (or a clipper) has this code
   if constexpr (F.polygon_vertices > 3) {
+    std::uint8_t order[max_polygon_vertices] = {};  // (GCC cannot see that n bounds the reads)
     std::uint32_t n = 0;
     for (std::uint32_t i = 0; i < pr.count && n < max_polygon_vertices; ++i) {
       const screen_vertex& p = base[i];
@@ -472,7 +514,7 @@ inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const sce
 
 // A record whose corners are its own, screen_vertices sv[first_vertex ..].
 template <features F>
-inline void setup_polygon(polygon_setup& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
+inline void setup_polygon(polygon_setup_of<F>& ps, const polygon_record& pr, const scene& sc, const screen_vertex* sv) {
   setup_polygon<F>(ps, pr, sc, polygon_corners{sv + pr.first_vertex, nullptr, nullptr});
 }
 
