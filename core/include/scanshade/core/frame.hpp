@@ -36,16 +36,18 @@ struct polygon_record {
   std::uint32_t first_vertex;
   std::uint32_t count;
   const std::uint32_t* corners;
-  shading mode;
-  bool lit;                    // false: intensities given (screen polygons)
   std::uint32_t material;
   rgb_q16 flat;                // flat intensity
   std::int32_t row_min, row_max;  // pixel rows that may be covered (inclusive)
   std::uint32_t object;        // object index, or object_count + polygon index
   std::uint32_t face;          // face index in the mesh
+  // (the one-byte fields last, together: 48 bytes on a 32-bit target)
+  shading mode;
+  bool lit;                    // false: intensities given (screen polygons)
   bool back_face;              // two-sided object seen from behind (normals flipped)
   bool drawn;                  // set by the raster stage when a pixel was covered
 };
+static_assert(sizeof(void*) != 4 || sizeof(polygon_record) == 48, "a record in 12 words on a 32-bit target");
 
 // Whether feature set f draws polygons of this mode (lit: lighting applies;
 // an unlit Phong polygon interpolates given intensities, as Gouraud does).
