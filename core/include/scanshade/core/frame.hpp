@@ -20,27 +20,34 @@ inline constexpr std::uint32_t no_source = 0xffffffffu;
 // A vertex after the vertex stage, in screen space (snapped) with what the
 // shading mode interpolates.
 struct screen_vertex {
+  std::int64_t p[3];     // eye-space position, Q24 (Phong with point lights / local viewer)
   std::int32_t x, y;     // 1/16 px
   std::uint32_t z;       // depth raw
   std::int32_t rgb[3];   // Q16 intensity (Gouraud)
   vec3_q30 n;            // unit eye-space normal (Phong)
-  std::int64_t p[3];     // eye-space position, Q24 (Phong with point lights / local viewer)
   std::uint32_t source;  // mesh vertex index (or polygon vertex), no_source for a clip vertex
 };
 
 struct polygon_record {
-  std::uint32_t first_vertex;  // into frame_memory::screen_vertices
+  // the corners: corners == nullptr, screen_vertices[first_vertex + k]; else
+  // (a face whose corners are its mesh vertices' own: inside every clip
+  // plane, not a Gouraud back face) vertices[first_vertex + corners[k]], the
+  // object's transformed vertices named by its mesh's indices (no copy)
+  std::uint32_t first_vertex;
   std::uint32_t count;
-  shading mode;
-  bool lit;                    // false: intensities given (screen polygons)
+  const std::uint32_t* corners;
   std::uint32_t material;
   rgb_q16 flat;                // flat intensity
   std::int32_t row_min, row_max;  // pixel rows that may be covered (inclusive)
   std::uint32_t object;        // object index, or object_count + polygon index
   std::uint32_t face;          // face index in the mesh
+  // (the one-byte fields last, together: 48 bytes on a 32-bit target)
+  shading mode;
+  bool lit;                    // false: intensities given (screen polygons)
   bool back_face;              // two-sided object seen from behind (normals flipped)
   bool drawn;                  // set by the raster stage when a pixel was covered
 };
+static_assert(sizeof(void*) != 4 || sizeof(polygon_record) == 48, "a record in 12 words on a 32-bit target");
 
 // Whether feature set f draws polygons of this mode (lit: lighting applies;
 // an unlit Phong polygon interpolates given intensities, as Gouraud does).
@@ -54,18 +61,25 @@ constexpr bool draws(const features& f, shading mode, bool lit) {
 }
 constexpr bool draws(const features& f, const polygon_record& pr) { return draws(f, pr.mode, pr.lit); }
 
-struct polygon_setup;  // setup.hpp
-
-// Per mesh vertex, per frame.
-struct transformed_vertex {
-  std::int64_t p[3];     // eye space, Q24
-  vec3_q30 n;            // eye space, unit
-  std::int32_t x, y;     // snapped, when inside every clip plane
-  std::uint32_t z;
+// Per object vertex, per frame: the screen vertex a face inside every clip
+// plane uses as its corner (x, y, z snapped then; rgb once lit; n and p eye
+// space; source the mesh vertex index), and what the vertex stage asks of it.
+struct transformed_vertex : screen_vertex {
   std::uint8_t outside;  // bit per clip plane the vertex is outside of
-  std::uint8_t lit;      // rgb below computed (Gouraud)
-  rgb_q16 rgb;
+  std::uint8_t lit;      // rgb computed (Gouraud)
 };
+
+// A polygon's corners, wherever they are (polygon_record::corners).
+struct polygon_corners {
+  const screen_vertex* own;          // corner k: own[k]
+  const transformed_vertex* shared;  // or, with index, shared[index[k]]
+  const std::uint32_t* index;
+  const screen_vertex& operator[](std::uint32_t k) const { return index != nullptr ? shared[index[k]] : own[k]; }
+};
+inline polygon_corners corners_of(const polygon_record& pr, const screen_vertex* sv, const transformed_vertex* tv) {
+  if (pr.corners != nullptr) return {nullptr, tv + pr.first_vertex, pr.corners};
+  return {sv + pr.first_vertex, nullptr, nullptr};
+}
 
 // A polygon in the active list: crossing the band being drawn, set up in
 // pool slot `slot` of frame_memory::setups.
@@ -76,13 +90,14 @@ struct active_polygon {
 };
 
 struct frame_memory {
-  transformed_vertex* vertices;        // capacity: the largest mesh's vertex count
+  transformed_vertex* vertices;        // every object's vertices, object after object
   std::uint32_t vertex_capacity;
   screen_vertex* screen_vertices;
   std::uint32_t screen_vertex_capacity;
   polygon_record* polygons;
   std::uint32_t polygon_capacity;
-  polygon_setup* setups;               // the active pool: set-ups of the polygons crossing the current band
+  void* setups;                        // the active pool: set-ups of the polygons crossing the current band,
+                                       // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
   active_polygon* active;              // the active list, in draw order
   std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
@@ -90,6 +105,10 @@ struct frame_memory {
   std::uint32_t bin_entry_capacity;    // at least the polygon count
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
   std::uint32_t band_capacity;
+  // bytes a pool slot holds, setup_bytes<F> of the set it was sized for; 0:
+  // sizeof(polygon_setup), every set's (build_frame draws nothing with a
+  // set whose set-ups do not fit)
+  std::uint32_t setup_bytes = 0;
 };
 
 struct frame_stats {
