@@ -3,12 +3,11 @@
 # whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (trapping on signed overflow), the fuzzers briefly, the firmware against a
 # real kernel under qemu (scripts/kernel-vm-test.sh), the arm64
-# cross build under qemu-user, and the armhf one when asked (scripts/cross-test.sh), the amd64 package installed in a clean Debian 12
+# and armhf cross builds under qemu-user (scripts/cross-test.sh), the amd64 package installed in a clean Debian 12
 # root (scripts/package-test.sh), and the bare-metal Cortex-M0+/M4 ELFs of
 # scenes/mcu run in Unicorn against the host render (cmake --workflow --preset mcu).
-# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,KERNEL_VM,CROSS,PACKAGE,MCU}=1
-# leave a part out; SCANSHADE_CROSS_ARMHF=1 adds the armhf cross build (off
-# until a whole run with it is timed inside CI's limit from a cold cache).
+# Installs missing Debian packages first. SCANSHADE_SKIP_{SANITIZE,FUZZ,KERNEL_VM,CROSS,ARMHF,PACKAGE,MCU}=1
+# leave a part out (SKIP_CROSS both cross builds, SKIP_ARMHF the armhf one).
 # Every build goes through ccache, its cache outside the checkout
 # (scripts/ccache-env.sh: /var/cache/scanshade/ccache as root), so a run after
 # the first recompiles only what changed. Prints each part's wall time as it
@@ -69,7 +68,7 @@ fi
 if [ "${SCANSHADE_SKIP_CROSS:-0}" != 1 ]; then
   bash scripts/cross-test.sh aarch64
   lap cross-aarch64
-  if [ "${SCANSHADE_CROSS_ARMHF:-0}" = 1 ]; then
+  if [ "${SCANSHADE_SKIP_ARMHF:-0}" != 1 ]; then
     bash scripts/cross-test.sh armhf
     lap cross-armhf
   fi
