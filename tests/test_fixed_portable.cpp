@@ -90,7 +90,7 @@ TEST(WidePieces, DivByMatchesTheDivision) {
     }
     for (int k = 0; k < 64; ++k) {
       const std::uint64_t v = next();
-      const auto n = static_cast<std::int64_t>(v >> (1 + (v & 63))) * ((v >> 7) & 1 ? -1 : 1);
+      const auto n = static_cast<std::int64_t>(v >> (1 + v % 63)) * ((v >> 7) & 1 ? -1 : 1);  // shifts 1..63
       ASSERT_EQ(w::div_by(n, dv), n / std::int64_t{d}) << n << " / " << d;
       // and the multiples of d and their neighbours (where the correction decides)
       const std::int64_t m = (n / std::int64_t{d}) * std::int64_t{d};
