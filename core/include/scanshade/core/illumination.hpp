@@ -26,12 +26,16 @@ struct rgb_q16 {
 constexpr std::int64_t specular_factor_q30(const specular_table& t, std::int32_t s_q30) {
   if (s_q30 <= t.s_min) return 0;
   if (s_q30 >= q30_one) return q30_one;
-  const std::int64_t u = (std::int64_t{s_q30 - t.s_min} * t.index_scale) >> 30;  // Q16 index
+  // the products by their operands' widths (wide.hpp: no 64-bit multiply
+  // call on ARMv6-M, the plain products elsewhere): s - s_min is inside int32
+  // (both are in [-2^30, 2^30]), and so are the table step g1 - g0 (Q30
+  // values) and the 16-bit fraction
+  const std::int64_t u = mul_i64_i32(t.index_scale, s_q30 - t.s_min) >> 30;  // Q16 index
   std::uint32_t i = static_cast<std::uint32_t>(u >> 16);
   if (i >= t.entries) return q30_one;
-  const std::int64_t frac = u & 0xffff;
+  const auto frac = static_cast<std::int32_t>(u & 0xffff);
   const std::int64_t g0 = t.g[i], g1 = t.g[i + 1];
-  return g0 + shift_right_round((g1 - g0) * frac, 16);
+  return g0 + shift_right_round(mul_i32_wide(static_cast<std::int32_t>(g1 - g0), frac), 16);
 }
 
 // Unit vector of v (Q24 eye-space difference), and its length in Q16 units.

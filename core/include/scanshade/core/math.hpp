@@ -31,7 +31,10 @@ constexpr std::int32_t dot_q30(const vec3_q30& a, const vec3_q30& b) {
 constexpr int bit_width_u64(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
 
 // Integer square root, floor(sqrt(v)). Per vertex and at set-up only.
+// (Where a 64-bit division is a library call, wide_div_call, the digit-by-digit
+// root of wide.hpp instead: the floor is unique, so the same integer.)
 constexpr std::uint64_t isqrt_u64(std::uint64_t v) {
+  if constexpr (wide_div_call) return isqrt_digits_u64(v);
   if (v < 2) return v;
   std::uint64_t r = std::uint64_t{1} << ((bit_width_u64(v) + 1) / 2);  // >= sqrt(v)
   while (true) {

@@ -147,9 +147,7 @@ constexpr std::int64_t table_slope_q30(const specular_table& t, std::int64_t s) 
 }
 
 constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) {  // |v| of a Q30 vector, Q30
-  const auto v2 = static_cast<std::uint64_t>(x * x + y * y + z * z);
-  // the same floor(sqrt) without a division where one is a library call (wide.hpp)
-  return static_cast<std::int64_t>(wide_div_call ? isqrt_digits_u64(v2) : isqrt_u64(v2));
+  return static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(x * x + y * y + z * z)));
 }
 
 // (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step w >= 2.
@@ -223,8 +221,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const std::int64_t d2 = dx * dx + dy * dy + dz * dz;
     r2 = d2 > r2 ? d2 : r2;
   }
-  const auto r2u = static_cast<std::uint64_t>(r2);
-  const std::int64_t rr = static_cast<std::int64_t>(wide_div_call ? isqrt_digits_u64(r2u) : isqrt_u64(r2u)) + 2;  // R, Q30
+  const std::int64_t rr = static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
   if (rr > one / 2) return false;
   // the plane's unit normal k (scale-free: the cross product of two edges)
   const std::int64_t e1[3] = {nv[1][0] - nv[0][0], nv[1][1] - nv[0][1], nv[1][2] - nv[0][2]};
@@ -414,24 +411,6 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
 
 typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
 
-// specular_factor_q30's integers with its two products narrowed on ARMv6-M:
-// (S - s_min) is inside int32 (S and s_min are) against the 64-bit index
-// scale, and the table step g1 - g0 (Q30 values) against a 16-bit fraction
-SCANSHADE_HOT inline std::int64_t fast_specular_q30(const specular_table& t, std::int32_t s_q30) {
-  if constexpr (!wide_mul16) {
-    return specular_factor_q30(t, s_q30);
-  } else {
-    if (s_q30 <= t.s_min) return 0;
-    if (s_q30 >= q30_one) return q30_one;
-    const std::int64_t u = mul_i64_i32(t.index_scale, s_q30 - t.s_min) >> 30;  // Q16 index
-    const auto i = static_cast<std::uint32_t>(u >> 16);
-    if (i >= t.entries) return q30_one;
-    const std::int64_t frac = u & 0xffff;
-    const std::int64_t g0 = t.g[i], g1 = t.g[i + 1];
-    return g0 + shift_right_round(mul32(g1 - g0, frac), 16);
-  }
-}
-
 // The pixels xs..last of one segment: its quadratics' values v and
 // differences d, dd (channels and the first light's S; the second light's
 // S in v1, d1, dd1); z stepped past them.
@@ -458,11 +437,11 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
     }
     std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
     if constexpr (F.specular && NS > 0) {
-      const std::int64_t f = fast_specular_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
+      const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
       // the weights are int32 and the factor is in [0, 2^30]: 32 x 32 products
       r += mul32(w00, f) >> 30; g += mul32(w01, f) >> 30; b += mul32(w02, f) >> 30;
       if constexpr (NS > 1) {
-        const std::int64_t f1s = fast_specular_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
+        const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
         r += mul32(w10, f1s) >> 30; g += mul32(w11, f1s) >> 30; b += mul32(w12, f1s) >> 30;
         v1 += d1; d1 += dd1;
       }
