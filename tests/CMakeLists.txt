@@ -44,29 +44,38 @@ scanshade_add_test(test_panel_sim_scenes test_panel_sim_scenes.cpp LIBS scanshad
 scanshade_add_test(test_facing test_facing.cpp LIBS scanshade_reference scanshade_render scanshade_scene)
 scanshade_add_test(test_features test_features.cpp LIBS scanshade_render scanshade_scene)
 # test_fixed and test_math check against exact 128-bit references
-# (wide_reference.hpp), which a 32-bit target (armhf) has no __int128 for.
+# (wide_reference.hpp): the compiler's __int128 where there is one, else (a
+# 32-bit target: armhf) the tests' own two-half int128 (int128_reference.hpp),
+# itself checked by test_int128_reference.
 include(CheckCXXSourceCompiles)
 check_cxx_source_compiles("__extension__ typedef __int128 i128; int main() { i128 x = 1; return static_cast<int>(x - 1); }"
   SCANSHADE_HAVE_INT128)
 if(SCANSHADE_HAVE_INT128)
-  scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
-  # the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
-  # and the 16-bit-piece products of a CPU without a long multiply (ARMv6-M)
-  set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__;-DSCANSHADE_WIDE_MUL16")
-  scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
-  # The polygon split again with the two-half 128-bit integers of a target
-  # without __int128 (armhf), its own copy of polygon_split.cpp taking the
-  # place of the library's, on the same tests (prefixed Portable128.).
-  add_executable(test_polygon_split_portable test_polygon_split.cpp
-    ${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp PROPERTIES
-    COMPILE_OPTIONS "-U__SIZEOF_INT128__")
-  target_link_libraries(test_polygon_split_portable PRIVATE scanshade_reference scanshade_scene GTest::gtest_main
-    scanshade_warnings scanshade_test_paths)
-  gtest_discover_tests(test_polygon_split_portable DISCOVERY_TIMEOUT 60 TEST_PREFIX Portable128.)
+  set(scanshade_native_int128 1)
 else()
-  message(STATUS "no __int128: test_fixed and test_math (128-bit references) are not built")
+  set(scanshade_native_int128 0)
 endif()
+scanshade_add_test(test_int128_reference test_int128_reference.cpp)
+scanshade_add_test(test_fixed test_fixed.cpp test_fixed_portable.cpp LIBS scanshade_core)
+# the portable (no __int128) product of wide.hpp, as a Cortex-M0+ build sees it
+# and the 16-bit-piece products of a CPU without a long multiply (ARMv6-M)
+set_source_files_properties(test_fixed_portable.cpp PROPERTIES COMPILE_OPTIONS "-U__SIZEOF_INT128__;-DSCANSHADE_WIDE_MUL16")
+scanshade_add_test(test_math test_math.cpp LIBS scanshade_core)
+foreach(t test_int128_reference test_fixed test_math)
+  target_compile_definitions(${t} PRIVATE SCANSHADE_TEST_NATIVE_INT128=${scanshade_native_int128})
+endforeach()
+# The polygon split again with the two-half 128-bit integers of a target
+# without __int128 (armhf), its own copy of polygon_split.cpp taking the
+# place of the library's, on the same tests (prefixed Portable128.). On a
+# target without __int128 the library's copy is that code already, and this
+# binary runs it twice over.
+add_executable(test_polygon_split_portable test_polygon_split.cpp
+  ${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/sim/scene/src/polygon_split.cpp PROPERTIES
+  COMPILE_OPTIONS "-U__SIZEOF_INT128__")
+target_link_libraries(test_polygon_split_portable PRIVATE scanshade_reference scanshade_scene GTest::gtest_main
+  scanshade_warnings scanshade_test_paths)
+gtest_discover_tests(test_polygon_split_portable DISCOVERY_TIMEOUT 60 TEST_PREFIX Portable128.)
 scanshade_add_test(test_kernels test_kernels.cpp LIBS scanshade_core)
 scanshade_add_test(test_raster test_raster.cpp LIBS scanshade_core)
 scanshade_add_test(test_illumination test_illumination.cpp LIBS scanshade_render scanshade_scene)

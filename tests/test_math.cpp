@@ -11,13 +11,13 @@
 #include <random>
 
 #include "scanshade/core/math.hpp"
+#include "wide_reference.hpp"
 
 namespace {
 
 using namespace scanshade;
 constexpr double two30 = 1073741824.0;
-__extension__ typedef __int128 i128;
-__extension__ typedef unsigned __int128 u128;
+using test_ref::i128;
 
 // max |sin - std::sin| (and cos) in units of 1, over the given angles
 struct sc_error {
@@ -115,8 +115,8 @@ TEST(Isqrt, FloorOfTheSquareRoot) {
   for (int i = 0; i < 200000; ++i) {
     const std::uint64_t v = rng() >> (rng() % 64);
     const std::uint64_t r = isqrt_u64(v);
-    ASSERT_LE(static_cast<u128>(r) * r, v) << v;
-    ASSERT_GT(static_cast<u128>(r + 1) * (r + 1), v) << v;
+    ASSERT_LE(static_cast<i128>(r) * r, i128(v)) << v;
+    ASSERT_GT(static_cast<i128>(r + 1) * (r + 1), i128(v)) << v;
   }
   EXPECT_EQ(isqrt_u64(UINT64_MAX), 4294967295u);
   EXPECT_EQ(isqrt_u64((std::uint64_t{1} << 62)), std::uint64_t{1} << 31);

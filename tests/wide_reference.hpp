@@ -1,14 +1,23 @@
 // Exact references for the fixed-point tests: round to nearest, ties away
 // from zero, of a 128-bit product divided by 2^s or by c, saturated to
 // +-INT64_MAX as wide.hpp documents. Written independently of the core
-// (remainder comparison, not an added half).
+// (remainder comparison, not an added half). On the compiler's __int128
+// where the test target has one (SCANSHADE_TEST_NATIVE_INT128, set by
+// tests/CMakeLists.txt for the whole target, so that every file of a binary
+// sees the same type), else on the two-half int128 of int128_reference.hpp.
 #pragma once
 
 #include <cstdint>
 
+#include "int128_reference.hpp"
+
 namespace test_ref {
 
+#if SCANSHADE_TEST_NATIVE_INT128
 __extension__ typedef __int128 i128;
+#else
+using i128 = int128;
+#endif
 
 inline std::int64_t saturate(i128 v) {
   if (v > INT64_MAX) return INT64_MAX;
