@@ -29,6 +29,7 @@
 #include <glm/geometric.hpp>
 
 #include "scanshade/core/render.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/frame_image.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
@@ -213,21 +214,9 @@ std::uint64_t count(const std::vector<std::uint8_t>& v) {
 // the vertex stage of frame `frame` run directly on the quantised scene.
 core::frame_stats core_vertex_stats(const scene_desc& d, std::uint64_t frame) {
   quantised_scene q(d);
-  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.total_object_vertices()));
-  std::vector<core::screen_vertex> screen(q.total_face_vertices());
-  std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
-  std::vector<core::polygon_setup> setups(polygons.size());
-  std::vector<core::active_polygon> active(polygons.size());
-  std::vector<std::uint32_t> free_slots(polygons.size());
-  std::vector<std::uint32_t> bins(polygons.size()), starts(2);
-  core::frame_memory mem{vertices.data(), static_cast<std::uint32_t>(vertices.size()),
-                         screen.data(),   static_cast<std::uint32_t>(screen.size()),
-                         polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(),
-                         static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(),
-                         bins.data(),     static_cast<std::uint32_t>(bins.size()),
-                         starts.data(),   1};
+  sim::host_frame_memory work(core::limits_of(q.scene(), 0), core::pixel_format::rgb888);
   core::frame_stats st{};
-  core::build_frame<core::generic_rgb888>(q.scene(), frame, mem, 0, st);
+  core::build_frame<core::generic_rgb888>(q.scene(), frame, work.memory(), 0, st);
   return st;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scanshade/core/render.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
@@ -21,33 +22,17 @@ using namespace scanshade;
 
 const fs::path scenes_dir = fs::path(SCANSHADE_SOURCE_DIR) / "scenes";
 
-// Frame memory for a whole-frame band, sized as sim/render/src/frame_renderer.cpp sizes it.
+// Frame memory for a whole-frame band, sized as the host tools size it (sim::host_frame_memory).
 struct frame_buffers {
-  std::vector<core::transformed_vertex> vertices;
-  std::vector<core::screen_vertex> screen_vertices;
-  std::vector<core::polygon_record> polygons;
-  std::vector<core::polygon_setup> setups;
-  std::vector<core::active_polygon> active;
-  std::vector<std::uint32_t> free_slots;
-  std::vector<std::uint32_t> bin_entries, bin_starts;
+  sim::host_frame_memory work;
+  core::frame_memory& mem;
   std::vector<std::uint16_t> color, depth;
-  core::frame_memory mem{};
 
-  explicit frame_buffers(const sim::quantised_scene& q) {
-    vertices.resize(std::max<std::uint32_t>(1, q.total_object_vertices()));
-    screen_vertices.resize(q.total_face_vertices());
-    polygons.resize(std::max<std::uint32_t>(1, q.total_polygons()));
-    setups.resize(polygons.size());
-    active.resize(polygons.size());
-    free_slots.resize(polygons.size());
-    bin_entries.resize(polygons.size());
-    bin_starts.resize(2);
+  explicit frame_buffers(const sim::quantised_scene& q)
+      : work(core::limits_of(q.scene(), 0), core::pixel_format::rgb565), mem(work.memory()) {
     const auto pixels = static_cast<std::size_t>(q.scene().out.width) * static_cast<std::size_t>(q.scene().out.height);
     color.resize(pixels);
     depth.resize(pixels);
-    mem = {vertices.data(), static_cast<std::uint32_t>(vertices.size()), screen_vertices.data(),
-           static_cast<std::uint32_t>(screen_vertices.size()), polygons.data(), static_cast<std::uint32_t>(polygons.size()),
-           setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), bin_entries.data(), static_cast<std::uint32_t>(bin_entries.size()), bin_starts.data(), 1};
   }
 };
 
@@ -61,7 +46,8 @@ frame_result render(const sim::quantised_scene& q, frame_buffers& b, std::uint64
   const core::scene& s = q.scene();
   frame_result r;
   core::frame_geometry geo = core::build_frame<F>(s, frame, b.mem, 0, r.stats);
-  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) r.most_vertices = std::max(r.most_vertices, b.polygons[i].count);
+  for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
+    r.most_vertices = std::max(r.most_vertices, core::record_of<F>(s, b.mem, b.mem.refs[i]).count);
   const core::band_target t{b.color.data(), b.depth.data(), s.out.width, s.out.width, 0, s.out.height};
   core::render_band<F>(s, b.mem, geo, 0, t, r.stats);
   return r;

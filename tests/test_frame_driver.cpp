@@ -26,7 +26,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // Limits large enough for every demo scene and the quads sphere.
-constexpr core::scene_limits big = {4096, 8192, 32768, 64, 1024, 320, 240, 16};
+constexpr core::scene_limits big = [] {
+  core::scene_limits l{4096, 8192, 32768, 64, 1024, 320, 240, 16};
+  l.objects = 16;
+  return l;
+}();
 constexpr core::scene_limits big_frame = [] {
   core::scene_limits l = big;
   l.band_lines = 0;
@@ -259,7 +263,7 @@ TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
     EXPECT_EQ(st.clipped, 0u);
     EXPECT_EQ(px, facade_frame(d, frame, 16));
     for (std::uint32_t i = 0; i < st.polygons_emitted; ++i) {
-      const core::polygon_record& r = work.memory().polygons[i];
+      const core::polygon_record r = core::record_of<f_host>(sc, work.memory(), work.memory().refs[i]);
       backs += r.back_face;
       own += r.corners == nullptr;
       EXPECT_EQ(r.corners == nullptr, r.back_face && r.mode == core::shading::gouraud) << "polygon " << i;

@@ -20,6 +20,7 @@
 #include <glm/geometric.hpp>
 
 #include "scanshade/core/render.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/frame_image.hpp"
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
@@ -41,24 +42,18 @@ struct path_counts {
 path_counts count_paths(const scene_desc& d, double tol) {
   quantised_scene q(d, quantise_options{1024, tol});
   const core::scene& sc = q.scene();
-  std::vector<core::transformed_vertex> vertices(std::max<std::uint32_t>(1, q.total_object_vertices()));
-  std::vector<core::screen_vertex> sv(q.total_face_vertices());
-  std::vector<core::polygon_record> polygons(std::max<std::uint32_t>(1, q.total_polygons()));
-  std::vector<core::polygon_setup> setups(polygons.size());
-  std::vector<core::active_polygon> active(polygons.size());
-  std::vector<std::uint32_t> free_slots(polygons.size());
-  std::vector<std::uint32_t> bins(polygons.size()), starts(2);
-  core::frame_memory mem{vertices.data(), static_cast<std::uint32_t>(vertices.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
-                         polygons.data(), static_cast<std::uint32_t>(polygons.size()), setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), bins.data(),
-                         static_cast<std::uint32_t>(bins.size()), starts.data(), 1};
+  scanshade::sim::host_frame_memory work(core::limits_of(sc, 0), core::pixel_format::rgb888);
+  core::frame_memory& mem = work.memory();
+  std::vector<core::polygon_setup> setups(1);
   core::frame_stats st{};
   core::frame_geometry geo = core::build_frame<core::generic_rgb888>(sc, 0, mem, 0, st);
   // set-up waits for a polygon's first band (render_band): here each polygon
   // that reaches the frame's rows is set up as that band would
   path_counts c;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    if (polygons[i].row_max < 0 || polygons[i].row_min >= sc.out.height) continue;
-    core::setup_polygon<core::generic_rgb888>(setups[0], polygons[i], sc, core::corners_of(polygons[i], sv.data(), vertices.data()));
+    const core::polygon_record r = core::record_of<core::generic_rgb888>(sc, mem, mem.refs[i]);
+    if (r.row_max < 0 || r.row_min >= sc.out.height) continue;
+    core::setup_polygon<core::generic_rgb888>(setups[0], r, sc, core::corners_of(r, mem.screen_vertices, mem.vertices));
     if (setups[0].k == core::kernel::triangle_phong_fast) {
       ++c.fast;
       const std::int32_t seg = setups[0].fast.terms.max_segment;

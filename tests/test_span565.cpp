@@ -19,6 +19,7 @@
 
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/render.hpp"
+#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
 
@@ -38,16 +39,8 @@ template <core::features F>
 frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
   const core::scene& sc = q.scene();
   const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
-  std::vector<core::transformed_vertex> tv(std::max<std::uint32_t>(1, q.total_object_vertices()));
-  std::vector<core::screen_vertex> sv(q.total_face_vertices());
-  std::vector<core::polygon_record> pr(std::max<std::uint32_t>(1, q.total_polygons()));
-  std::vector<core::polygon_setup> setups(pr.size());
-  std::vector<core::active_polygon> active(pr.size());
-  std::vector<std::uint32_t> free_slots(pr.size());
-  std::vector<std::uint32_t> entries(pr.size()), starts(2);
-  core::frame_memory mem{tv.data(), static_cast<std::uint32_t>(tv.size()), sv.data(), static_cast<std::uint32_t>(sv.size()),
-                         pr.data(), static_cast<std::uint32_t>(pr.size()), setups.data(), static_cast<std::uint32_t>(setups.size()), active.data(), free_slots.data(), entries.data(),
-                         static_cast<std::uint32_t>(entries.size()), starts.data(), 1};
+  sim::host_frame_memory work(core::limits_of(sc, 0), F.format);
+  core::frame_memory& mem = work.memory();
   core::frame_stats st{};
   core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
   frame_out out;

@@ -97,6 +97,7 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "  scanshade::core::scene_limits l{" << lim.mesh_vertices << ", " << lim.faces << ", " << lim.face_vertices << ", "
     << lim.screen_polygons << ", " << lim.screen_vertices << ", " << lim.width << ", " << lim.height << ", band_lines};\n"
     << "  l.may_clip = " << b(f.clipping) << ";\n  l.two_sided_face_vertices = " << lim.two_sided_face_vertices
+    << ";\n  l.objects = " << lim.objects << ";\n  l.two_sided_faces = " << lim.two_sided_faces
     << ";\n  return l;\n}\n\n";
 
   // Materials and their specular tables (a material without specular has none).

@@ -19,6 +19,10 @@ struct frame_renderer::impl {
   core::frame_geometry geo{};
   const char* name = "generic";
   frame_stats (impl::*run_fn)(std::uint64_t, const std::function<void(const band_view&)>&) = nullptr;
+  // the last frame's polygon records, derived when they are asked for
+  // (last_geometry): the core keeps only a polygon_ref for most of them
+  void (impl::*records_fn)() = nullptr;
+  std::vector<core::polygon_record> records;
 
   // Memory of the sizes the core's capacity function gives for this scene.
   impl(const scene_desc& d, render_options o)
@@ -33,7 +37,14 @@ struct frame_renderer::impl {
       if (sink) sink(b);
       return true;
     }, st);
+    records_fn = &impl::derive_records<F>;
     return {st.polygons, st.polygons_drawn, st.pixels_shaded};
+  }
+  template <core::features F>
+  void derive_records() {
+    records.clear();
+    const core::frame_memory& m = frame.memory();
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) records.push_back(core::record_of<F>(q.scene(), m, m.refs[i]));
   }
 };
 
@@ -105,7 +116,10 @@ frame_stats frame_renderer::render(std::uint64_t frame, const std::function<void
 
 frame_geometry_view frame_renderer::last_geometry() const {
   const core::frame_memory& m = impl_->frame.memory();
-  return {&impl_->q.scene(), m.polygons, impl_->geo.polygon_count, m.screen_vertices, m.vertices};
+  impl_->records.clear();
+  if (impl_->records_fn != nullptr) (impl_.get()->*(impl_->records_fn))();
+  return {&impl_->q.scene(), impl_->records.data(), static_cast<std::uint32_t>(impl_->records.size()), m.screen_vertices,
+          m.vertices};
 }
 
 const char* frame_renderer::instantiation() const { return impl_->name; }

@@ -81,10 +81,30 @@ inline polygon_corners corners_of(const polygon_record& pr, const screen_vertex*
   return {sv + pr.first_vertex, nullptr, nullptr};
 }
 
+// Each emitted polygon, in emission order: 12 bytes, all a frame keeps of a
+// face whose corners are its object's transformed vertices (the record is
+// derived from the mesh when the polygon is set up: record_of, render.hpp);
+// a polygon with corners of its own (clipped, a Gouraud back face, a screen
+// polygon) names its record in frame_memory::polygons.
+struct polygon_ref {
+  static constexpr std::uint8_t own = 1;        // index: into frame_memory::polygons
+  static constexpr std::uint8_t back_face = 2;  // drawn after the front faces (the record's back_face)
+  static constexpr std::uint8_t drawn = 4;      // set by the raster stage when a pixel was covered
+  std::uint32_t index;        // own: the record; else the face in its object's mesh
+  std::uint16_t object;       // the object (not own)
+  std::uint8_t flags;
+  std::uint8_t unused;
+  std::int16_t row_min, row_max;  // the record's rows, clamped to [-1, height]: enough to bin it
+};
+static_assert(sizeof(polygon_ref) == 12, "a polygon in three words");
+
+struct object_frame;  // per object, per frame: its pose and its vertices (vertex.hpp)
+
 // A polygon in the active list: crossing the band being drawn, set up in
-// pool slot `slot` of frame_memory::setups.
+// pool slot `slot` of frame_memory::setups, with its record.
 struct active_polygon {
-  std::uint32_t polygon;    // index into frame_memory::polygons
+  polygon_record record;
+  std::uint32_t polygon;    // index into frame_memory::refs
   std::uint32_t slot;       // index into frame_memory::setups
   std::uint32_t last_band;  // the band of its last row: retired before the band below
 };
@@ -94,8 +114,12 @@ struct frame_memory {
   std::uint32_t vertex_capacity;
   screen_vertex* screen_vertices;
   std::uint32_t screen_vertex_capacity;
-  polygon_record* polygons;
+  polygon_record* polygons;            // the records of the polygons with corners of their own
   std::uint32_t polygon_capacity;
+  polygon_ref* refs;                   // every emitted polygon
+  std::uint32_t ref_capacity;
+  object_frame* objects;               // per object
+  std::uint32_t object_capacity;
   void* setups;                        // the active pool: set-ups of the polygons crossing the current band,
                                        // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
@@ -124,11 +148,12 @@ struct frame_stats {
 // The output of the vertex and binning stages for one frame, and the state
 // of the active list as the bands are drawn.
 struct frame_geometry {
-  std::uint32_t polygon_count = 0;
+  std::uint32_t polygon_count = 0;    // refs emitted
+  std::uint32_t record_count = 0;     // records of polygons with corners of their own
   std::uint32_t screen_vertex_count = 0;
   std::uint32_t band_lines = 0;
   std::uint32_t band_count = 0;
-  std::uint32_t back_faces = 0;  // polygons with back_face set: drawn after the others
+  std::uint32_t back_faces = 0;  // polygons with polygon_ref::back_face set: drawn after the others
   std::uint64_t band_m = 0;      // band of a row: (row * band_m) >> 32
   // the active list holds the polygons crossing band next_band - 1, set up and
   // stepped down to next_band's first row; render_band(next_band) continues

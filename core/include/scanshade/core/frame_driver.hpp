@@ -44,6 +44,8 @@ struct scene_limits {
   // lit with flipped normals, has corners of its own (with may_clip, room
   // for every face's corners is counted anyway)
   std::uint32_t two_sided_face_vertices = 0;
+  std::uint32_t objects = 0;          // the scene's objects (a pose each per frame)
+  std::uint32_t two_sided_faces = 0;  // the faces of two-sided objects (a Gouraud back face has a record)
   constexpr bool operator==(const scene_limits&) const = default;
 };
 
@@ -51,7 +53,9 @@ struct scene_limits {
 struct frame_capacity {
   std::uint32_t vertices;         // transformed_vertex
   std::uint32_t screen_vertices;  // screen_vertex
-  std::uint32_t polygons;         // polygon_record
+  std::uint32_t polygons;         // polygon_record: the polygons with corners of their own
+  std::uint32_t refs;             // polygon_ref: every polygon
+  std::uint32_t objects;          // object_frame
   std::uint32_t setups;           // polygon_setup, active_polygon and free slots: the active pool
   std::uint32_t bin_entries;      // std::uint32_t: each polygon once, under its first band
   std::uint32_t bands;            // bin_starts holds bands + 1
@@ -69,7 +73,8 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
 // one copies at most 6 more than its own (one per plane), and a polygon that
 // needs clipping is only emitted where max_polygon_vertices more still fit
 // (with no face that may clip, only two-sided objects' faces and the screen
-// polygons have corners of their own); each
+// polygons have corners of their own, and a record; every other polygon is
+// 12 bytes, a polygon_ref); each
 // polygon is binned once, under the band of its first row; the pool holds
 // active_polygons set-ups (every polygon's when 0).
 constexpr frame_capacity capacity(const scene_limits& l) {
@@ -81,9 +86,12 @@ constexpr frame_capacity capacity(const scene_limits& l) {
                                                             : l.two_sided_face_vertices);
   c.screen_vertices = own > 0 ? own : 1;
   const std::uint32_t polygons = l.faces + l.screen_polygons;
-  c.polygons = polygons > 0 ? polygons : 1;
-  c.setups = l.active_polygons == 0 || l.active_polygons > c.polygons ? c.polygons : l.active_polygons;
-  c.bin_entries = c.polygons;
+  c.refs = polygons > 0 ? polygons : 1;
+  const std::uint32_t records = l.screen_polygons + (l.may_clip ? l.faces : l.two_sided_faces);
+  c.polygons = records > 0 ? records : 1;
+  c.objects = l.objects > 0 ? l.objects : 1;
+  c.setups = l.active_polygons == 0 || l.active_polygons > c.refs ? c.refs : l.active_polygons;
+  c.bin_entries = c.refs;
   c.band_pixels = l.width * c.band_lines;
   return c;
 }
@@ -99,7 +107,9 @@ constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
       l.face_vertices += me.faces[fi].count;
       if (sc.objects[oi].two_sided) l.two_sided_face_vertices += me.faces[fi].count;
     }
+    if (sc.objects[oi].two_sided) l.two_sided_faces += me.face_count;
   }
+  l.objects = sc.object_count;
   l.screen_polygons = sc.polygon_count;
   for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) l.screen_vertices += sc.polygons[pi].count;
   l.width = sc.out.width > 0 ? static_cast<std::uint32_t>(sc.out.width) : 0;
@@ -112,6 +122,7 @@ constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
 constexpr bool fits(const scene_limits& have, const scene_limits& need) {
   const frame_capacity h = capacity(have), n = capacity(need);
   return h.vertices >= n.vertices && h.screen_vertices >= n.screen_vertices && h.polygons >= n.polygons &&
+         h.refs >= n.refs && h.objects >= n.objects &&
          h.setups >= 1 && h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
          have.width >= need.width;
 }
@@ -133,6 +144,8 @@ struct frame_work {
   alignas(transformed_vertex) unsigned char vertices[sizeof(transformed_vertex) * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
+  alignas(polygon_ref) unsigned char refs[sizeof(polygon_ref) * cap.refs];
+  alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
   alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
   std::uint32_t free_slots[cap.setups];
@@ -145,6 +158,8 @@ struct frame_work {
     return {reinterpret_cast<transformed_vertex*>(vertices), cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
+            reinterpret_cast<polygon_ref*>(refs), cap.refs,
+            reinterpret_cast<object_frame*>(objects), cap.objects,
             setups, cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
             bin_entries, cap.bin_entries, bin_starts, cap.bands, SetupBytes};
   }

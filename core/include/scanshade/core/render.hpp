@@ -30,24 +30,44 @@ namespace detail {
 
 constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
 
+// rows clamped to [-1, height]: the same bands, in 16 bits
+constexpr std::int16_t clamp_row(std::int32_t row, std::int32_t height) {
+  return static_cast<std::int16_t>(row < -1 ? -1 : row > height ? height : row);
+}
+
 struct emitter {
   frame_memory* mem;
   frame_geometry* geo;
   frame_stats* stats;
+  std::int32_t height;
   std::uint32_t vertex_count = 0;  // transformed vertices of the objects emitted so far
 
+  // room for a polygon with n corners of its own and its record
   screen_vertex* reserve(std::uint32_t n) {
-    if (geo->screen_vertex_count + n > mem->screen_vertex_capacity || geo->polygon_count >= mem->polygon_capacity)
+    if (geo->screen_vertex_count + n > mem->screen_vertex_capacity || geo->record_count >= mem->polygon_capacity ||
+        geo->polygon_count >= mem->ref_capacity)
       return nullptr;
     return mem->screen_vertices + geo->screen_vertex_count;
   }
-  // room for a record whose corners are transformed vertices (no copy)
-  bool record_room() const { return geo->polygon_count < mem->polygon_capacity; }
+  // room for a polygon whose corners are transformed vertices (no copy, no record)
+  bool ref_room() const { return geo->polygon_count < mem->ref_capacity; }
   // The record the next commit keeps, filled in place (valid once reserve
-  // or record_room has succeeded): a record built elsewhere and copied in
-  // costs more than the rest of a small triangle's emission.
-  polygon_record& slot() { return mem->polygons[geo->polygon_count]; }
-  // n corners of its own, the ones reserve returned
+  // has succeeded): a record built elsewhere and copied in costs more than
+  // the rest of a small polygon's emission.
+  polygon_record& slot() { return mem->polygons[geo->record_count]; }
+  SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags, std::int32_t row_min,
+                             std::int32_t row_max) {
+    polygon_ref& r = mem->refs[geo->polygon_count++];
+    r.index = index;
+    r.object = static_cast<std::uint16_t>(object);
+    r.flags = flags;
+    r.unused = 0;
+    r.row_min = clamp_row(row_min, height);
+    r.row_max = clamp_row(row_max, height);
+    if (flags & polygon_ref::back_face) ++geo->back_faces;
+    ++stats->polygons_emitted;
+  }
+  // n corners of its own, the ones reserve returned, and the record slot() filled
   SCANSHADE_HOT void commit(std::uint32_t n) {
     polygon_record& r = slot();
     r.first_vertex = geo->screen_vertex_count;
@@ -55,22 +75,69 @@ struct emitter {
     r.corners = nullptr;
     polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
     r.drawn = false;
-    ++geo->polygon_count;
+    add_ref(geo->record_count, 0, static_cast<std::uint8_t>(polygon_ref::own | (r.back_face ? polygon_ref::back_face : 0)),
+            r.row_min, r.row_max);
+    ++geo->record_count;
     geo->screen_vertex_count += n;
-    ++stats->polygons_emitted;
   }
-  // n corners that are the transformed vertices vertices[base + index[k]]
-  SCANSHADE_HOT void commit_shared(std::uint32_t n, std::uint32_t base, const std::uint32_t* index) {
-    polygon_record& r = slot();
-    r.first_vertex = base;
-    r.count = n;
-    r.corners = index;
-    polygon_rows(polygon_corners{nullptr, mem->vertices + base, index}, n, r.row_min, r.row_max);
-    r.drawn = false;
-    ++geo->polygon_count;
-    ++stats->polygons_emitted;
+  // face fi of object oi, whose n corners are the transformed vertices vertices[base + index[k]]
+  SCANSHADE_HOT void commit_shared(std::uint32_t n, std::uint32_t base, const std::uint32_t* index, std::uint32_t oi,
+                                   std::uint32_t fi, bool back) {
+    std::int32_t row_min, row_max;
+    polygon_rows(polygon_corners{nullptr, mem->vertices + base, index}, n, row_min, row_max);
+    add_ref(fi, oi, back ? polygon_ref::back_face : 0, row_min, row_max);
   }
 };
+
+// A flat face's intensity: its normal (flipped for a back face) lit at its centroid.
+template <features F>
+inline rgb_q16 face_flat(const scene& sc, const object& ob, const object_pose& pose, const mesh_face& face, bool back) {
+  const bool uniform = !F.non_uniform_scale || pose.uniform;
+  vec3_q30 fn = mat_apply(pose.normal, face.normal);
+  if (!uniform) fn = renormalise(fn);
+  if (back) fn = negate(fn);
+  std::int64_t centroid[3] = {0, 0, 0};
+  transform_position(pose, face.centroid, centroid);
+  return illuminate<F>(sc, sc.lights, sc.light_count, sc.materials[ob.material], fn, centroid);
+}
+
+}  // namespace detail
+
+// The record of emitted polygon `ref`: its own, or one derived from its
+// object's mesh and frame (corners named by the mesh's indices, a flat
+// face's intensity lit now, the same integers the vertex stage would have
+// stored).
+template <features F>
+inline polygon_record record_of(const scene& sc, const frame_memory& mem, const polygon_ref& ref) {
+  if (ref.flags & polygon_ref::own) {
+    polygon_record r = mem.polygons[ref.index];
+    r.drawn = (ref.flags & polygon_ref::drawn) != 0;
+    return r;
+  }
+  const object& ob = sc.objects[ref.object];
+  const mesh& me = sc.meshes[ob.mesh];
+  const mesh_face& face = me.faces[ref.index];
+  const object_frame& of = mem.objects[ref.object];
+  polygon_record r{};
+  r.first_vertex = of.first_vertex;
+  r.count = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+  r.corners = me.indices + face.first_index;
+  r.material = ob.material;
+  r.row_min = ref.row_min;
+  r.row_max = ref.row_max;
+  r.object = ref.object;
+  r.face = face.source_face;
+  r.mode = ob.mode;
+  r.lit = true;
+  r.back_face = (ref.flags & polygon_ref::back_face) != 0;
+  r.drawn = (ref.flags & polygon_ref::drawn) != 0;
+  if constexpr (F.flat) {
+    if (ob.mode == shading::flat) r.flat = detail::face_flat<F>(sc, ob, of.pose, face, r.back_face);
+  }
+  return r;
+}
+
+namespace detail {
 
 template <features F>
 inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, frame_memory& mem, emitter& em) {
@@ -87,9 +154,15 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   }
   // the object's vertices follow the previous objects' (a face's record may
   // name them as its corners until the frame is drawn)
+  if (oi >= mem.object_capacity) {
+    em.stats->polygons += me.face_count;
+    em.stats->dropped += me.face_count;
+    return;
+  }
   const std::uint32_t base = em.vertex_count;
   const std::uint32_t room = mem.vertex_capacity - base;
   const std::uint32_t nv = me.vertex_count <= room ? me.vertex_count : room;
+  mem.objects[oi] = {pose, base, nv};
   transformed_vertex* const tvs = mem.vertices + base;
   // A negative determinant (an odd number of negative scale components)
   // mirrors the mesh: its front faces then wind clockwise as seen, so the
@@ -122,6 +195,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
     t.lit = 1;
   };
+  // the record of a face with corners of its own
   auto face_record = [&](polygon_record& rec, const mesh_face& face) {
     rec = polygon_record{};
     rec.mode = mode;
@@ -150,12 +224,11 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
           const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
           if (a2 < 0) {
-            if (!em.record_room()) { ++em.stats->dropped; continue; }
+            if (!em.ref_room()) { ++em.stats->dropped; continue; }
             light(v0);
             light(v1);
             light(v2);
-            face_record(em.slot(), face);
-            em.commit_shared(3, base, idx);
+            em.commit_shared(3, base, idx, oi, fi, false);
             continue;
           }
         }
@@ -197,7 +270,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
           for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
         }
       } else {
-        if (!em.record_room()) { ++em.stats->dropped; continue; }
+        if (!em.ref_room()) { ++em.stats->dropped; continue; }
         if constexpr (F.gouraud) {
           if (mode == shading::gouraud)
             for (std::uint32_t k = 0; k < cn; ++k) light(tvs[idx[k]]);
@@ -248,23 +321,17 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       const std::int64_t a2 = signed_area2(out, n);
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
+    if (out == nullptr) {  // the record is derived from the mesh when it is set up (record_of)
+      em.commit_shared(n, base, idx, oi, fi, back);
+      continue;
+    }
     polygon_record& rec = em.slot();
     face_record(rec, face);
     rec.back_face = back;
-    if (back) ++em.geo->back_faces;
-
-    if (mode == shading::flat) {
-      if constexpr (F.flat) {
-        vec3_q30 fn = mat_apply(pose.normal, face.normal);
-        if (!uniform) fn = renormalise(fn);
-        if (back) fn = negate(fn);
-        std::int64_t centroid[3] = {0, 0, 0};
-        transform_position(pose, face.centroid, centroid);
-        rec.flat = illuminate<F>(sc, sc.lights, sc.light_count, mat, fn, centroid);
-      }
+    if constexpr (F.flat) {
+      if (mode == shading::flat) rec.flat = face_flat<F>(sc, ob, pose, face, back);
     }
-    if (out != nullptr) em.commit(n);
-    else em.commit_shared(n, base, idx);
+    em.commit(n);
   }
 }
 
@@ -317,7 +384,7 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
 namespace detail {
 
 // The bands polygon r touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
-inline void band_range(const polygon_record& r, const frame_geometry& geo, std::int32_t height, std::int64_t& b0,
+inline void band_range(const polygon_ref& r, const frame_geometry& geo, std::int32_t height, std::int64_t& b0,
                        std::int64_t& b1) {
   // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
   // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
@@ -341,13 +408,13 @@ inline void in_draw_order(const frame_memory& mem, const frame_geometry& geo, Vi
     return;
   }
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-    if (!mem.polygons[i].back_face) visit(i);
+    if (!(mem.refs[i].flags & polygon_ref::back_face)) visit(i);
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-    if (mem.polygons[i].back_face) visit(i);
+    if (mem.refs[i].flags & polygon_ref::back_face) visit(i);
 }
 template <features F>
 constexpr std::uint32_t draw_key(const frame_memory& mem, const frame_geometry& geo, std::uint32_t i) {
-  return F.two_sided && mem.polygons[i].back_face ? geo.polygon_count + i : i;
+  return F.two_sided && (mem.refs[i].flags & polygon_ref::back_face) ? geo.polygon_count + i : i;
 }
 
 }  // namespace detail
@@ -365,7 +432,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
   // ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider
   geo.band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
-  detail::emitter em{&mem, &geo, &stats};
+  detail::emitter em{&mem, &geo, &stats, sc.out.height};
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) detail::emit_object<F>(sc, oi, frame, mem, em);
   if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
 
@@ -389,7 +456,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
     detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
-      const polygon_record& r = mem.polygons[i];
+      const polygon_ref& r = mem.refs[i];
       if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) mem.bin_entries[k++] = i;
     });
     starts[1] = k;
@@ -398,13 +465,13 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // counting sort of the polygons that reach the frame's rows by their first band
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     std::int64_t b0, b1;
-    detail::band_range(mem.polygons[i], geo, h, b0, b1);
+    detail::band_range(mem.refs[i], geo, h, b0, b1);
     if (b0 <= b1) ++starts[b0 + 1];
   }
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
     std::int64_t b0, b1;
-    detail::band_range(mem.polygons[i], geo, h, b0, b1);
+    detail::band_range(mem.refs[i], geo, h, b0, b1);
     if (b0 <= b1) mem.bin_entries[starts[b0]++] = i;
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
@@ -418,9 +485,13 @@ template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
                                       std::uint32_t n, frame_stats& stats) {
   for (std::uint32_t e = 0; e < n; ++e) {
-    polygon_record& pr = mem.polygons[list[e].polygon];
+    const polygon_record& pr = list[e].record;
     const std::uint64_t covered = draw_polygon<F>(ctx, pr, setup_slot<F>(mem, list[e].slot), corners_of(pr, mem.screen_vertices, mem.vertices));
-    if (covered > 0 && !pr.drawn) { pr.drawn = true; ++stats.polygons_drawn; }
+    polygon_ref& ref = mem.refs[list[e].polygon];
+    if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
+      ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
+      ++stats.polygons_drawn;
+    }
   }
 }
 
@@ -438,7 +509,7 @@ template <features F>
   bool split = false;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
     std::int64_t b0, b1;
-    band_range(mem.polygons[i], geo, sc.out.height, b0, b1);
+    band_range(mem.refs[i], geo, sc.out.height, b0, b1);
     if (b0 > band || b1 < band) return;
     if (n == pool) {  // the pool is full: draw this pass, start the next
       draw_active<F>(ctx, mem, mem.active, n, stats);
@@ -446,8 +517,12 @@ template <features F>
       split = true;
       n = 0;
     }
-    setup_polygon<F>(setup_slot<F>(mem, n), mem.polygons[i], sc, corners_of(mem.polygons[i], mem.screen_vertices, mem.vertices));
-    mem.active[n] = {i, n, static_cast<std::uint32_t>(b1)};
+    active_polygon& a = mem.active[n];
+    a.record = record_of<F>(sc, mem, mem.refs[i]);
+    a.polygon = i;
+    a.slot = n;
+    a.last_band = static_cast<std::uint32_t>(b1);
+    setup_polygon<F>(setup_slot<F>(mem, n), a.record, sc, corners_of(a.record, mem.screen_vertices, mem.vertices));
     ++n;
     ++total;
   });
@@ -517,11 +592,14 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
       continue;
     }
     const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
-    const polygon_record& r = mem.polygons[p];
-    setup_polygon<F>(setup_slot<F>(mem, slot), r, sc, corners_of(r, mem.screen_vertices, mem.vertices));
     std::int64_t b0, b1;
-    detail::band_range(r, geo, sc.out.height, b0, b1);
-    list[--w] = {p, slot, static_cast<std::uint32_t>(b1)};
+    detail::band_range(mem.refs[p], geo, sc.out.height, b0, b1);
+    active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
+    a.record = record_of<F>(sc, mem, mem.refs[p]);
+    a.polygon = p;
+    a.slot = slot;
+    a.last_band = static_cast<std::uint32_t>(b1);
+    setup_polygon<F>(setup_slot<F>(mem, slot), a.record, sc, corners_of(a.record, mem.screen_vertices, mem.vertices));
     --j;
   }
   geo.active_count = kept + fresh;

@@ -68,6 +68,14 @@ struct object_pose {
   bool uniform;
 };
 
+// Per object, per frame: its pose and where its transformed vertices are
+// (frame_memory::objects).
+struct object_frame {
+  object_pose pose;
+  std::uint32_t first_vertex;  // into frame_memory::vertices
+  std::uint32_t vertex_count;  // transformed (fewer than the mesh's only when memory ran out)
+};
+
 constexpr object_pose pose_at_frame(const scene& sc, const object& ob, std::uint64_t frame) {
   object_pose p{};
   const mat3_q30 r = rotation_xyz(angle_at_frame(ob.rotate_udeg[0], ob.spin_udeg[0], frame),
