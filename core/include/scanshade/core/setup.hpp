@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "scanshade/core/features.hpp"
 #include "scanshade/core/frame.hpp"
@@ -79,29 +80,44 @@ constexpr int max_attributes_of(const features& f) {
 // An edge's exact crossing, stepped row by row: q = ceil((X - 8) / 16), X
 // the crossing in 1/16 px, tracked as a floor with remainder r so that each
 // row adds sq or sq + 1 to the first pixel.
+//
+// The state fits 32 bits: the corners lie within 2^screen_coordinate_bits
+// (1/16 px) of the origin, so |dx|, dy < 2^(screen_coordinate_bits + 1) and
+// den = 16 dy, |16 dx| < 2^edge_cover_bits; then |sq| <= |16 dx|,
+// 0 <= r, sr < den, a step's r + sr < 2^(edge_cover_bits + 1), and q is a
+// pixel column, |q| <= 2^(screen_coordinate_bits - subpixel_bits) + 1. Only
+// the start's numerator (a product of two coordinates) and a jump of k rows
+// need 64 bits. It is stored in the target's word (edge_word): 32 bits on a
+// 32-bit target (half the memory, single-word steps), 64 on a 64-bit one
+// (no widening where the walkers mix it with 64-bit attributes); the same
+// integers either way.
+inline constexpr int edge_cover_bits = screen_coordinate_bits + 1 + subpixel_bits;
+static_assert(edge_cover_bits == 24 && edge_cover_bits + 1 < 31, "an edge's step state fits int32");
+using edge_word = std::conditional_t<(sizeof(void*) < 8), std::int32_t, std::int64_t>;
 struct edge_cover {
-  std::int64_t q, r, den, sq, sr;
+  edge_word q, r, den, sq, sr;
 };
 
 SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
                                                std::int32_t yc) {
-  const std::int64_t dy = std::int64_t{vb.y} - va.y;  // > 0
-  const std::int64_t dxs = std::int64_t{vb.x} - va.x;
+  const edge_word dy = edge_word{vb.y} - va.y;  // > 0
+  const edge_word dxs = edge_word{vb.x} - va.x;
   e.den = dy * subpixel_one;
   // ceil(n / den) = floor((n + den - 1) / den)
   const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
-  e.q = div_floor(n, e.den);
-  e.r = n - e.q * e.den;
-  const std::int64_t step = dxs * subpixel_one;
-  e.sq = div_floor(step, e.den);
+  const std::int64_t q = div_floor(n, std::int64_t{e.den});
+  e.q = static_cast<edge_word>(q);
+  e.r = static_cast<edge_word>(n - q * e.den);
+  const edge_word step = dxs * subpixel_one;
+  e.sq = static_cast<edge_word>(div_floor(step, e.den));  // operands within 32 bits: a 32-bit division
   e.sr = step - e.sq * e.den;
 }
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-SCANSHADE_HOT inline std::int64_t cover_step(edge_cover& e) {
+SCANSHADE_HOT inline edge_word cover_step(edge_cover& e) {
   e.r += e.sr;
-  const std::int64_t c = e.r >= e.den ? 1 : 0;
+  const edge_word c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
   e.q += e.sq + c;
   return c;  // 1 when the first pixel moved by sq + 1
@@ -111,10 +127,10 @@ SCANSHADE_HOT inline std::int64_t cover_step(edge_cover& e) {
 // (the numerator of q grows by k (sq den + sr)), one division when k != 0.
 SCANSHADE_HOT inline void cover_jump(edge_cover& e, std::int64_t k) {
   if (k == 0) return;
-  const std::int64_t r = e.r + k * e.sr;  // |k| < 2^14, sr < den < 2^22
-  const std::int64_t c = div_floor(r, e.den);
-  e.q += k * e.sq + c;
-  e.r = r - c * e.den;
+  const std::int64_t r = e.r + k * e.sr;  // |k| < 2^14, sr < den < 2^24
+  const std::int64_t c = div_floor(r, std::int64_t{e.den});
+  e.q = static_cast<edge_word>(e.q + k * e.sq + c);
+  e.r = static_cast<edge_word>(r - c * e.den);
 }
 
 // An edge with its Q32 crossing and attributes stepped down it (polygons with
