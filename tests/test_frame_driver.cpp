@@ -316,6 +316,55 @@ TEST(FrameDriver, SetUpsSizedByTheFeatureSet) {
   EXPECT_EQ(st.dropped, st.polygons_emitted);
 }
 
+// Transformed vertices sized by the feature set (frame.hpp,
+// transformed_vertex_of): a set that lights at vertices, never clips and
+// draws front faces only keeps 28 bytes of a Gouraud vertex (16 of a flat
+// one), lit as it is transformed, and copies a polygon's corners out for
+// set-up; the frames are the facade's. A set whose vertices do not fit the
+// slots draws no object and counts every face as dropped.
+constexpr core::features gouraud_front_faces = [] {
+  core::features f = gouraud_triangles;
+  f.two_sided = false;
+  return f;
+}();
+constexpr core::features flat_front_faces = [] {
+  core::features f = gouraud_front_faces;
+  f.gouraud = false;
+  return f;
+}();
+constinit core::frame_work<small_pool, core::pixel_format::rgb565, 1, core::setup_bytes<gouraud_front_faces>,
+                           core::vertex_bytes<gouraud_front_faces>>
+    work_compact;
+
+TEST(FrameDriver, VerticesSizedByTheFeatureSet) {
+  static_assert(core::compact_vertices(gouraud_front_faces) && core::compact_vertices(flat_front_faces));
+  static_assert(!core::compact_vertices(gouraud_triangles) && !core::compact_vertices(core::generic_rgb565));
+  static_assert(core::vertex_bytes<gouraud_front_faces> * 2 < sizeof(core::transformed_vertex));
+  static_assert(core::vertex_bytes<flat_front_faces> < core::vertex_bytes<gouraud_front_faces>);
+  for (const char* name : {"bench-sphere-gouraud.toml", "bench-sphere-flat.toml"}) {
+    SCOPED_TRACE(name);
+    const sim::scene_desc d = sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/" + name);
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    const core::features need = q.needed_features(core::pixel_format::rgb565);
+    ASSERT_FALSE(need.phong || need.clipping || need.two_sided || need.polygon_vertices > 3);
+    ASSERT_TRUE(core::fits(small_pool, core::limits_of(sc, 16)));
+    for (std::uint64_t frame : {0u, 37u}) {
+      core::frame_stats st{};
+      EXPECT_EQ(driver_frame<gouraud_front_faces>(sc, frame, work_compact, st), facade_frame(d, frame, 16)) << "frame " << frame;
+      EXPECT_EQ(st.dropped, 0u);
+      EXPECT_GT(st.pixels_shaded, 0u);
+    }
+  }
+  const sim::quantised_scene q(sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/bench-sphere-gouraud.toml"));
+  core::frame_stats st{};
+  core::frame_memory mem = work_compact.memory();
+  const core::frame_geometry geo = core::build_frame<gouraud_triangles>(q.scene(), 0, mem, 16, st);
+  EXPECT_EQ(geo.polygon_count, 0u);
+  EXPECT_EQ(st.dropped, 960u);
+  EXPECT_EQ(st.polygons, 960u);
+}
+
 // Memory sized below the scene: the stages count what they drop and write
 // nothing past it (the vectors are exactly the capacity).
 TEST(FrameDriver, TooLittleMemoryDropsAndCounts) {

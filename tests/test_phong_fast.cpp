@@ -53,7 +53,7 @@ path_counts count_paths(const scene_desc& d, double tol) {
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     const core::polygon_record r = core::record_of<core::generic_rgb888>(sc, mem, mem.refs[i]);
     if (r.row_max < 0 || r.row_min >= sc.out.height) continue;
-    core::setup_polygon<core::generic_rgb888>(setups[0], r, sc, core::corners_of(r, mem.screen_vertices, mem.vertices));
+    core::setup_polygon<core::generic_rgb888>(setups[0], r, sc, core::corners_of(r, mem.screen_vertices, core::vertices_of<core::generic_rgb888>(mem)));
     if (setups[0].k == core::kernel::triangle_phong_fast) {
       ++c.fast;
       const std::int32_t seg = setups[0].fast.terms.max_segment;

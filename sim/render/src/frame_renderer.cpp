@@ -42,6 +42,7 @@ struct frame_renderer::impl {
   }
   template <core::features F>
   void derive_records() {
+    static_assert(!core::compact_vertices(F), "last_geometry hands out full transformed vertices");
     records.clear();
     const core::frame_memory& m = frame.memory();
     for (std::uint32_t i = 0; i < geo.polygon_count; ++i) records.push_back(core::record_of<F>(q.scene(), m, m.refs[i]));
@@ -118,8 +119,9 @@ frame_geometry_view frame_renderer::last_geometry() const {
   const core::frame_memory& m = impl_->frame.memory();
   impl_->records.clear();
   if (impl_->records_fn != nullptr) (impl_.get()->*(impl_->records_fn))();
+  // (the facade's sets keep full transformed vertices: they may clip)
   return {&impl_->q.scene(), impl_->records.data(), static_cast<std::uint32_t>(impl_->records.size()), m.screen_vertices,
-          m.vertices};
+          static_cast<const core::transformed_vertex*>(m.vertices)};
 }
 
 const char* frame_renderer::instantiation() const { return impl_->name; }

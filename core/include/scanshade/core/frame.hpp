@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "scanshade/core/features.hpp"
 #include "scanshade/core/illumination.hpp"
@@ -69,6 +70,30 @@ struct transformed_vertex : screen_vertex {
   std::uint8_t lit;      // rgb computed (Gouraud)
 };
 
+// The transformed vertex of a set that lights at vertices, never clips and
+// draws front faces only (compact_vertices): what set-up reads of a corner
+// (position, depth, the intensities of a Gouraud set), none of what the
+// vertex stage needs only while it transforms (eye position, normal: the
+// vertex is lit as it is transformed). 16 or 28 bytes against 72.
+constexpr bool compact_vertices(const features& f) { return !f.clipping && !f.two_sided && !f.phong; }
+template <bool Rgb>
+struct compact_vertex {
+  std::int32_t x, y;     // 1/16 px
+  std::uint32_t z;       // depth raw
+  std::int32_t rgb[3];   // Q16 intensity
+  std::uint8_t outside;  // bit per clip plane the vertex is outside of
+};
+template <>
+struct compact_vertex<false> {
+  std::int32_t x, y;
+  std::uint32_t z;
+  std::uint8_t outside;
+};
+template <features F>
+using transformed_vertex_of = std::conditional_t<compact_vertices(F), compact_vertex<F.gouraud>, transformed_vertex>;
+template <features F>
+inline constexpr std::uint32_t vertex_bytes = sizeof(transformed_vertex_of<F>);
+
 // A polygon's corners, wherever they are (polygon_record::corners).
 struct polygon_corners {
   const screen_vertex* own;          // corner k: own[k]
@@ -110,7 +135,8 @@ struct active_polygon {
 };
 
 struct frame_memory {
-  transformed_vertex* vertices;        // every object's vertices, object after object
+  void* vertices;                      // every object's vertices, object after object:
+                                       // transformed_vertex_of<F> for the set F that draws (vertices_of)
   std::uint32_t vertex_capacity;
   screen_vertex* screen_vertices;
   std::uint32_t screen_vertex_capacity;
@@ -133,7 +159,15 @@ struct frame_memory {
   // sizeof(polygon_setup), every set's (build_frame draws nothing with a
   // set whose set-ups do not fit)
   std::uint32_t setup_bytes = 0;
+  // bytes a vertex slot holds, vertex_bytes<F> of the set it was sized for;
+  // 0: sizeof(transformed_vertex), every set's
+  std::uint32_t vertex_bytes = 0;
 };
+
+template <features F>
+inline transformed_vertex_of<F>* vertices_of(const frame_memory& m) {
+  return static_cast<transformed_vertex_of<F>*>(m.vertices);
+}
 
 struct frame_stats {
   std::uint32_t polygons = 0;          // faces and screen polygons in the scene

@@ -132,16 +132,17 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
 // (arrays of the element types would not be: vec3_q30's member initialisers
 // give screen_vertex and transformed_vertex non-trivial constructors). The
 // elements are implicit-lifetime types, which the byte arrays create.
-// SetupBytes: setup_bytes<F> of the feature set that draws (the pool's
-// slots); the default serves every set.
+// SetupBytes, VertexBytes: setup_bytes<F> and vertex_bytes<F> of the feature
+// set that draws (the pool's slots, the transformed vertices); the defaults
+// serve every set.
 template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1,
-          std::uint32_t SetupBytes = sizeof(polygon_setup)>
+          std::uint32_t SetupBytes = sizeof(polygon_setup), std::uint32_t VertexBytes = sizeof(transformed_vertex)>
 struct frame_work {
   static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
   static constexpr frame_capacity cap = capacity(L);
   static constexpr std::uint32_t color_bytes = cap.band_pixels * pixel_bytes(Fmt);
 
-  alignas(transformed_vertex) unsigned char vertices[sizeof(transformed_vertex) * cap.vertices];
+  alignas(transformed_vertex) unsigned char vertices[VertexBytes * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
   alignas(polygon_ref) unsigned char refs[sizeof(polygon_ref) * cap.refs];
@@ -155,13 +156,13 @@ struct frame_work {
   alignas(4) unsigned char color[ColorBuffers][color_bytes];
 
   frame_memory memory() {
-    return {reinterpret_cast<transformed_vertex*>(vertices), cap.vertices,
+    return {vertices, cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
             reinterpret_cast<polygon_ref*>(refs), cap.refs,
             reinterpret_cast<object_frame*>(objects), cap.objects,
             setups, cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
-            bin_entries, cap.bin_entries, bin_starts, cap.bands, SetupBytes};
+            bin_entries, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };

@@ -80,11 +80,17 @@ struct emitter {
     ++geo->record_count;
     geo->screen_vertex_count += n;
   }
-  // face fi of object oi, whose n corners are the transformed vertices vertices[base + index[k]]
-  SCANSHADE_HOT void commit_shared(std::uint32_t n, std::uint32_t base, const std::uint32_t* index, std::uint32_t oi,
+  // face fi of object oi, whose n corners are the object's transformed vertices tv[index[k]]
+  template <class TV>
+  SCANSHADE_HOT void commit_shared(std::uint32_t n, const TV* tv, const std::uint32_t* index, std::uint32_t oi,
                                    std::uint32_t fi, bool back) {
+    struct indexed {
+      const TV* tv;
+      const std::uint32_t* index;
+      const TV& operator[](std::uint32_t k) const { return tv[index[k]]; }
+    };
     std::int32_t row_min, row_max;
-    polygon_rows(polygon_corners{nullptr, mem->vertices + base, index}, n, row_min, row_max);
+    polygon_rows(indexed{tv, index}, n, row_min, row_max);
     add_ref(fi, oi, back ? polygon_ref::back_face : 0, row_min, row_max);
   }
 };
@@ -163,7 +169,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const std::uint32_t room = mem.vertex_capacity - base;
   const std::uint32_t nv = me.vertex_count <= room ? me.vertex_count : room;
   mem.objects[oi] = {pose, base, nv};
-  transformed_vertex* const tvs = mem.vertices + base;
+  using vertex = transformed_vertex_of<F>;
+  constexpr bool compact = compact_vertices(F);
+  vertex* const tvs = vertices_of<F>(mem) + base;
   // A negative determinant (an odd number of negative scale components)
   // mirrors the mesh: its front faces then wind clockwise as seen, so the
   // snapped winding is read the other way round. (Normals need nothing: the
@@ -173,27 +181,49 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const bool uniform = !F.non_uniform_scale || pose.uniform;
   const bool fast_gouraud = mode == shading::gouraud && !mirrored;
   for (std::uint32_t i = 0; i < nv; ++i) {
-    transformed_vertex& tv = tvs[i];
-    transform_position(pose, me.vertices[i].position, tv.p);
-    if constexpr (F.gouraud || F.phong) {
-      if (mode != shading::flat) {
-        tv.n = mat_apply(pose.normal, me.vertices[i].normal);
-        if (!uniform) tv.n = renormalise(tv.n);
+    vertex& tv = tvs[i];
+    if constexpr (compact) {
+      // the eye position and normal live only here: a Gouraud vertex inside
+      // every clip plane is lit now (a face may name it as a corner)
+      std::int64_t p[3];
+      transform_position(pose, me.vertices[i].position, p);
+      tv.outside = outside_mask(clip_distance(sc.cam, p));
+      if (tv.outside != 0) continue;
+      project_snap(sc.cam, p, tv.x, tv.y, tv.z);
+      if constexpr (F.gouraud) {
+        if (mode == shading::gouraud) {
+          vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
+          if (!uniform) n = renormalise(n);
+          const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, n, p);
+          for (int j = 0; j < 3; ++j) tv.rgb[j] = l.c[j];
+        }
       }
+    } else {
+      transform_position(pose, me.vertices[i].position, tv.p);
+      if constexpr (F.gouraud || F.phong) {
+        if (mode != shading::flat) {
+          tv.n = mat_apply(pose.normal, me.vertices[i].normal);
+          if (!uniform) tv.n = renormalise(tv.n);
+        }
+      }
+      tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
+      if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
+      tv.source = i;
+      tv.lit = 0;
     }
-    tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
-    if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
-    tv.source = i;
-    tv.lit = 0;
   }
   em.vertex_count += nv;
   em.stats->polygons += me.face_count;
-  // a vertex's Gouraud intensities, once per frame
-  auto light = [&](transformed_vertex& t) {
-    if (t.lit) return;
-    const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p);
-    for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
-    t.lit = 1;
+  // a vertex's Gouraud intensities, once per frame (a compact vertex has them already)
+  auto light = [&](vertex& t) {
+    if constexpr (!compact) {
+      if (t.lit) return;
+      const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p);
+      for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
+      t.lit = 1;
+    } else {
+      (void)t;
+    }
   };
   // the record of a face with corners of its own
   auto face_record = [&](polygon_record& rec, const mesh_face& face) {
@@ -217,9 +247,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       // it faces away; emitted here when it faces the eye (its corners are
       // its mesh vertices, lit once); anything else takes the general path below.
       if (cn == 3 && fast_gouraud && idx[0] < nv && idx[1] < nv && idx[2] < nv) {
-        transformed_vertex& v0 = tvs[idx[0]];
-        transformed_vertex& v1 = tvs[idx[1]];
-        transformed_vertex& v2 = tvs[idx[2]];
+        vertex& v0 = tvs[idx[0]];
+        vertex& v1 = tvs[idx[1]];
+        vertex& v2 = tvs[idx[2]];
         if ((v0.outside | v1.outside | v2.outside) == 0) {
           const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
@@ -228,7 +258,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
             light(v0);
             light(v1);
             light(v2);
-            em.commit_shared(3, base, idx, oi, fi, false);
+            em.commit_shared(3, tvs, idx, oi, fi, false);
             continue;
           }
         }
@@ -249,27 +279,32 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     if (any == 0) {
       std::int64_t a2 = 0;  // facing first, from the snapped positions: a culled face takes no memory
       for (std::uint32_t k = 0, j = cn - 1; k < cn; j = k++) {
-        const transformed_vertex& p = tvs[idx[j]];
-        const transformed_vertex& q = tvs[idx[k]];
+        const vertex& p = tvs[idx[j]];
+        const vertex& q = tvs[idx[k]];
         a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
       }
       if (mirrored) a2 = -a2;
       if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
       back = a2 > 0;
       n = cn;
-      if (F.gouraud && back && mode == shading::gouraud) {
-        // a Gouraud back face is lit with flipped normals: corners of its own
-        out = em.reserve(cn);
-        if (out == nullptr) { ++em.stats->dropped; continue; }
-        for (std::uint32_t k = 0; k < cn; ++k) {
-          const transformed_vertex& tv = tvs[idx[k]];
-          screen_vertex& s = out[k];
-          s.x = tv.x; s.y = tv.y; s.z = tv.z;
-          s.source = idx[k];
-          const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
-          for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+      bool own = false;
+      if constexpr (F.gouraud && F.two_sided) {
+        if (back && mode == shading::gouraud) {
+          // a Gouraud back face is lit with flipped normals: corners of its own
+          out = em.reserve(cn);
+          if (out == nullptr) { ++em.stats->dropped; continue; }
+          for (std::uint32_t k = 0; k < cn; ++k) {
+            const vertex& tv = tvs[idx[k]];
+            screen_vertex& s = out[k];
+            s.x = tv.x; s.y = tv.y; s.z = tv.z;
+            s.source = idx[k];
+            const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+            for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
+          }
+          own = true;
         }
-      } else {
+      }
+      if (!own) {
         if (!em.ref_room()) { ++em.stats->dropped; continue; }
         if constexpr (F.gouraud) {
           if (mode == shading::gouraud)
@@ -292,7 +327,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (facing >= 0 && !two_sided) continue;
       back = facing >= 0;
       for (std::uint32_t k = 0; k < cn; ++k) {
-        transformed_vertex& tv = tvs[idx[k]];
+        vertex& tv = tvs[idx[k]];
         clip_vertex& c = cv[k];
         for (int j = 0; j < 3; ++j) c.p[j] = tv.p[j];
         c.n = tv.n;
@@ -322,7 +357,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
     if (out == nullptr) {  // the record is derived from the mesh when it is set up (record_of)
-      em.commit_shared(n, base, idx, oi, fi, back);
+      em.commit_shared(n, tvs, idx, oi, fi, back);
       continue;
     }
     polygon_record& rec = em.slot();
@@ -381,6 +416,37 @@ inline void emit_screen_polygons(const scene& sc, emitter& em) {
 
 }  // namespace detail
 
+// A record's corners as set-up and the walkers read them. A set with compact
+// vertices keeps no screen_vertex for a corner that is a transformed vertex:
+// its corners are copied into buf (position, depth, intensities: what they
+// read), on the stack for as long as the set-up or the walk.
+template <features F>
+struct corner_buffer {
+  screen_vertex v[compact_vertices(F) ? polygon_order_of(F) : 1];
+};
+template <features F>
+inline polygon_corners corners_for(const polygon_record& pr, const frame_memory& mem, corner_buffer<F>& buf) {
+  if constexpr (compact_vertices(F)) {
+    if (pr.corners == nullptr) return {mem.screen_vertices + pr.first_vertex, nullptr, nullptr};
+    const transformed_vertex_of<F>* tv = vertices_of<F>(mem) + pr.first_vertex;
+    constexpr auto most = static_cast<std::uint32_t>(polygon_order_of(F));
+    const std::uint32_t n = pr.count < most ? pr.count : most;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const transformed_vertex_of<F>& t = tv[pr.corners[k]];
+      screen_vertex& s = buf.v[k];
+      s.x = t.x;
+      s.y = t.y;
+      s.z = t.z;
+      if constexpr (F.gouraud)
+        for (int j = 0; j < 3; ++j) s.rgb[j] = t.rgb[j];
+    }
+    return {buf.v, nullptr, nullptr};
+  } else {
+    (void)buf;
+    return corners_of(pr, mem.screen_vertices, vertices_of<F>(mem));
+  }
+}
+
 namespace detail {
 
 // The bands polygon r touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
@@ -433,7 +499,16 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider
   geo.band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
   detail::emitter em{&mem, &geo, &stats, sc.out.height};
-  for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) detail::emit_object<F>(sc, oi, frame, mem, em);
+  const std::uint32_t vertex_slot = mem.vertex_bytes != 0 ? mem.vertex_bytes : static_cast<std::uint32_t>(sizeof(transformed_vertex));
+  for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
+    if (vertex_slot >= vertex_bytes<F>) {
+      detail::emit_object<F>(sc, oi, frame, mem, em);
+    } else {  // memory sized for smaller vertices than this set's: nothing of the object fits
+      const std::uint32_t faces = sc.meshes[sc.objects[oi].mesh].face_count;
+      stats.polygons += faces;
+      stats.dropped += faces;
+    }
+  }
   if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
 
   if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
@@ -484,9 +559,15 @@ namespace detail {
 template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
                                       std::uint32_t n, frame_stats& stats) {
+  corner_buffer<F> buf;
   for (std::uint32_t e = 0; e < n; ++e) {
     const polygon_record& pr = list[e].record;
-    const std::uint64_t covered = draw_polygon<F>(ctx, pr, setup_slot<F>(mem, list[e].slot), corners_of(pr, mem.screen_vertices, mem.vertices));
+    polygon_setup_of<F>& ps = setup_slot<F>(mem, list[e].slot);
+    // the triangle kernels step what set-up stored; the polygon walkers read corners
+    polygon_corners corners{};
+    if (!compact_vertices(F) || ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave)
+      corners = corners_for<F>(pr, mem, buf);
+    const std::uint64_t covered = draw_polygon<F>(ctx, pr, ps, corners);
     polygon_ref& ref = mem.refs[list[e].polygon];
     if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
@@ -522,7 +603,8 @@ template <features F>
     a.polygon = i;
     a.slot = n;
     a.last_band = static_cast<std::uint32_t>(b1);
-    setup_polygon<F>(setup_slot<F>(mem, n), a.record, sc, corners_of(a.record, mem.screen_vertices, mem.vertices));
+    corner_buffer<F> buf;
+    setup_polygon<F>(setup_slot<F>(mem, n), a.record, sc, corners_for<F>(a.record, mem, buf));
     ++n;
     ++total;
   });
@@ -599,7 +681,8 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     a.polygon = p;
     a.slot = slot;
     a.last_band = static_cast<std::uint32_t>(b1);
-    setup_polygon<F>(setup_slot<F>(mem, slot), a.record, sc, corners_of(a.record, mem.screen_vertices, mem.vertices));
+    corner_buffer<F> buf;
+    setup_polygon<F>(setup_slot<F>(mem, slot), a.record, sc, corners_for<F>(a.record, mem, buf));
     --j;
   }
   geo.active_count = kept + fresh;
