@@ -6,6 +6,8 @@ pkgs=(build-essential cmake pkg-config ccache libglm-dev libtomlplusplus-dev lib
       clang libclang-rt-14-dev valgrind
       # scripts/mcu-core-size.sh: the core built for Cortex-M0+
       gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+      # scripts/make-footprint.sh: the frame memory member by member (gdb reads the ELF's debug information)
+      gdb
       # scripts/make-error-time-plot.sh: the PNG of the error-against-time plot
       librsvg2-bin python3
       # the live window (scanshade-sim view) and its tests: SDL2, a private X server, xdotool, xwd

@@ -21,12 +21,15 @@ extra() {
 }
 b8=build/mcu-bands8
 extra "$b8" -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-gouraud.toml" -DSCANSHADE_MCU_BAND_LINES=8 -DSCANSHADE_MCU_ACTIVE_POLYGONS=68
+# the same Gouraud sphere with a pool of 32 set-ups: less RAM, more passes over bands (same pixels)
+p32=build/mcu-pool32
+extra "$p32" -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-gouraud.toml" -DSCANSHADE_MCU_CPUS=cortex-m0plus -DSCANSHADE_MCU_ACTIVE_POLYGONS=32
 generic=build/mcu-generic
 extra "$generic" -DSCANSHADE_MCU_GENERIC=ON -DSCANSHADE_MCU_CPUS=cortex-m0plus -DSCANSHADE_MCU_ACTIVE_POLYGONS=84 \
   -DSCANSHADE_MCU_SCENES="$PWD/scenes/mcu/bench-sphere-flat.toml;$PWD/scenes/mcu/bench-sphere-gouraud.toml;$PWD/scenes/mcu/bench-sphere-phong.toml"
-/usr/bin/python3 - "$out" "$elf_dir" "$b8" "$generic" <<'PY'
+/usr/bin/python3 - "$out" "$elf_dir" "$b8" "$generic" "$p32" <<'PY'
 import json, os, re, subprocess, sys
-out, elf_dir, b8, generic = sys.argv[1:5]
+out, elf_dir, b8, generic, p32 = sys.argv[1:6]
 sim = "build/mcu/sim/scanshade-sim"
 
 def sections(elf):
@@ -61,10 +64,11 @@ def kib(n):
 
 rows = []
 elves = sorted(f for f in os.listdir(elf_dir) if f.endswith(".elf"))
-elves = ([(os.path.join(elf_dir, f), "16", "scene") for f in elves] +
-         [(os.path.join(b8, f"bench-sphere-gouraud-{cpu}.elf"), "8", "scene") for cpu in ("cortex-m0plus", "cortex-m4")] +
-         [(os.path.join(generic, f"bench-sphere-{m}-cortex-m0plus.elf"), "16", "generic") for m in ("flat", "gouraud", "phong")])
-for elf, bands, fset in elves:
+elves = ([(os.path.join(elf_dir, f), "16", "scene", 84) for f in elves] +
+         [(os.path.join(b8, f"bench-sphere-gouraud-{cpu}.elf"), "8", "scene", 68) for cpu in ("cortex-m0plus", "cortex-m4")] +
+         [(os.path.join(p32, "bench-sphere-gouraud-cortex-m0plus.elf"), "16", "scene", 32)] +
+         [(os.path.join(generic, f"bench-sphere-{m}-cortex-m0plus.elf"), "16", "generic", 84) for m in ("flat", "gouraud", "phong")])
+for elf, bands, fset, pool in elves:
     name = os.path.basename(elf)[:-4]
     cpu = "cortex-m0plus" if name.endswith("m0plus") else "cortex-m4"
     scene = scene_of(name)
@@ -74,7 +78,7 @@ for elf, bands, fset in elves:
     ram = s.get(".data", 0) + s.get(".bss", 0)
     f0, f1 = r["frames"][0], r["frames"][-1]
     h = lambda fr, k: fr["helper_calls"].get(k, 0)
-    rows.append(dict(name=name, cpu=cpu, bands=bands, fset=fset, code=s.get(".vectors", 0) + s[".text"],
+    rows.append(dict(name=name, cpu=cpu, bands=bands, fset=fset, pool=pool, code=s.get(".vectors", 0) + s[".text"],
                      tables=s[".rodata"] - scene_data, scene=scene_data, ram=ram, stack=r["stack_bytes"],
                      total=ram + r["stack_bytes"], i0=f0["instructions"], i1=f1["instructions"], f1=f1["frame"],
                      lmul=h(f0, "__aeabi_lmul"), div64=h(f0, "__aeabi_uldivmod") + h(f0, "__aeabi_ldivmod"),
@@ -104,16 +108,18 @@ with open(out + ".tmp", "w") as f:
             "  is compiled); *generic*, every feature (`core::generic_rgb565`, `SCANSHADE_MCU_GENERIC=ON`),\n"
             "  the same scene: what specialising buys.\n"
             "- **match**: both frames identical to the host render, bit for bit.\n\n")
-    f.write("| ELF | CPU | band lines | features | code | tables | scene | RAM | stack | RAM total | instr. frame 0 | instr. later | lmul | div64 | div32 | match |\n")
-    f.write("| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n")
+    f.write("| ELF | CPU | band lines | pool | features | code | tables | scene | RAM | stack | RAM total | instr. frame 0 | instr. later | lmul | div64 | div32 | match |\n")
+    f.write("| --- | --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n")
     for r in rows:
-        f.write(f"| {r['name']} | {r['cpu']} | {r['bands']} | {r['fset']} | {kib(r['code'])} | {kib(r['tables'])} | {kib(r['scene'])} | "
+        f.write(f"| {r['name']} | {r['cpu']} | {r['bands']} | {r['pool']} | {r['fset']} | {kib(r['code'])} | {kib(r['tables'])} | {kib(r['scene'])} | "
                 f"{kib(r['ram'])} | {r['stack']} B | {kib(r['total'])} | {r['i0']/1e6:.2f} M | {r['i1']/1e6:.2f} M (frame {r['f1']}) | "
                 f"{r['lmul']} | {r['div64']} | {r['div32']} | {r['match']} |\n")
     # the numbers issue 10 asks for, against what was measured here
-    def pick(mode, bands="16", cpu="cortex-m0plus"):
-        return next(r for r in rows if r["name"] == f"bench-sphere-{mode}-{cpu}" and r["bands"] == bands and r["fset"] == "scene")
-    fl, go, ph, go8, pf = pick("flat"), pick("gouraud"), pick("phong"), pick("gouraud", "8"), pick("phong-fast")
+    def pick(mode, bands="16", cpu="cortex-m0plus", pool=None):
+        return next(r for r in rows if r["name"] == f"bench-sphere-{mode}-{cpu}" and r["bands"] == bands and r["fset"] == "scene"
+                    and (pool is None or r["pool"] == pool))
+    fl, go, ph, go8, pf = pick("flat", pool=84), pick("gouraud", pool=84), pick("phong"), pick("gouraud", "8"), pick("phong-fast")
+    go32 = pick("gouraud", pool=32)
     f.write("\nAgainst the targets of issue 10 and issue 11 (fast Phong: `bench-sphere-phong-fast`, the Phong bench\n"
             "sphere with `[render] phong_tolerance = 1.0`) (Cortex-M0+, the bench sphere, the scene's features):\n\n")
     f.write("| what | target | measured |\n| --- | ---: | ---: |\n")
@@ -122,6 +128,8 @@ with open(out + ".tmp", "w") as f:
     f.write(f"| Phong code (.text) | 16 KiB | {kib(ph['code'])} KiB |\n")
     f.write(f"| Gouraud RAM (.data + .bss + stack), 240x240, 16-line bands | 32 KiB | {kib(go['total'])} KiB |\n")
     f.write(f"| Gouraud RAM, 8-line bands | - | {kib(go8['total'])} KiB |\n")
+    f.write(f"| Gouraud RAM, 16-line bands, a pool of 32 set-ups | - | {kib(go32['total'])} KiB "
+            f"({go32['i0']/1e6:.2f} M instructions frame 0, {go32['i0'] / go['i0']:.2f}x) |\n")
     f.write(f"| Gouraud instructions per frame (frame 0) | 4 M | {go['i0']/1e6:.2f} M |\n")
     f.write(f"| flat instructions per frame (frame 0) | 3 M | {fl['i0']/1e6:.2f} M |\n")
     f.write(f"| Phong instructions per frame (frame 0) | - | {ph['i0']/1e6:.2f} M |\n")
@@ -131,18 +139,38 @@ with open(out + ".tmp", "w") as f:
     f.write(f"| fast Phong / exact Phong instructions per frame (frame 0) | - | {pf['i0'] / ph['i0']:.2f}x |\n")
     f.write(f"| frames identical to the host's, every ELF | all | {sum(r['match'] == 'yes' for r in rows)} of {len(rows)} |\n")
 
-    # where the RAM goes: the static arrays of firmware/mcu/target/main.cpp
+    # where the RAM goes: the static arrays of firmware/mcu/target/main.cpp, and
+    # the members of its frame_work as the debug information lays them out (gdb)
     ref = os.path.join(elf_dir, "bench-sphere-gouraud-cortex-m0plus.elf")
     arrays = []
     for line in subprocess.run(["arm-none-eabi-nm", "-C", "-S", "--size-sort", ref], check=True, capture_output=True, text=True).stdout.splitlines():
         p = line.split(" ", 3)
         if len(p) == 4 and p[2] in "bB" and p[3].startswith("(anonymous namespace)::"):
             arrays.append((p[3].split("::", 1)[1], int(p[1], 16)))
+    held = {"vertices": "transformed vertices, one per mesh vertex (`transformed_vertex_of<F>`)",
+            "screen_vertices": "corners of polygons with corners of their own (clipped, Gouraud back faces, screen polygons)",
+            "polygons": "records of those polygons",
+            "refs": "every polygon emitted, 12 bytes (`polygon_ref`)",
+            "objects": "per object: its pose and first vertex",
+            "setups": "the active pool: set-ups of the polygons crossing the band (`polygon_setup_of<F>`)",
+            "active": "the active list: a record per pool slot",
+            "free_slots": "pool slots retired", "bin_entries": "each polygon once, under its first band",
+            "bin_starts": "where each band's bin starts", "depth": "the depth band (16 bits a pixel)",
+            "color": "the colour band (RGB565)"}
+    members = []
+    gdb = subprocess.run(["gdb", "-batch", "-ex", "ptype /o '(anonymous namespace)::work'", ref], capture_output=True, text=True).stdout
+    for m in re.finditer(r"/\*\s*\d+\s*\|\s*(\d+) \*/\s+[^;]*?(\w+)(\[[^;]*\])?;", gdb):
+        members.append((m.group(2), int(m.group(1))))
     f.write("\nWhere the RAM goes (`bench-sphere-gouraud-cortex-m0plus`, 16-line bands; `.bss` of\n"
             "`firmware/mcu/target/main.cpp`: its `core::frame_work`, sized by `core::capacity`):\n\n")
     f.write("| array | KiB |\n| --- | ---: |\n")
     for n, size in sorted(arrays, key=lambda a: -a[1]):
         f.write(f"| {n} | {kib(size)} |\n")
+    if members:
+        f.write("\n`work`, member by member (`gdb -batch -ex \"ptype /o '(anonymous namespace)::work'\"`):\n\n")
+        f.write("| member | holds | bytes |\n| --- | --- | ---: |\n")
+        for n, size in members:
+            f.write(f"| `{n}` | {held.get(n, '')} | {size} |\n")
     f.write("\nWhere the instructions go on the Cortex-M0+ (16-line bands; both frames and the start-up,\n"
             "by the function each executed block lies in: inlined code counts for its caller):\n")
     for r in rows:
