@@ -558,8 +558,7 @@ namespace detail {
 
 template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
-                                      std::uint32_t n, frame_stats& stats) {
-  corner_buffer<F> buf;
+                                      std::uint32_t n, frame_stats& stats, corner_buffer<F>& buf) {
   for (std::uint32_t e = 0; e < n; ++e) {
     const polygon_record& pr = list[e].record;
     polygon_setup_of<F>& ps = setup_slot<F>(mem, list[e].slot);
@@ -584,7 +583,7 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
 // as one stepped down from its first row (setup.hpp).
 template <features F>
 [[gnu::noinline]] inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memory& mem, frame_geometry& geo,
-                         std::uint32_t band, frame_stats& stats) {
+                         std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
   const std::uint32_t pool = mem.setup_capacity;
   std::uint32_t n = 0, total = 0;
   bool split = false;
@@ -593,7 +592,7 @@ template <features F>
     band_range(mem.refs[i], geo, sc.out.height, b0, b1);
     if (b0 > band || b1 < band) return;
     if (n == pool) {  // the pool is full: draw this pass, start the next
-      draw_active<F>(ctx, mem, mem.active, n, stats);
+      draw_active<F>(ctx, mem, mem.active, n, stats, buf);
       ++geo.passes;
       split = true;
       n = 0;
@@ -603,12 +602,11 @@ template <features F>
     a.polygon = i;
     a.slot = n;
     a.last_band = static_cast<std::uint32_t>(b1);
-    corner_buffer<F> buf;
     setup_polygon<F>(setup_slot<F>(mem, n), a.record, sc, corners_for<F>(a.record, mem, buf));
     ++n;
     ++total;
   });
-  draw_active<F>(ctx, mem, mem.active, n, stats);
+  draw_active<F>(ctx, mem, mem.active, n, stats, buf);
   if (total > geo.most_active) geo.most_active = total;
   if (split) {
     geo.next_band = geo.band_count;  // no list to continue
@@ -646,8 +644,9 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   }
   if (band >= geo.band_count || geo.polygon_count == 0) return;
   const raster_context ctx{&sc, target, &stats};
+  corner_buffer<F> buf;  // a polygon's corners, copied out where the set keeps compact vertices
   if (band != geo.next_band) {
-    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats);
+    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats, buf);
     return;
   }
   // retire the polygons whose last row lies above this band
@@ -660,7 +659,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
   if (fresh > geo.free_count + (mem.setup_capacity - geo.fresh_slots)) {  // more than the pool holds cross this band
     geo.active_count = kept;
-    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats);
+    detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats, buf);
     return;
   }
   // set up the band's new polygons and merge them into the list, both in draw
@@ -681,14 +680,13 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     a.polygon = p;
     a.slot = slot;
     a.last_band = static_cast<std::uint32_t>(b1);
-    corner_buffer<F> buf;
     setup_polygon<F>(setup_slot<F>(mem, slot), a.record, sc, corners_for<F>(a.record, mem, buf));
     --j;
   }
   geo.active_count = kept + fresh;
   geo.next_band = band + 1;
   if (geo.active_count > geo.most_active) geo.most_active = geo.active_count;
-  detail::draw_active<F>(ctx, mem, list, geo.active_count, stats);
+  detail::draw_active<F>(ctx, mem, list, geo.active_count, stats, buf);
 }
 
 }  // namespace scanshade::core
