@@ -221,4 +221,59 @@ TEST(Kernels, ConcaveAndFarPolygonsDraw) {
   EXPECT_GT(b.covered, 100u);
 }
 
+// A set of triangles only keeps no walk state in its set-up slots: a triangle
+// outside the planes' bounds is walked from a set-up made again at each band.
+// Far triangles and slivers too steep for the planes, drawn whole and in bands
+// of 7 rows (in order and bottom first), against the walk a slot keeps.
+template <int Lanes>
+void triangles_walk_again() {
+  constexpr core::features T = [] {
+    core::features f = lanes_of(Lanes);
+    f.clipping = false;
+    f.polygon_vertices = 3;
+    return f;
+  }();
+  constexpr core::features G = lanes_of(Lanes);
+  static_assert(!core::stores_walk<core::polygon_setup_of<T>> && core::stores_walk<core::polygon_setup_of<G>>);
+  core::scene sc{};
+  sc.out.width = W;
+  sc.out.height = H;
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> px(0, 16 * W), py(0, 16 * H);
+  int walked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<screen_vertex> v;
+    for (int k = 0; k < 3; ++k) v.push_back(vertex(px(rng), py(rng), static_cast<std::uint32_t>(rng()), 40 * k, 255 - 60 * k, 90));
+    if (trial % 2 == 0) v[trial % 3].x = (trial % 4 == 0 ? 1 : -1) * (70000 + 997 * trial);  // beyond 2^16 (1/16 px)
+    else v[2] = vertex(v[0].x + 1, v[0].y + 16 * H, 0u, 255, 0, 255);                        // a sliver: steep depth
+    const core::polygon_record pr = record(3, trial % 3 == 0 ? core::shading::flat : core::shading::gouraud);
+    core::polygon_setup_of<G> ref{};
+    core::setup_polygon<G>(ref, pr, sc, v.data());
+    if (ref.k != kernel::convex && ref.k != kernel::convex_565) continue;
+    ++walked;
+    image want;
+    draw<G>(want, pr, ref, v, 0, H);
+    auto run = [&](bool bottom_first) {
+      core::polygon_setup_of<T> ps{};
+      core::setup_polygon<T>(ps, pr, sc, v.data());
+      EXPECT_EQ(ps.k, ref.k) << trial;
+      image got;
+      for (int b = 0; b < (H + 6) / 7; ++b) {
+        const int y0 = 7 * (bottom_first ? (H + 6) / 7 - 1 - b : b);
+        core::frame_stats st{};
+        const core::band_target t{got.color.data() + y0 * W, got.depth.data() + y0 * W, W, W, y0, std::min(7, H - y0)};
+        const core::raster_context ctx{&sc, t, &st};
+        got.covered += core::draw_polygon<T>(ctx, pr, ps, v.data());
+        got.shaded += st.pixels_shaded;
+      }
+      expect_same(want, got, bottom_first ? "triangle walk, bands bottom first" : "triangle walk, bands in order", trial);
+    };
+    run(false);
+    run(true);
+  }
+  EXPECT_GT(walked, 100);  // 111 of the 200 take the walk (the rest fit the planes)
+}
+TEST(Kernels, TrianglesOnlyWalkAgainEachBandEightLanes) { triangles_walk_again<8>(); }
+TEST(Kernels, TrianglesOnlyWalkAgainEachBandScalar) { triangles_walk_again<1>(); }
+
 }  // namespace

@@ -782,6 +782,20 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
   constexpr bool seven = F.phong && (F.point || F.local_viewer);
   constexpr bool four = F.phong || (F.gouraud && !always_lean);
   constexpr bool flat_triangle = F.flat && !always_lean;
+  // the convex walk's state: the slot's, or (a set of triangles only) a walk
+  // set up again now, the same as the one the slot would have held
+  auto walked = [&](auto&& draw) -> std::uint64_t {
+    if constexpr (stores_walk<polygon_setup_of<F>>) {
+      return draw(ps.poly);
+    } else {
+      triangle_walk_n<max_attributes_of(F)> w;
+      w.attributes = ps.attributes;
+      const std::uint8_t order[3] = {0, 1, 2};
+      detail::setup_convex(w, base, order, 3, cross3(base[0], base[1], base[2]), lean_565<F>(*ctx.sc));
+      if (w.k == kernel::none) return 0;
+      return draw(w.poly);
+    }
+  };
   switch (ps.k) {
     case kernel::none:
       return 0;
@@ -803,17 +817,18 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
       }
       return 0;
     case kernel::convex_565:
-      if constexpr (lean_target<F>() && F.gouraud) return draw_convex<F, 4, true>(ctx, pr, s, ps.poly, base);
+      if constexpr (lean_target<F>() && F.gouraud)
+        return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 4, true>(ctx, pr, s, cs, base); });
       return 0;
     case kernel::convex:
       if constexpr (F.flat) {
-        if (s.count == 1) return draw_convex<F, 1, false>(ctx, pr, s, ps.poly, base);
+        if (s.count == 1) return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 1, false>(ctx, pr, s, cs, base); });
       }
       if constexpr (seven) {
-        if (s.count == 7) return draw_convex<F, 7, false>(ctx, pr, s, ps.poly, base);
+        if (s.count == 7) return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 7, false>(ctx, pr, s, cs, base); });
       }
       if constexpr (four) {
-        if (s.count == 4) return draw_convex<F, 4, false>(ctx, pr, s, ps.poly, base);
+        if (s.count == 4) return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 4, false>(ctx, pr, s, cs, base); });
       }
       return 0;
     case kernel::concave:

@@ -373,6 +373,30 @@ struct polygon_setup_n {
     phong_fast_setup_n<N, Fast> fast;  // kernel::triangle_phong_fast
   };
 };
+// A set of triangles only keeps no walk state in the pool: a triangle outside
+// the planes' bounds (rare: a vertex beyond 4096 px, a gradient too steep)
+// keeps its kernel, and is walked from a set-up made again at each band it is
+// drawn in (draw_polygon), which covers the same pixels with the same values
+// as one stepped down from its first row. A slot is then the plane set-up's
+// size, not the walk's.
+template <int N, bool Fast>
+struct polygon_setup_n<N, 3, Fast> {
+  kernel k;
+  attribute_set attributes;
+  union {
+    triangle_setup_n<N> tri;
+    phong_fast_setup_n<N, Fast> fast;
+  };
+};
+template <class PS>
+inline constexpr bool stores_walk = requires(PS& p) { p.poly; };
+// the walk of a triangle of such a set, on the stack while it is drawn
+template <int N>
+struct triangle_walk_n {
+  kernel k;
+  attribute_set attributes;
+  convex_setup_n<N, 3> poly;
+};
 
 // The set-up records of feature set f, sized by what it draws: the
 // attribute slots its polygons interpolate, the vertices of its largest
@@ -477,7 +501,17 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   constexpr int kmax = max_attributes_of(F);
   for (int k = 0; k < s.count && k < kmax && ok; ++k)
     ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
-  if (!ok) { detail::setup_convex(ps, base, order, 3, area2, lean); return; }
+  if (!ok) {
+    if constexpr (stores_walk<polygon_setup_of<F>>) {
+      detail::setup_convex(ps, base, order, 3, area2, lean);
+    } else {  // the kind of walk only (none when it covers no row): the walk itself is set up when drawn
+      triangle_walk_n<max_attributes_of(F)> w;
+      w.attributes = ps.attributes;
+      detail::setup_convex(w, base, order, 3, area2, lean);
+      ps.k = w.k;
+    }
+    return;
+  }
   ts.steps = inner_steps<F, kmax>(ts.gx, s.rgb);
   ts.long_left = f.cross > 0;
   ts.row_b = last_row(b.y);
