@@ -504,11 +504,9 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   if (!ok) {
     if constexpr (stores_walk<polygon_setup_of<F>>) {
       detail::setup_convex(ps, base, order, 3, area2, lean);
-    } else {  // the kind of walk only (none when it covers no row): the walk itself is set up when drawn
-      triangle_walk_n<max_attributes_of(F)> w;
-      w.attributes = ps.attributes;
-      detail::setup_convex(w, base, order, 3, area2, lean);
-      ps.k = w.k;
+    } else {  // the kind of walk only (it covers rows: checked above), as setup_convex names it; set up when drawn
+      (void)area2;
+      ps.k = lean && ps.attributes.rgb ? kernel::convex_565 : kernel::convex;
     }
     return;
   }
