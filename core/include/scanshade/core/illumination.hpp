@@ -155,9 +155,10 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
       }
     }
     for (int c = 0; c < channels; ++c) {
-      const std::int64_t il = lt.intensity[c];
-      std::int64_t term = shift_right_round(shift_right_round(std::int64_t{mat.diffuse[c]} * il, 16) * nl, 30);
-      if constexpr (F.specular) term += shift_right_round(shift_right_round(std::int64_t{mat.specular} * il, 16) * spec_q30, 30);
+      // (32 x 32 and 64 x 32 products by their operands' widths: wide.hpp)
+      std::int64_t term = shift_right_round(mul_i64_i32(shift_right_round(mul_i32_wide_call(mat.diffuse[c], lt.intensity[c]), 16), nl), 30);
+      if constexpr (F.specular)
+        term += shift_right_round(shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16) * spec_q30, 30);
       if (att_q30 != q30_one) term = mul_shift_round(term, att_q30, 30);
       acc[c] = saturating_add_intensity(acc[c], term);
     }

@@ -20,9 +20,10 @@ struct vec3_q30 {
 
 // Dot product of two Q30 vectors in Q60: each product < 2^62 / 3 as long as
 // the components stay below 2^30.2, which every unit (or interpolated unit)
-// vector does.
+// vector does. The products are 32 x 32 bits (mul_i32_wide: on a CPU without
+// a long multiply, four 16-bit pieces instead of the 64 x 64 helper).
 constexpr std::int64_t dot_q60(const vec3_q30& a, const vec3_q30& b) {
-  return std::int64_t{a.x} * b.x + std::int64_t{a.y} * b.y + std::int64_t{a.z} * b.z;
+  return mul_i32_wide_call(a.x, b.x) + mul_i32_wide_call(a.y, b.y) + mul_i32_wide_call(a.z, b.z);
 }
 constexpr std::int32_t dot_q30(const vec3_q30& a, const vec3_q30& b) {
   return static_cast<std::int32_t>(shift_right_round(dot_q60(a, b), 30));

@@ -159,9 +159,9 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
                        static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
       const std::int64_t l2 = dot_q60(m, m);
       const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
-      const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(m.x * inv, 30)),
-                       static_cast<std::int32_t>(sign * shift_right_round(m.y * inv, 30)),
-                       static_cast<std::int32_t>(sign * shift_right_round(m.z * inv, 30))};
+      const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
+                       static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
+                       static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
       std::int64_t pq[3];
       for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
       const bool poly = pr.object >= sc.object_count;

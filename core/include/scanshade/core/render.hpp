@@ -281,7 +281,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       for (std::uint32_t k = 0, j = cn - 1; k < cn; j = k++) {
         const vertex& p = tvs[idx[j]];
         const vertex& q = tvs[idx[k]];
-        a2 += std::int64_t{p.x} * q.y - std::int64_t{q.x} * p.y;
+        a2 += mul_i32_wide_call(p.x, q.y) - mul_i32_wide_call(q.x, p.y);
       }
       if (mirrored) a2 = -a2;
       if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
@@ -454,7 +454,11 @@ inline void band_range(const polygon_ref& r, const frame_geometry& geo, std::int
                        std::int64_t& b1) {
   // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
   // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
-  auto band_of = [&geo](std::int64_t row) { return static_cast<std::int64_t>((static_cast<std::uint64_t>(row) * geo.band_m) >> 32); };
+  // (row (m - 1) + row: m - 1 and the row fit 32 bits, a 32 x 32 product)
+  auto band_of = [&geo](std::int64_t row) {
+    const auto row32 = static_cast<std::uint32_t>(row);
+    return static_cast<std::int64_t>((mul_u32_wide(row32, static_cast<std::uint32_t>(geo.band_m - 1)) + row32) >> 32);
+  };
   const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
   const std::int64_t hi = r.row_max >= height ? height - 1 : r.row_max;
   b0 = band_of(lo);

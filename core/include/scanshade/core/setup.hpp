@@ -104,10 +104,12 @@ SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, co
   const edge_word dxs = edge_word{vb.x} - va.x;
   e.den = dy * subpixel_one;
   // ceil(n / den) = floor((n + den - 1) / den)
-  const std::int64_t n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
+  // (every factor fits 32 bits: 32 x 32 products, mul_i32_wide; q is a pixel column)
+  const auto dy32 = static_cast<std::int32_t>(dy), dxs32 = static_cast<std::int32_t>(dxs);
+  const std::int64_t n = mul_i32_wide_call(va.x - sample_offset, dy32) + mul_i32_wide_call(yc - va.y, dxs32) + e.den - 1;
   const std::int64_t q = div_floor(n, std::int64_t{e.den});
   e.q = static_cast<edge_word>(q);
-  e.r = static_cast<edge_word>(n - q * e.den);
+  e.r = static_cast<edge_word>(n - mul_i32_wide_call(static_cast<std::int32_t>(q), static_cast<std::int32_t>(e.den)));
   const edge_word step = dxs * subpixel_one;
   e.sq = static_cast<edge_word>(div_floor(step, e.den));  // operands within 32 bits: a 32-bit division
   e.sr = step - e.sq * e.den;
@@ -293,9 +295,9 @@ SCANSHADE_HOT constexpr bool plane_of(const triangle_frame& f, std::int64_t va, 
   gx = mul_shift_half_up(nx, f.inv, to_px);
   gy = mul_shift_half_up(ny, f.inv, to_px);
   // pixel (px, py) samples (16 px + 8, 16 py + 8)
+  // (the coordinates fit 32 bits: 64 x 32 products, mul_i64_i32)
   c = (va << edge_extra_bits) -
-      ((gx * (std::int64_t{f.ax} - sample_offset) + gy * (std::int64_t{f.ay} - sample_offset) + subpixel_one / 2) >>
-       subpixel_bits);
+      ((mul_i64_i32(gx, f.ax - sample_offset) + mul_i64_i32(gy, f.ay - sample_offset) + subpixel_one / 2) >> subpixel_bits);
   return true;
 }
 

@@ -102,8 +102,8 @@ constexpr object_pose pose_at_frame(const scene& sc, const object& ob, std::uint
 // Q30 object-space position (scaled by 2^exponent inside the matrix) to Q24 eye space.
 constexpr void transform_position(const object_pose& p, const std::int32_t q[3], std::int64_t out[3]) {
   for (int i = 0; i < 3; ++i) {
-    const std::int64_t s = std::int64_t{p.position.m[i][0]} * q[0] + std::int64_t{p.position.m[i][1]} * q[1] +
-                           std::int64_t{p.position.m[i][2]} * q[2];  // Q60, < 3 * 2^61
+    const std::int64_t s = mul_i32_wide_call(p.position.m[i][0], q[0]) + mul_i32_wide_call(p.position.m[i][1], q[1]) +
+                           mul_i32_wide_call(p.position.m[i][2], q[2]);  // Q60, < 3 * 2^61
     out[i] = shift_right_round(s, 60 - position_bits - p.exponent) + p.translate[i];
   }
 }
@@ -215,9 +215,12 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
 
 // Twice the signed area of triangle (a, b, c) of snapped vertices (any type
 // with x and y in 1/16 px), same sign convention as signed_area2.
+// (The differences fit 32 bits: snapped coordinates lie within
+// 2^screen_coordinate_bits; the products are 32 x 32, mul_i32_wide.)
 template <class V>
 constexpr std::int64_t cross3(const V& a, const V& b, const V& c) {
-  return (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{b.y} - a.y) * (std::int64_t{c.x} - a.x);
+  static_assert(screen_coordinate_bits + 1 < 31);
+  return mul_i32_wide_call(b.x - a.x, c.y - a.y) - mul_i32_wide_call(b.y - a.y, c.x - a.x);
 }
 
 // Twice the signed area of a snapped polygon in y-down screen coordinates:

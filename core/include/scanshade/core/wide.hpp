@@ -15,7 +15,9 @@ namespace scanshade {
 // a call in Unicorn on the bench sphere, most of them on the 16-bit pieces of
 // the 32 x 32 -> 64 product it needs). The products below say how wide their
 // operands are, so that such a CPU does only the pieces it needs (the 32 x 32
-// ones inline; the 64 x 32 one a function of its own: inlined into the
+// ones inline in the span loops, and one function of their own,
+// mul_i32_wide_call, in the vertex stage and set-up; the 64 x 32 one a
+// function of its own: inlined into the
 // Cortex-M0+ row loop it spilled more than it saved, and it took 716 bytes
 // more of the Gouraud bench sphere's ELF); elsewhere they are the plain
 // products. The results are the same integers (exact products, or the same
@@ -74,6 +76,12 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::i
     return static_cast<std::int64_t>(mul_u32_wide(ua, ub) - (std::uint64_t{fix} << 32));
   }
 }
+
+// The same product as one function of its own where wide_mul16 (a call
+// instead of the pieces inline): for the vertex stage and set-up, run per
+// vertex, edge or polygon, where the pieces inlined at each product cost
+// more code (1.2 KiB of the Cortex-M0+ flat core) than the call costs time.
+SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i32_wide_call(std::int32_t a, std::int32_t b) { return mul_i32_wide(a, b); }
 
 // a x for a 64-bit a and a 32-bit x, for callers whose bounds keep the
 // product inside int64 (as a plain product needs): with a = 2^32 ah + al (al
