@@ -13,7 +13,11 @@
 - fast Phong's code (setup_phong_fast, phong_fast_span, fast_node_at,
   fast_pixels) in the ELF of a scene that sets a Phong tolerance (its file
   name contains "phong-fast") and in no other (the bake leaves
-  features.fast_phong off there, so none of it may be compiled in).
+  features.fast_phong off there, so none of it may be compiled in);
+- no signed division routine (__aeabi_idiv, __aeabi_idivmod, __divsi3,
+  __aeabi_ldivmod, __divdi3): the core divides unsigned only (div_floor in
+  core/fixed.hpp), so that only the unsigned routines are linked (the signed
+  ones are another 1 KiB of a Cortex-M0+'s code).
 
 Prints what it found; exit status 0 when every check holds, 1 when one does not.
 """
@@ -30,6 +34,7 @@ HEAP = re.compile(r"^(_?malloc|_?free|_?calloc|_?realloc|_malloc_r|_free_r|_sbrk
 INTERPOLATING = re.compile(r"draw_triangle_565<[^>]*, true>|gouraud_span_565|"
                            r"(draw_triangle|draw_convex|inner_steps)<[^>]*, ([2-9]|\d\d)[,>]|chain_to<([2-9]|\d\d)>")
 # a function of fast Phong's own (its name, not a parameter type: draw_triangle takes a fast_phong_terms pointer in every build)
+SIGNED_DIVISION = re.compile(r"^(__aeabi_idiv|__aeabi_idivmod|__divsi3|__aeabi_ldivmod|__divdi3|__gnu_ldivmod_helper)$")
 FAST_PHONG = re.compile(r"(^|[ :])(setup_phong_fast|phong_fast_span|phong_fast_span_of|fast_node_at|fast_pixels)<")
 
 
@@ -53,6 +58,10 @@ def main():
     if heap:
         print("heap symbols: " + ", ".join(heap))
         ok = False
+    signed_division = sorted({n for n in names if SIGNED_DIVISION.search(n)})
+    if signed_division:
+        print("signed division routines (the core divides unsigned: core/fixed.hpp div_floor): " + ", ".join(signed_division))
+        ok = False
     interpolating = sorted({m.group(0) for f in functions for m in [INTERPOLATING.search(f)] if m})
     flat_only = "flat" in args.elf.rsplit("/", 1)[-1]
     if flat_only and interpolating:
@@ -70,7 +79,7 @@ def main():
     if not fast_scene and fast:
         print("ELF of a scene without a Phong tolerance with fast Phong code: " + ", ".join(fast))
         ok = False
-    print(f"{args.elf}: {len(names)} symbols; float: {len(floats)}, heap: {len(heap)}, "
+    print(f"{args.elf}: {len(names)} symbols; float: {len(floats)}, heap: {len(heap)}, signed division: {len(signed_division)}, "
           f"interpolation instances: {len(interpolating)} ({'flat-only' if flat_only else 'shaded'}), "
           f"fast Phong functions: {len(fast)} ({'expected' if fast_scene else 'none expected'}): {'ok' if ok else 'FAILED'}")
     return 0 if ok else 1

@@ -143,20 +143,20 @@ constexpr std::int64_t reciprocal_fixed(std::uint64_t x) {
 constexpr std::int64_t micro_degrees_per_turn = 360'000'000;
 
 constexpr std::int64_t reduce_angle(std::int64_t udeg) {
-  const std::int64_t r = udeg % micro_degrees_per_turn;
-  return r < 0 ? r + micro_degrees_per_turn : r;
+  // the remainder of |udeg|, unsigned (div_floor says why), then the floor's
+  const bool negative = udeg < 0;
+  const std::uint64_t u = negative ? 0 - static_cast<std::uint64_t>(udeg) : static_cast<std::uint64_t>(udeg);
+  const auto r = static_cast<std::int64_t>(u % static_cast<std::uint64_t>(micro_degrees_per_turn));
+  return negative && r != 0 ? micro_degrees_per_turn - r : r;
 }
 
 // Angle at a frame: (base + rate * frame) mod turn, without overflow for any
 // frame number (rate is reduced first; products stay below 2^63).
 constexpr std::int64_t angle_at_frame(std::int64_t base_udeg, std::int64_t rate_udeg, std::uint64_t frame) {
   const std::int64_t rate = reduce_angle(rate_udeg);
-  // frame mod one turn by a signed division (frame = 2 h + b, h < 2^63): no
-  // unsigned 64-bit divider (a Cortex-M0+ links one library routine less)
-  std::int64_t f = 2 * (static_cast<std::int64_t>(frame >> 1) % micro_degrees_per_turn) + static_cast<std::int64_t>(frame & 1);
-  if (f >= micro_degrees_per_turn) f -= micro_degrees_per_turn;
+  const auto f = static_cast<std::int64_t>(frame % static_cast<std::uint64_t>(micro_degrees_per_turn));
   // rate < 3.6e8 and f < 3.6e8: the product < 1.3e17
-  return reduce_angle(reduce_angle(base_udeg) + rate * f % micro_degrees_per_turn);
+  return reduce_angle(reduce_angle(base_udeg) + mod_nonneg(rate * f, micro_degrees_per_turn));
 }
 
 struct sin_cos_q30 {
@@ -196,8 +196,8 @@ constexpr sin_cos_q30 sin_cos(std::int64_t udeg) {
   const std::int64_t a = reduce_angle(udeg);
   const std::int64_t quarter = micro_degrees_per_turn / 4;
   const std::int64_t eighth = micro_degrees_per_turn / 8;
-  const int quadrant = static_cast<int>(a / quarter);
-  std::int64_t r = a % quarter;
+  const int quadrant = static_cast<int>(div_nonneg(a, quarter));
+  std::int64_t r = mod_nonneg(a, quarter);
   const bool swap = r > eighth;
   if (swap) r = quarter - r;
   const std::int64_t x = shift_right_round(r * detail::radians_per_udeg_q60, 30);

@@ -272,7 +272,7 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
   if (f.cross == 0) return true;
   f.sign = f.cross < 0 ? -1 : 1;
   f.cabs = f.cross < 0 ? -f.cross : f.cross;
-  f.inv = (std::int64_t{1} << plane_reciprocal_bits) / f.cabs;
+  f.inv = div_nonneg(std::int64_t{1} << plane_reciprocal_bits, f.cabs);
   return true;
 }
 

@@ -323,7 +323,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   for (int c = 0; c < 3; ++c) {
     const std::int64_t room = budget - e0[c];
     if (room <= 0) return false;
-    const std::int64_t cc = kc[c] / 124 + 1;
+    const std::int64_t cc = div_nonneg(kc[c], 124) + 1;  // kc >= 0: a sum of bounds
     const std::int64_t t = mul_div_round(room, one, cc);
     l3 = t < l3 ? t : l3;
   }
@@ -334,7 +334,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   {
     const std::int64_t len3 = segment_cube_q30(step, out.max_segment);
     for (int c = 0; c < 3; ++c) {
-      const std::int64_t e = e0[c] + m30(kc[c] / 124 + 1, len3);
+      const std::int64_t e = e0[c] + m30(div_nonneg(kc[c], 124) + 1, len3);
       worst = e > worst ? e : worst;
     }
   }
@@ -487,9 +487,11 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   // most spans are one segment: no division for them (the same segments)
   int segments = 1, base = n, extra = 0;
   if (n > q.max_segment) {
-    segments = (n + q.max_segment - 1) / q.max_segment;
-    base = n / segments;
-    extra = n % segments;
+    // positive operands, divided unsigned (div_floor says why)
+    const auto un = static_cast<unsigned>(n), um = static_cast<unsigned>(q.max_segment);
+    segments = static_cast<int>((un + um - 1) / um);
+    base = static_cast<int>(un / static_cast<unsigned>(segments));
+    extra = static_cast<int>(un % static_cast<unsigned>(segments));
   }
   int xs = xa;
   for (int j = 0; j < segments; ++j) {
