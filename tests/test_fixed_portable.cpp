@@ -36,14 +36,15 @@ namespace w = portable::scanshade;
 // product is taken modulo 2^64 on both sides).
 TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
   static_assert(w::wide_mul16, "the 16-bit-piece products are the ones under test");
+  // (0x7fff, 0x8000, 0xffff8000, 0xffff7fff: the bounds of 16-bit operands)
   const std::uint32_t edges[] = {0u, 1u, 2u, 0xffffu, 0x10000u, 0x10001u, 0x7fffffffu, 0x80000000u, 0xfffeffffu,
-                                 0xffff0000u, 0xffffffffu, 240u, 4095u};
+                                 0xffff0000u, 0xffffffffu, 240u, 4095u, 0x7fffu, 0x8000u, 0xffff8000u, 0xffff7fffu};
   std::uint64_t state = 0x9e3779b97f4a7c15u;
   auto next = [&state] {
     state = state * 6364136223846793005u + 1442695040888963407u;
     return state;
   };
-  std::uint32_t values[13 + 2000];
+  std::uint32_t values[17 + 2000];
   std::size_t count = 0;
   for (std::uint32_t e : edges) values[count++] = e;
   for (int i = 0; i < 2000; ++i) {
@@ -57,6 +58,8 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
       ASSERT_EQ(w::mul_u32_wide(b, a), std::uint64_t{a} * b) << b << " * " << a;
       const auto sa = static_cast<std::int32_t>(a), sb = static_cast<std::int32_t>(b);
       ASSERT_EQ(w::mul_i32_wide(sa, sb), std::int64_t{sa} * sb) << sa << " * " << sb;
+      ASSERT_EQ(w::mul_i32_wide_call(sa, sb), std::int64_t{sa} * sb) << sa << " * " << sb;
+      ASSERT_EQ(w::mul_i32_wide_call(sb, sa), std::int64_t{sa} * sb) << sb << " * " << sa;
       const auto big = static_cast<std::int64_t>(next());
       const auto want =
           static_cast<std::int64_t>(static_cast<std::uint64_t>(big) * static_cast<std::uint64_t>(std::int64_t{sb}));
