@@ -7,6 +7,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "scanshade/core/wide.hpp"
+
 namespace scanshade {
 
 // Rounding right shift, ties away from zero (so -2.5 -> -3, 2.5 -> 3):
@@ -25,33 +27,48 @@ constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
 // div_floor divides in 32 bits when both operands fit them (an edge's
 // crossing on a small screen always does): the same quotient, and on a
 // 32-bit target one 32-bit division (an instruction on a Cortex-M4, a short
-// library call on a Cortex-M0+) instead of the 64-bit library call. Both
-// divide unsigned: floor(n / d) = -ceil(|n| / d) = -floor((|n| + d - 1) / d)
-// for n < 0 (m below is 0 or all ones: |n|, the d - 1 and the negation
-// without a branch). The core's every division is unsigned (div_nonneg,
-// mod_nonneg for the others), so that a CPU whose divisions are library
-// calls links the unsigned routines only (a Cortex-M0+'s signed ones,
-// __divsi3 and __aeabi_ldivmod / __divdi3, are over 1 KiB of code).
+// library call on a Cortex-M0+) instead of the 64-bit library call. Where a
+// 64-bit division is a library call (wide_div_call: 32-bit Arm) both divide
+// unsigned: floor(n / d) = -ceil(|n| / d) = -floor((|n| + d - 1) / d) for
+// n < 0 (m below is 0 or all ones: |n|, the d - 1 and the negation without
+// a branch). The core's other divisions are unsigned there too (div_nonneg,
+// mod_nonneg), so that such a CPU links the unsigned routines only (a
+// Cortex-M0+'s signed ones, __divsi3 and __aeabi_ldivmod / __divdi3, are
+// over 1 KiB of code); a 64-bit host keeps its signed divide instruction
+// here (the unsigned road's sign handling cost 2% of a frame's instructions).
 constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
   if (n == static_cast<std::int32_t>(n) && d == static_cast<std::int32_t>(d)) {
-    const auto m = static_cast<std::uint32_t>(static_cast<std::int32_t>(n) >> 31);
-    // |n| + d - 1 <= 2^31 + 2^31 - 2: no wrap
-    const std::uint32_t a = ((static_cast<std::uint32_t>(n) ^ m) - m) + (static_cast<std::uint32_t>(d - 1) & m);
-    const std::uint32_t q = a / static_cast<std::uint32_t>(d);
-    return static_cast<std::int32_t>((q ^ m) - m);
+    if constexpr (wide_div_call) {
+      const auto m = static_cast<std::uint32_t>(static_cast<std::int32_t>(n) >> 31);
+      // |n| + d - 1 <= 2^31 + 2^31 - 2: no wrap
+      const std::uint32_t a = ((static_cast<std::uint32_t>(n) ^ m) - m) + (static_cast<std::uint32_t>(d - 1) & m);
+      const std::uint32_t q = a / static_cast<std::uint32_t>(d);
+      return static_cast<std::int32_t>((q ^ m) - m);
+    } else {
+      const auto n32 = static_cast<std::int32_t>(n), d32 = static_cast<std::int32_t>(d);  // d > 0: no INT32_MIN / -1
+      const std::int32_t q = n32 / d32, r = n32 - q * d32;
+      return q - (r < 0 ? 1 : 0);
+    }
   }
-  const auto m = static_cast<std::uint64_t>(n >> 63);
-  const std::uint64_t a = ((static_cast<std::uint64_t>(n) ^ m) - m) + (static_cast<std::uint64_t>(d - 1) & m);
-  const std::uint64_t q = a / static_cast<std::uint64_t>(d);
-  return static_cast<std::int64_t>((q ^ m) - m);
+  if constexpr (wide_div_call) {
+    const auto m = static_cast<std::uint64_t>(n >> 63);
+    const std::uint64_t a = ((static_cast<std::uint64_t>(n) ^ m) - m) + (static_cast<std::uint64_t>(d - 1) & m);
+    const std::uint64_t q = a / static_cast<std::uint64_t>(d);
+    return static_cast<std::int64_t>((q ^ m) - m);
+  } else {
+    const std::int64_t q = n / d, r = n - q * d;
+    return q - (r < 0 ? 1 : 0);  // truncation went up for a negative remainder; no branch
+  }
 }
 // n / d and n mod d for n >= 0 and d > 0 (truncation and floor agree),
-// divided unsigned (see div_floor).
+// divided unsigned where a division is a library call (see div_floor).
 constexpr std::int64_t div_nonneg(std::int64_t n, std::int64_t d) {
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) / static_cast<std::uint64_t>(d));
+  if constexpr (wide_div_call) return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) / static_cast<std::uint64_t>(d));
+  else return n / d;
 }
 constexpr std::int64_t mod_nonneg(std::int64_t n, std::int64_t d) {
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) % static_cast<std::uint64_t>(d));
+  if constexpr (wide_div_call) return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) % static_cast<std::uint64_t>(d));
+  else return n % d;
 }
 constexpr std::int64_t div_ceil(std::int64_t n, std::int64_t d) {
   const std::int64_t q = n / d, r = n - q * d;
