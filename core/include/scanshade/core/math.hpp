@@ -168,26 +168,23 @@ namespace detail {
 inline constexpr std::int64_t radians_per_udeg_q60 = 20122276272;
 
 // sin and cos of x in [0, pi/4] (Q30) by their Taylor series to x^11 and
-// x^12 (truncation below 2^-35), Horner in Q30.
+// x^12 (truncation below 2^-35), Horner in Q30: p = c[0], then
+// p = c[i] + round(p x^2 / 2^30) for each later coefficient (one loop for
+// both series: on a Cortex-M0+ the two unrolled chains of 64-bit products
+// were 608 bytes of code).
+inline constexpr std::int64_t sin_series_q30[] = {-27, 2959, -213044, 8947849, -178956971, q30_one};  // -1/11! .. 1
+inline constexpr std::int64_t cos_series_q30[] = {2, -296, 26631, -1491308, 44739243, -536870912, q30_one};  // 1/12! .. 1
+constexpr std::int64_t horner_q30(const std::int64_t* c, int n, std::int64_t x2) {
+  std::int64_t p = c[0];
+  for (int i = 1; i < n; ++i) p = c[i] + shift_right_round(p * x2, 30);
+  return p;
+}
 constexpr std::int64_t sin_poly_q30(std::int64_t x) {
   const std::int64_t x2 = shift_right_round(x * x, 30);
-  std::int64_t p = -27;                                  // -1/11!
-  p = 2959 + shift_right_round(p * x2, 30);              // 1/9!
-  p = -213044 + shift_right_round(p * x2, 30);           // -1/7!
-  p = 8947849 + shift_right_round(p * x2, 30);           // 1/5!
-  p = -178956971 + shift_right_round(p * x2, 30);        // -1/3!
-  p = q30_one + shift_right_round(p * x2, 30);
-  return shift_right_round(p * x, 30);
+  return shift_right_round(horner_q30(sin_series_q30, 6, x2) * x, 30);
 }
 constexpr std::int64_t cos_poly_q30(std::int64_t x) {
-  const std::int64_t x2 = shift_right_round(x * x, 30);
-  std::int64_t p = 2;                                    // 1/12!
-  p = -296 + shift_right_round(p * x2, 30);              // -1/10!
-  p = 26631 + shift_right_round(p * x2, 30);             // 1/8!
-  p = -1491308 + shift_right_round(p * x2, 30);          // -1/6!
-  p = 44739243 + shift_right_round(p * x2, 30);          // 1/4!
-  p = -536870912 + shift_right_round(p * x2, 30);        // -1/2!
-  return q30_one + shift_right_round(p * x2, 30);
+  return horner_q30(cos_series_q30, 7, shift_right_round(x * x, 30));
 }
 }  // namespace detail
 
