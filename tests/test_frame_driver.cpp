@@ -95,6 +95,19 @@ std::vector<std::uint16_t> driver_frame(const core::scene& sc, std::uint64_t fra
 constexpr core::features f_be = sim::feature_sets::with(core::features{}, core::pixel_format::rgb565_be);
 constexpr core::features f_host = core::features{};
 
+// A row's band without a division (band_of_row, core/render.hpp): the
+// quotient row / band_lines for every band height and every row an image of
+// max_image_px rows has (and the row past its last), exhaustively.
+TEST(FrameDriver, BandOfARowIsTheQuotientForEveryBandHeight) {
+  for (std::uint32_t b = 1; b <= static_cast<std::uint32_t>(core::max_image_px); ++b) {
+    std::uint32_t m = 0, shift = 0;
+    core::band_reciprocal(b, m, shift);
+    ASSERT_LE(m, 1u << 13) << b;
+    for (std::uint32_t r = 0; r <= static_cast<std::uint32_t>(core::max_image_px); ++r)
+      ASSERT_EQ(core::band_of_row(r, m, shift), r / b) << r << " / " << b;
+  }
+}
+
 TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
   int checked = 0;
   for (const std::string& file : scene_files()) {

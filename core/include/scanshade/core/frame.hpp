@@ -188,7 +188,8 @@ struct frame_geometry {
   std::uint32_t band_lines = 0;
   std::uint32_t band_count = 0;
   std::uint32_t back_faces = 0;  // polygons with polygon_ref::back_face set: drawn after the others
-  std::uint64_t band_m = 0;      // band of a row: (row * band_m) >> 32
+  std::uint32_t band_m = 0;      // band of a row: (row * band_m) >> band_shift (build_frame)
+  std::uint32_t band_shift = 0;
   // the active list holds the polygons crossing band next_band - 1, set up and
   // stepped down to next_band's first row; render_band(next_band) continues
   // it, any other band (or after a band that needed more than the pool) builds it anew

@@ -447,17 +447,29 @@ inline polygon_corners corners_for(const polygon_record& pr, const frame_memory&
   }
 }
 
+// The band of a row without a division: floor(r / b) = (r m) >> k for a row
+// 0 <= r <= 2^12 (max_image_px) and b = band_lines in [1, 2^12], with
+// 2^c >= b > 2^(c-1), k = 12 + c and m = ceil(2^k / b). Writing
+// m = (2^k + t) / b, 0 <= t < b: r m / 2^k = r / b + r t / (b 2^k), and
+// r t < 2^12 b <= 2^k keeps the added part below 1 / b, which is the least
+// gap from r / b to the next integer. m <= 2^13, so r m <= 2^25: one 32-bit
+// product per row, one 32-bit division per frame (band_reciprocal).
+static_assert(max_image_px <= (1 << 12), "band_of_row's rows fit 12 bits");
+constexpr void band_reciprocal(std::uint32_t band_lines, std::uint32_t& m, std::uint32_t& shift) {
+  std::uint32_t c = 0;
+  while ((1u << c) < band_lines) ++c;
+  shift = 12 + c;
+  m = ((1u << shift) - 1) / band_lines + 1;
+}
+constexpr std::uint32_t band_of_row(std::uint32_t row, std::uint32_t m, std::uint32_t shift) { return (row * m) >> shift; }
+
 namespace detail {
 
 // The bands polygon r touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
 inline void band_range(const polygon_ref& r, const frame_geometry& geo, std::int32_t height, std::int64_t& b0,
                        std::int64_t& b1) {
-  // rows are below 2^12, so a band is (row * m) >> 32 with m = ceil(2^32 / band_lines):
-  // exact (the error of m, below 1, times the row stays below 2^32 / band_lines), no division
-  // (row (m - 1) + row: m - 1 and the row fit 32 bits, a 32 x 32 product)
   auto band_of = [&geo](std::int64_t row) {
-    const auto row32 = static_cast<std::uint32_t>(row);
-    return static_cast<std::int64_t>((mul_u32_wide(row32, static_cast<std::uint32_t>(geo.band_m - 1)) + row32) >> 32);
+    return static_cast<std::int64_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
   };
   const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
   const std::int64_t hi = r.row_max >= height ? height - 1 : r.row_max;
@@ -500,8 +512,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   const auto height = static_cast<std::uint32_t>(sc.out.height);
   geo.band_lines = band_lines == 0 || band_lines > height ? height : band_lines;
   geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
-  // ceil(2^32 / b) = floor((2^32 - 1) / b) + 1: a 32-bit division, no 64-bit divider
-  geo.band_m = std::uint64_t{0xffffffffu / geo.band_lines} + 1;
+  band_reciprocal(geo.band_lines, geo.band_m, geo.band_shift);
   detail::emitter em{&mem, &geo, &stats, sc.out.height};
   const std::uint32_t vertex_slot = mem.vertex_bytes != 0 ? mem.vertex_bytes : static_cast<std::uint32_t>(sizeof(transformed_vertex));
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
