@@ -36,14 +36,21 @@ constexpr std::int64_t shift_right_round(std::int64_t v, int s) {
 // Cortex-M0+'s signed ones, __divsi3 and __aeabi_ldivmod / __divdi3, are
 // over 1 KiB of code); a 64-bit host keeps its signed divide instruction
 // here (the unsigned road's sign handling cost 2% of a frame's instructions).
+namespace detail {
+// div_floor's unsigned road in U (n and d fit U's signed twin, d > 0): the
+// result as U, the quotient modulo 2^bits. |n| + d - 1 < 2^bits: no wrap.
+template <class U>
+constexpr U div_floor_unsigned(std::int64_t n, std::int64_t d) {
+  const auto m = static_cast<U>(static_cast<std::make_signed_t<U>>(n) >> (sizeof(U) * 8 - 1));  // 0 or all ones
+  const U a = ((static_cast<U>(n) ^ m) - m) + (static_cast<U>(d - 1) & m);
+  const U q = a / static_cast<U>(d);
+  return (q ^ m) - m;
+}
+}  // namespace detail
 constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
   if (n == static_cast<std::int32_t>(n) && d == static_cast<std::int32_t>(d)) {
     if constexpr (wide_div_call) {
-      const auto m = static_cast<std::uint32_t>(static_cast<std::int32_t>(n) >> 31);
-      // |n| + d - 1 <= 2^31 + 2^31 - 2: no wrap
-      const std::uint32_t a = ((static_cast<std::uint32_t>(n) ^ m) - m) + (static_cast<std::uint32_t>(d - 1) & m);
-      const std::uint32_t q = a / static_cast<std::uint32_t>(d);
-      return static_cast<std::int32_t>((q ^ m) - m);
+      return static_cast<std::int32_t>(detail::div_floor_unsigned<std::uint32_t>(n, d));
     } else {
       const auto n32 = static_cast<std::int32_t>(n), d32 = static_cast<std::int32_t>(d);  // d > 0: no INT32_MIN / -1
       const std::int32_t q = n32 / d32, r = n32 - q * d32;
@@ -51,10 +58,7 @@ constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
     }
   }
   if constexpr (wide_div_call) {
-    const auto m = static_cast<std::uint64_t>(n >> 63);
-    const std::uint64_t a = ((static_cast<std::uint64_t>(n) ^ m) - m) + (static_cast<std::uint64_t>(d - 1) & m);
-    const std::uint64_t q = a / static_cast<std::uint64_t>(d);
-    return static_cast<std::int64_t>((q ^ m) - m);
+    return static_cast<std::int64_t>(detail::div_floor_unsigned<std::uint64_t>(n, d));
   } else {
     const std::int64_t q = n / d, r = n - q * d;
     return q - (r < 0 ? 1 : 0);  // truncation went up for a negative remainder; no branch

@@ -104,21 +104,11 @@ SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, co
   const edge_word dxs = edge_word{vb.x} - va.x;
   e.den = dy * subpixel_one;
   // ceil(n / den) = floor((n + den - 1) / den)
-  // (every factor fits 32 bits, q is a pixel column: on a CPU without a long
-  // multiply, 32 x 32 products; on a 64-bit host the plain ones, which the
-  // narrowed form had cost 0.7% of a bench-sphere frame's instructions)
-  std::int64_t n = 0;
-  if constexpr (wide_mul16)
-    n = mul_i32_wide_call(va.x - sample_offset, static_cast<std::int32_t>(dy)) +
-        mul_i32_wide_call(yc - va.y, static_cast<std::int32_t>(dxs)) + e.den - 1;
-  else
-    n = (std::int64_t{va.x} - sample_offset) * dy + (std::int64_t{yc} - va.y) * dxs + e.den - 1;
+  // (every factor fits 32 bits, q is a pixel column: mul_narrow)
+  const std::int64_t n = mul_narrow(std::int64_t{va.x} - sample_offset, dy) + mul_narrow(std::int64_t{yc} - va.y, dxs) + e.den - 1;
   const std::int64_t q = div_floor(n, std::int64_t{e.den});
   e.q = static_cast<edge_word>(q);
-  if constexpr (wide_mul16)
-    e.r = static_cast<edge_word>(n - mul_i32_wide_call(static_cast<std::int32_t>(q), static_cast<std::int32_t>(e.den)));
-  else
-    e.r = static_cast<edge_word>(n - q * e.den);
+  e.r = static_cast<edge_word>(n - mul_narrow(q, e.den));
   const edge_word step = dxs * subpixel_one;
   e.sq = static_cast<edge_word>(div_floor(step, e.den));  // operands within 32 bits: a 32-bit division
   e.sr = step - e.sq * e.den;

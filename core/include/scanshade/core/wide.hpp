@@ -83,6 +83,15 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::i
 // more code (1.2 KiB of the Cortex-M0+ flat core) than the call costs time.
 SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i32_wide_call(std::int32_t a, std::int32_t b) { return mul_i32_wide(a, b); }
 
+// a b for 64-bit operands whose values fit 32 bits (a caller's bounds): the
+// 32 x 32 product (mul_i32_wide_call) where wide_mul16, else the plain one
+// (a 64-bit host multiplies the 64-bit values as they are: narrowing them
+// first only adds sign extensions).
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_narrow(std::int64_t a, std::int64_t b) {
+  if constexpr (wide_mul16) return mul_i32_wide_call(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+  else return a * b;
+}
+
 // a x for a 64-bit a and a 32-bit x, for callers whose bounds keep the
 // product inside int64 (as a plain product needs): with a = 2^32 ah + al (al
 // unsigned), a x = al x + 2^32 (ah x) modulo 2^64, and al x = al ux - 2^32 al [x < 0].
