@@ -132,11 +132,13 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
 // (arrays of the element types would not be: vec3_q30's member initialisers
 // give screen_vertex and transformed_vertex non-trivial constructors). The
 // elements are implicit-lifetime types, which the byte arrays create.
-// SetupBytes, VertexBytes: setup_bytes<F> and vertex_bytes<F> of the feature
-// set that draws (the pool's slots, the transformed vertices); the defaults
+// SetupBytes, VertexBytes, Depth: setup_bytes<F>, vertex_bytes<F> and
+// F.depth_test of the feature set that draws (the pool's slots, the
+// transformed vertices, whether the band has depth values); the defaults
 // serve every set.
 template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1,
-          std::uint32_t SetupBytes = sizeof(polygon_setup), std::uint32_t VertexBytes = sizeof(transformed_vertex)>
+          std::uint32_t SetupBytes = sizeof(polygon_setup), std::uint32_t VertexBytes = sizeof(transformed_vertex),
+          bool Depth = true>
 struct frame_work {
   static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
   static constexpr frame_capacity cap = capacity(L);
@@ -152,7 +154,7 @@ struct frame_work {
   std::uint32_t free_slots[cap.setups];
   std::uint32_t bin_entries[cap.bin_entries];
   std::uint32_t bin_starts[cap.bands + 1];
-  std::uint16_t depth[cap.band_pixels];
+  std::uint16_t depth[Depth ? cap.band_pixels : 1];  // (a set without the depth test reads none)
   alignas(4) unsigned char color[ColorBuffers][color_bytes];
 
   frame_memory memory() {

@@ -14,12 +14,20 @@ namespace scanshade::core {
 // A band of rows [y0, y0 + lines) of the frame, as caller-owned memory.
 struct band_target {
   void* color;           // uint16_t per pixel (rgb565, host order) or 3 bytes (rgb888)
-  std::uint16_t* depth;  // one per pixel, same layout
+  std::uint16_t* depth;  // one per pixel, same layout (unread by a set without the depth test)
   int width;             // pixels per row actually drawn
   int stride;            // pixels between rows
   int y0;
   int lines;
 };
+
+// Row `row` of the band's depth values; null for a set without the depth
+// test, whose band memory may hold none (frame_work).
+template <features F>
+constexpr std::uint16_t* depth_row(const band_target& t, std::ptrdiff_t row) {
+  if constexpr (F.depth_test) return t.depth + row * t.stride;
+  else return nullptr;
+}
 
 namespace detail {
 // Nearest 5- or 6-bit code for an 8-bit value, as the PNG expansion

@@ -46,7 +46,7 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span_565(const band_target& t, int row, i
                                                 std::int32_t r, std::int32_t g, std::int32_t b, const span_steps& st) {
   constexpr int sb = F.span_bits;
   auto* px = static_cast<std::uint16_t*>(t.color) + row * t.stride;
-  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint16_t* zrow = depth_row<F>(t, row);
   std::uint64_t written = 0;
   for (int x = xa; x <= xb; ++x) {
     if constexpr (F.depth_test) {
@@ -84,7 +84,7 @@ SCANSHADE_HOT inline bool depth_pass(std::uint16_t* zrow, int x, std::int64_t z)
 template <features F>
 SCANSHADE_KERNEL std::uint64_t flat_span(const band_target& t, const polygon_record& pr, bool dither, int row, int xa,
                                          int xb, std::int64_t z, std::int64_t dz) {
-  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint16_t* zrow = depth_row<F>(t, row);
   std::uint64_t written = 0;
   const int r = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits)));
   const int g = clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits)));
@@ -100,7 +100,7 @@ SCANSHADE_KERNEL std::uint64_t flat_span(const band_target& t, const polygon_rec
 template <features F>
 SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, int row, int xa, int xb, std::int64_t z,
                                             std::int64_t dz, const std::int64_t* a_first, const span_steps& steps) {
-  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint16_t* zrow = depth_row<F>(t, row);
   std::uint64_t written = 0;
   constexpr int sb = F.span_bits;
   constexpr int down = edge_extra_bits + intensity_bits - sb;
@@ -141,7 +141,7 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
                                           std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
                                           const std::int64_t* da) {
   const band_target& t = ctx.target;
-  std::uint16_t* zrow = t.depth + row * t.stride;
+  std::uint16_t* zrow = depth_row<F>(t, row);
   const bool dither = ctx.sc->out.dither;
   std::uint64_t written = 0;
   const scene& sc = *ctx.sc;
@@ -342,7 +342,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
                vg = pg.c + mul_i64_i32(pg.gy, row0_32), vb = pb.c + mul_i64_i32(pb.gy, row0_32);
   std::uint64_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
-  std::uint16_t* depth = t.depth + (row0 - t.y0) * stride;
+  std::uint16_t* depth = depth_row<F>(t, row0 - t.y0);
   auto one_row = [&](edge_cover& le, edge_cover& re) SCANSHADE_HOT_LAMBDA {
     const std::int64_t lq = le.q, rq = re.q;
     const std::int64_t x0 = lq < 0 ? 0 : lq;
@@ -352,13 +352,13 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       if constexpr (F.span_lanes > 1) {
         lanes::u64x4 at_x0 = lv_left;
         if (lq < 0) at_x0 -= lv_gx * u(lq);
-        lanes::span<sb, depth_span_bits, Gouraud, swap>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
+        lanes::span<sb, depth_span_bits, Gouraud, swap, F.depth_test>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         at_x0, lss, ls, flat_pixel, width, lane_count);
       } else if constexpr (Gouraud) {
         const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
-        const std::int32_t z = detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf);
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
-        auto zu = static_cast<std::uint32_t>(z);
+        std::uint32_t zu = 0;
+        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
         auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + mul_i64_i32(pr_.gx, x0_32), chalf));
         auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + mul_i64_i32(pg.gx, x0_32), chalf));
         auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + mul_i64_i32(pb.gx, x0_32), chalf));
@@ -368,13 +368,18 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         // an index, and a 32-bit count (at most width pixels a row).
         const auto udz = static_cast<std::uint32_t>(dz), udr = static_cast<std::uint32_t>(dr),
                    udg = static_cast<std::uint32_t>(dg), udb = static_cast<std::uint32_t>(db);
-        std::uint16_t* dp = depth + x0_32;
+        [[maybe_unused]] std::uint16_t* dp = F.depth_test ? depth + x0_32 : nullptr;
         std::uint16_t* cp = color + x0_32;
         std::uint32_t n = 0;
-        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++dp, ++cp) {
-          const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-          if (z16 < *dp) {
-            *dp = z16;
+        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp) {
+          bool pass = true;
+          if constexpr (F.depth_test) {
+            const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
+            pass = z16 < *dp;
+            if (pass) *dp = z16;
+            ++dp;
+          }
+          if (pass) {
             *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
                                               static_cast<int>(bl >> sb)));
             ++n;
@@ -387,22 +392,30 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         written += n;
       } else {
         const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
-        auto zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
+        std::uint32_t zu = 0;
+        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
         // on locals, as the Gouraud loop above
         const auto udz = static_cast<std::uint32_t>(dz);
         const std::uint16_t pixel = flat_pixel;
-        std::uint16_t* dp = depth + x0_32;
         std::uint16_t* cp = color + x0_32;
         std::uint32_t n = 0;
-        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++dp, ++cp, zu += udz) {
-          const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-          if (z16 < *dp) { *dp = z16; *cp = pixel; ++n; }
+        if constexpr (F.depth_test) {
+          std::uint16_t* dp = depth + x0_32;
+          for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++dp, ++cp, zu += udz) {
+            const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
+            if (z16 < *dp) { *dp = z16; *cp = pixel; ++n; }
+          }
+        } else {  // every pixel of the span is written: a fill
+          (void)zu;
+          (void)udz;
+          for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp) *cp = pixel;
+          n = static_cast<std::uint32_t>(x1 - x0 + 1);
         }
         written += n;
       }
     }
     color += stride;
-    depth += stride;
+    if constexpr (F.depth_test) depth += stride;
     const std::int64_t carry = cover_step(le);
     cover_step(re);
     if constexpr (F.span_lanes > 1) {
@@ -670,7 +683,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
         std::int32_t c[3];
         constexpr std::int64_t hi = (std::int64_t{256} << sb) - half - 1;
         constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + zhalf - 1;
-        std::uint32_t in_range = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
+        std::uint32_t in_range = 1;
+        if constexpr (F.depth_test) in_range = within(z, 0, zhi) & within(z + last * steps.dz, 0, zhi);
         for (int k = 0; k < 3; ++k) {
           c[k] = static_cast<std::int32_t>(shift_right_round(a_first[1 + k], down));
           in_range &= within(c[k], -half, hi) & within(std::int64_t{c[k]} + last * steps.dc[k], -half, hi);
@@ -682,8 +696,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
             lanes::set_steps(ls, steps.dz, steps.dc[0], steps.dc[1], steps.dc[2]);
             auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
             const lanes::u64x4 at_x0{u(z + zhalf), u(c[0] + half), u(c[1] + half), u(c[2] + half)};
-            lanes::span<sb, depth_span_bits, true, swap>(static_cast<std::uint16_t*>(t.color) + r * t.stride,
-                                                         t.depth + r * t.stride, static_cast<int>(x0),
+            lanes::span<sb, depth_span_bits, true, swap, F.depth_test>(static_cast<std::uint16_t*>(t.color) + r * t.stride,
+                                                         depth_row<F>(t, r), static_cast<int>(x0),
                                                          static_cast<int>(x1 - x0 + 1), at_x0, lss, ls, 0, t.width,
                                                          lane_count);
           } else {

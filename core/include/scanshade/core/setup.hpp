@@ -423,11 +423,12 @@ template <features F>
 inline constexpr std::uint32_t setup_bytes = sizeof(polygon_setup_of<F>);
 static_assert(alignof(polygon_setup_of<features{}>) == alignof(polygon_setup));
 
-// The RGB565 + depth kernels serve this build (the 8-lane spans need 16 or
-// more span bits) and, without dither, this scene.
+// The RGB565 kernels (with the depth test where the set has it) serve this
+// build (the 8-lane spans need 16 or more span bits) and, without dither,
+// this scene.
 template <features F>
 constexpr bool lean_target() {
-  return is_rgb565(F.format) && F.depth_test && F.span_bits >= 16;
+  return is_rgb565(F.format) && F.span_bits >= 16;
 }
 template <features F>
 constexpr bool lean_565(const scene& sc) {

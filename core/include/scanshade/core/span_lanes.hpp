@@ -116,8 +116,10 @@ struct span_start {
 //
 // Depth: a lane outside the span gets 0xffff, which never passes; the new
 // depth is min(z, old), and a lane passed where that differs from the old
-// value (nearer wins, ties keep what was drawn first).
-template <int Sb, int Zb, bool Gouraud, bool Swap>
+// value (nearer wins, ties keep what was drawn first). Without Depth (a set
+// without the depth test: depth is null, never read) every lane inside the
+// span passes.
+template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
 [[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, const u64x4& v,
                                         const span_start& ss, const steps& st, std::uint16_t flat_pixel, int row_end,
                                         counter& written) {
@@ -138,9 +140,13 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
     if (x + width > row_end) {
       // the row's last pixels one at a time (n < 8 here): no read past its end
       for (int i = 0; i < n; ++i, ++x) {
-        const auto zz = static_cast<std::uint16_t>(vz[i] >> Zb);
-        if (zz < depth[x]) {
-          depth[x] = zz;
+        bool pass = true;
+        if constexpr (Depth) {
+          const auto zz = static_cast<std::uint16_t>(vz[i] >> Zb);
+          pass = zz < depth[x];
+          if (pass) depth[x] = zz;
+        }
+        if (pass) {
           if constexpr (Gouraud) {
             auto p = static_cast<std::uint16_t>((code5(static_cast<int>(vr[i] >> Sb)) << 11) |
                                                 (code6(static_cast<int>(vg[i] >> Sb)) << 5) | code5(static_cast<int>(vb[i] >> Sb)));
@@ -155,11 +161,16 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
       return;
     }
     const u16x8 outside = reinterpret_cast<u16x8>(lane >= splat16(static_cast<std::int16_t>(n)));
-    const u16x8 z16 = upper_halves(vz << (16 - Zb)) | outside;  // vz >> Zb: in-span lanes are below 2^(16 + Zb)
-    const u16x8 old_z = load(depth + x);
-    const u16x8 new_z = z16 < old_z ? z16 : old_z;
-    store(depth + x, new_z);
-    const i16x8 keep = reinterpret_cast<i16x8>(new_z == old_z);
+    i16x8 keep;
+    if constexpr (Depth) {
+      const u16x8 z16 = upper_halves(vz << (16 - Zb)) | outside;  // vz >> Zb: in-span lanes are below 2^(16 + Zb)
+      const u16x8 old_z = load(depth + x);
+      const u16x8 new_z = z16 < old_z ? z16 : old_z;
+      store(depth + x, new_z);
+      keep = reinterpret_cast<i16x8>(new_z == old_z);
+    } else {
+      keep = reinterpret_cast<i16x8>(outside);
+    }
     u16x8 px;
     if constexpr (Gouraud) {
       // v >> Sb (below 256) is the upper 16-bit half of v >> (Sb - 16): the
@@ -181,7 +192,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap>
     n -= width;
     if (n <= 0) return;
     x += width;
-    vz += st.bz;
+    if constexpr (Depth) vz += st.bz;
     if constexpr (Gouraud) { vr += st.br; vg += st.bg; vb += st.bb; }
   }
 }

@@ -418,7 +418,7 @@ template <features F, int DepthBits, int NS, bool Clamp>
 SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xs, int last,
                                                std::int64_t& z, std::int64_t dz, fast_i64x4 v, fast_i64x4 d, const fast_i64x4 dd,
                                                std::int64_t v1, std::int64_t d1, const std::int64_t dd1) {
-  std::uint16_t* zrow = t.depth + row * t.stride;
+  [[maybe_unused]] std::uint16_t* zrow = depth_row<F>(t, row);
   [[maybe_unused]] const specular_table& table = *q.table;
   constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
   constexpr int sdown = fast_step_bits;                        // -> Q30
