@@ -59,9 +59,13 @@ struct band_source::scene_state {
       : q(d), frame(core::limits_of(q.scene(), band_lines), wire, 2) {
     kind = sim::feature_sets::pick(q.needed_features(wire));
     using namespace sim::feature_sets;
-    run = kind == sim::feature_sets::kind::gouraud_dir ? &scene_state::draw<with(gouraud_directional, wire)>
-          : kind == sim::feature_sets::kind::phong_dir ? &scene_state::draw<with(phong_directional, wire)>
-                                                  : &scene_state::draw<with(core::features{}, wire)>;
+    switch (kind) {
+      case sim::feature_sets::kind::gouraud_dir_no_depth: run = &scene_state::draw<with(gouraud_directional_no_depth, wire)>; break;
+      case sim::feature_sets::kind::phong_dir_no_depth: run = &scene_state::draw<with(phong_directional_no_depth, wire)>; break;
+      case sim::feature_sets::kind::gouraud_dir: run = &scene_state::draw<with(gouraud_directional, wire)>; break;
+      case sim::feature_sets::kind::phong_dir: run = &scene_state::draw<with(phong_directional, wire)>; break;
+      case sim::feature_sets::kind::generic: run = &scene_state::draw<with(core::features{}, wire)>; break;
+    }
   }
   template <core::features F>
   void draw(std::uint64_t frame_index, const sink_fn& sink) {

@@ -239,6 +239,19 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     scene_.fast_phong_tolerance_q16 = static_cast<std::int32_t>(std::llround(std::min(tol, 255.0) * 65536.0));
   }
   link();
+  depth_test_ = d.render.depth_test;
+  if (!depth_test_) {
+    const char* why = objects_.size() != 1  ? "it has more than one object"
+                      : !polygons_.empty()   ? "it has screen polygons"
+                      : objects_[0].two_sided ? "its object is two-sided"
+                      : !convex_one_way(objects_[0].mesh)
+                          ? "its object's mesh is not convex (a vertex lies in front of a face's plane) or its faces turn both ways"
+                          : nullptr;
+    if (why != nullptr)
+      throw input_error(d.path, d.render.depth_test_line,
+                        std::string("[render]: depth_test = false needs one convex object drawn one-sided and nothing else, "
+                                    "whose front faces cannot overlap; ") + why);
+  }
 
   // The range checks of the core, on the values it will read; the message
   // names what the scene file says.
@@ -350,6 +363,60 @@ bool quantised_scene::may_clip(const core::object& ob) const {
   return cam.perspective ? px_per_unit * reach > guard * w_min : px_per_unit * reach > guard;
 }
 
+// Whether no two faces of mesh m that face the eye can cover one point, in
+// any pose, before snapping: true when the mesh is convex and its faces all
+// turn one way (all out, or all in, by their winding, with their stored
+// normals agreeing). A line of sight meets a convex body's surface where it
+// enters and where it leaves, once each, and only one of the two faces
+// there faces the eye; an affine pose (a mirror flips every face alike) and
+// the projection keep both properties, and clipping only cuts faces.
+// Snapping the corners to the 1/16 px grid can still fold a face that is
+// nearly edge-on over another at the outline (tests/test_features.cpp
+// measures how rarely, and by how much). Checked on the quantised
+// positions: every vertex on the inner side of every face's plane, up to
+// 2^-20 of the mesh's extent (quantisation moves a coplanar corner off its
+// face's plane by a few Q30 LSB). Meshes of more than 2^26 vertex-face pairs
+// are not checked (false: the depth test stays).
+bool quantised_scene::convex_one_way(std::uint32_t m) const {
+  const auto& verts = mesh_vertices_[m];
+  const auto& faces = mesh_faces_[m];
+  const auto& idx = mesh_indices_[m];
+  if (faces.empty() || static_cast<double>(faces.size()) * static_cast<double>(verts.size()) > 67108864.0) return false;
+  double extent = 0;
+  for (const auto& v : verts)
+    for (double c : v.position) extent = std::max(extent, std::abs(c));
+  const double tol = extent * std::ldexp(1.0, -20);
+  int turn = 0;  // +1: every face so far turns out (all vertices behind it), -1: in
+  for (const auto& fc : faces) {
+    // the face's plane: Newell's normal of its corners (exact for a planar
+    // polygon, the best fit of a nearly planar one), through their centroid
+    double n[3] = {0, 0, 0}, c[3] = {0, 0, 0};
+    for (std::uint32_t k = 0; k < fc.count; ++k) {
+      const auto& p = verts[idx[fc.first_index + k]].position;
+      const auto& q = verts[idx[fc.first_index + (k + 1) % fc.count]].position;
+      n[0] += (static_cast<double>(p[1]) - q[1]) * (static_cast<double>(p[2]) + q[2]);
+      n[1] += (static_cast<double>(p[2]) - q[2]) * (static_cast<double>(p[0]) + q[0]);
+      n[2] += (static_cast<double>(p[0]) - q[0]) * (static_cast<double>(p[1]) + q[1]);
+      for (int i = 0; i < 3; ++i) c[i] += p[i];
+    }
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len == 0) continue;  // no area in any pose: draws nothing
+    for (int i = 0; i < 3; ++i) { n[i] /= len; c[i] /= fc.count; }
+    const double stored = n[0] * fc.normal.x + n[1] * fc.normal.y + n[2] * fc.normal.z;
+    double lo = 0, hi = 0;
+    for (const auto& v : verts) {
+      const double d = n[0] * (v.position[0] - c[0]) + n[1] * (v.position[1] - c[1]) + n[2] * (v.position[2] - c[2]);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    if (!(stored > 0)) return false;  // a clipped face faces by its stored normal, an unclipped one by its winding
+    const int t = hi <= tol ? 1 : (lo >= -tol ? -1 : 0);
+    if (t == 0 || (turn != 0 && t != turn)) return false;
+    turn = t;
+  }
+  return turn != 0;
+}
+
 core::features quantised_scene::needed_features(core::pixel_format format) const {
   core::features f{};
   f.flat = f.gouraud = f.phong = false;
@@ -382,7 +449,7 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   for (const auto& l : lights_) grey = grey && l.intensity[0] == l.intensity[1] && l.intensity[1] == l.intensity[2];
   for (const auto& v : polygon_vertices_) grey = grey && v.rgb[0] == v.rgb[1] && v.rgb[1] == v.rgb[2];
   f.color = !grey;
-  f.depth_test = true;
+  f.depth_test = depth_test_;  // false only where the scene says so (checked at load)
   f.format = format;
   f.dither = core::is_rgb565(format) && scene_.out.dither;
   f.screen_polygons = !polygons_.empty();

@@ -72,6 +72,14 @@ run_ptr pick(const core::features& need, bool specialise, const char*& name) {
   constexpr core::features g = with(core::features{}, Fmt, SpanBits, Newton);
   constexpr core::features gd = with(feature_sets::gouraud_directional, Fmt, SpanBits, Newton);
   constexpr core::features pd = with(feature_sets::phong_directional, Fmt, SpanBits, Newton);
+  // without the depth test in the default numeric configuration only (the
+  // others draw such a scene with it: the same pixels)
+  if constexpr (SpanBits == 16 && Newton == 2) {
+    constexpr core::features gn = with(feature_sets::gouraud_directional_no_depth, Fmt, SpanBits, Newton);
+    constexpr core::features pn = with(feature_sets::phong_directional_no_depth, Fmt, SpanBits, Newton);
+    if (specialise && covers(gn, need)) return instantiation<gn>(need, "gouraud-directional-no-depth", name);
+    if (specialise && covers(pn, need)) return instantiation<pn>(need, "phong-directional-no-depth", name);
+  }
   if (specialise && covers(gd, need)) return instantiation<gd>(need, "gouraud-directional", name);
   if (specialise && covers(pd, need)) return instantiation<pd>(need, "phong-directional", name);
   return instantiation<g>(need, "generic", name);

@@ -655,6 +655,8 @@ scene_desc load_scene(const std::string& path) {
     table_reader rr(*t, path, "[render]");
     // 0: exact Phong everywhere; else at least 0.6 (the final rounding and the exact path's own error take 0.55)
     scene.render.phong_tolerance = rr.number("phong_tolerance", {0.0, 255.0}, scene.render.phong_tolerance);
+    scene.render.depth_test = rr.boolean("depth_test", scene.render.depth_test);
+    if (const toml::node* n = rr.get("depth_test")) scene.render.depth_test_line = line_of(*n);
     rr.finish();
   }
   if (const toml::table* t = r.table("ambient")) read_ambient(table_reader(*t, path, "[ambient]"), scene.ambient);

@@ -1,5 +1,5 @@
 // The core instantiations the host programs build: the generic feature set
-// and two specialised ones, and the rule that picks the smallest one that
+// and four specialised ones, and the rule that picks the smallest one that
 // covers what a scene needs (quantised_scene::needed_features). Shared by the
 // host facade (frame_renderer) and the firmware.
 #pragma once
@@ -42,6 +42,16 @@ inline constexpr core::features phong_directional = [] {
   return f;
 }();
 
+// The same without the depth test, for a scene whose front faces never
+// overlap (one convex object, culled: quantised_scene::needed_features): no
+// depth band is cleared, read or written.
+constexpr core::features without_depth(core::features f) {
+  f.depth_test = false;
+  return f;
+}
+inline constexpr core::features gouraud_directional_no_depth = without_depth(gouraud_directional);
+inline constexpr core::features phong_directional_no_depth = without_depth(phong_directional);
+
 constexpr bool covers(const core::features& have, const core::features& need) {
   auto ok = [](bool h, bool n) { return h || !n; };
   return ok(have.flat, need.flat) && ok(have.gouraud, need.gouraud) && ok(have.phong, need.phong) &&
@@ -53,12 +63,21 @@ constexpr bool covers(const core::features& have, const core::features& need) {
          have.polygon_vertices >= need.polygon_vertices && ok(have.fast_phong, need.fast_phong) && have.format == need.format;
 }
 
-enum class kind { generic, gouraud_dir, phong_dir };
+enum class kind { generic, gouraud_dir, phong_dir, gouraud_dir_no_depth, phong_dir_no_depth };
 constexpr const char* name(kind k) {
-  return k == kind::gouraud_dir ? "gouraud-directional" : k == kind::phong_dir ? "phong-directional" : "generic";
+  switch (k) {
+    case kind::gouraud_dir: return "gouraud-directional";
+    case kind::phong_dir: return "phong-directional";
+    case kind::gouraud_dir_no_depth: return "gouraud-directional-no-depth";
+    case kind::phong_dir_no_depth: return "phong-directional-no-depth";
+    case kind::generic: break;
+  }
+  return "generic";
 }
 // The instantiation a scene runs on (in format `need.format`).
 constexpr kind pick(const core::features& need, bool specialise = true) {
+  if (specialise && covers(with(gouraud_directional_no_depth, need.format), need)) return kind::gouraud_dir_no_depth;
+  if (specialise && covers(with(phong_directional_no_depth, need.format), need)) return kind::phong_dir_no_depth;
   if (specialise && covers(with(gouraud_directional, need.format), need)) return kind::gouraud_dir;
   if (specialise && covers(with(phong_directional, need.format), need)) return kind::phong_dir;
   return kind::generic;

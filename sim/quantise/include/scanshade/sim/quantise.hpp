@@ -36,8 +36,10 @@ class quantised_scene {
  private:
   void link();
   bool may_clip(const core::object& ob) const;
+  bool convex_one_way(std::uint32_t mesh) const;
 
   core::scene scene_{};
+  bool depth_test_ = true;
   std::vector<core::material> materials_;
   std::vector<std::vector<std::int32_t>> tables_;
   std::vector<core::light> lights_, polygon_lights_;

@@ -137,6 +137,11 @@ struct render_desc {
   // Fast Phong: the largest error against per-pixel Phong (LSB) a Phong
   // triangle may have on the fast path; 0 = exact Phong everywhere.
   double phong_tolerance = 0.0;
+  // false: no depth test (no depth band), for one convex object drawn
+  // one-sided and nothing else, whose front faces cannot overlap before
+  // snapping; the loader rejects it elsewhere (quantise.cpp)
+  bool depth_test = true;
+  int depth_test_line = 0;  // where the file says so
 };
 
 struct scene_desc {
