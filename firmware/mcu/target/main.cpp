@@ -22,9 +22,14 @@ namespace core = scanshade::core;
 namespace {
 
 // The features the bake derived from the scene; SCANSHADE_MCU_GENERIC=1 builds
-// the generic set instead (every feature), to measure what specialising buys.
+// the generic set instead (every feature, but the depth test where the scene
+// turns it off, as the host draws it), to measure what specialising buys.
 #if SCANSHADE_MCU_GENERIC
-constexpr core::features F = core::generic_rgb565;
+constexpr core::features F = [] {
+  core::features f = core::generic_rgb565;
+  f.depth_test = baked::features.depth_test;
+  return f;
+}();
 #else
 constexpr core::features F = baked::features;
 #endif
@@ -40,7 +45,7 @@ constexpr core::scene_limits limits = [] {
 }();
 static_assert(F.format == core::pixel_format::rgb565, "flush takes host-order RGB565");
 
-core::frame_work<limits, F.format, 1, core::setup_bytes<F>, core::vertex_bytes<F>> work;  // pool slots and vertices sized for F
+core::frame_work<limits, F.format, 1, core::setup_bytes<F>, core::vertex_bytes<F>, F.depth_test> work;  // pool slots, vertices and depth band as F needs
 
 // The animation frames this image renders (the emulator compares both with the host).
 constexpr std::uint64_t frames[] = {0, SCANSHADE_MCU_LATER_FRAME};
