@@ -342,7 +342,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
                vg = pg.c + mul_i64_i32(pg.gy, row0_32), vb = pb.c + mul_i64_i32(pb.gy, row0_32);
   std::uint64_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
-  std::uint16_t* depth = depth_row<F>(t, row0 - t.y0);
+  std::uint16_t* depth = depth_row<F>(t, static_cast<std::ptrdiff_t>(row0 - t.y0));  // a row of the band
   auto one_row = [&](edge_cover& le, edge_cover& re) SCANSHADE_HOT_LAMBDA {
     const std::int64_t lq = le.q, rq = re.q;
     const std::int64_t x0 = lq < 0 ? 0 : lq;
