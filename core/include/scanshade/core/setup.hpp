@@ -261,8 +261,10 @@ static_assert(plane_reciprocal_bits - plane_area_bits == 27);
 // The frame of triangle (a, b, c) for plane_of; false when a vertex is
 // outside plane_coordinate_bits (see the chain above). cross (twice the
 // signed area, 1/256 px^2; > 0: b is right of a-c) may be 0, and then
-// nothing else is set.
-SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f) {
+// nothing else is set. Without `planes` (a triangle with no plane to set
+// up) the reciprocal is not taken.
+SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_vertex& b, const screen_vertex& c, triangle_frame& f,
+                                      bool planes = true) {
   constexpr std::int32_t lim = std::int32_t{1} << plane_coordinate_bits;
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
   if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
@@ -271,7 +273,7 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
   if (f.cross == 0) return true;
   f.sign = f.cross < 0 ? -1 : 1;
   f.cabs = f.cross < 0 ? -f.cross : f.cross;
-  f.inv = div_nonneg(std::int64_t{1} << plane_reciprocal_bits, f.cabs);
+  if (planes) f.inv = div_nonneg(std::int64_t{1} << plane_reciprocal_bits, f.cabs);
   return true;
 }
 
@@ -497,11 +499,15 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   ts.row_bottom = last_row(c.y);
   if (ts.row_top > ts.row_bottom) { ps.k = kernel::none; return; }
   detail::triangle_frame f{};
-  bool ok = detail::frame_of(a, b, c, f) && f.cross != 0;
   const attribute_set& s = ps.attributes;
+  // a set without the depth test has no depth plane (attribute 0 stays 0:
+  // no kernel of the set reads it), so a flat triangle there has no plane
+  constexpr int first = F.depth_test ? 0 : 1;
+  bool ok = detail::frame_of(a, b, c, f, s.count > first) && f.cross != 0;
   // the planes past s.count are never read (and s.count is at most kmax)
   constexpr int kmax = max_attributes_of(F);
-  for (int k = 0; k < s.count && k < kmax && ok; ++k)
+  if constexpr (first > 0) ts.c[0] = ts.gx[0] = ts.gy[0] = 0;
+  for (int k = first; k < s.count && k < kmax && ok; ++k)
     ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
   if (!ok) {
     if constexpr (stores_walk<polygon_setup_of<F>>) {
