@@ -21,6 +21,33 @@ struct band_target {
   int lines;
 };
 
+// n 16-bit values v from p (pixels or depth values; p 2-byte aligned). A
+// target without SIMD registers (a Cortex-M0+, span lanes 1) stores two a
+// word from the first word boundary, eight a loop step (a word in the time
+// of a halfword); one with them keeps the plain loop, which the compiler
+// vectorises.
+inline void fill_u16(std::uint16_t* p, std::int32_t n, std::uint16_t v) {
+  if constexpr (SCANSHADE_SPAN_LANES > 1) {
+    for (std::int32_t i = 0; i < n; ++i) p[i] = v;
+    return;
+  }
+  typedef std::uint32_t word __attribute__((may_alias, aligned(4)));
+  if (n > 0 && (reinterpret_cast<std::uintptr_t>(p) & 2u) != 0) {
+    *p++ = v;
+    --n;
+  }
+  const std::uint32_t w = v | (std::uint32_t{v} << 16);
+  word* q = reinterpret_cast<word*>(p);
+  for (; n >= 8; n -= 8, q += 4) {
+    q[0] = w;
+    q[1] = w;
+    q[2] = w;
+    q[3] = w;
+  }
+  for (; n >= 2; n -= 2) *q++ = w;
+  if (n > 0) *reinterpret_cast<std::uint16_t*>(q) = v;
+}
+
 // Row `row` of the band's depth values; null for a set without the depth
 // test, whose band memory may hold none (frame_work).
 template <features F>

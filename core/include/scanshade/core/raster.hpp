@@ -408,8 +408,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         } else {  // every pixel of the span is written: a fill
           (void)zu;
           (void)udz;
-          for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp) *cp = pixel;
           n = static_cast<std::uint32_t>(x1 - x0 + 1);
+          fill_u16(cp, static_cast<std::int32_t>(n), pixel);
         }
         written += n;
       }

@@ -277,12 +277,12 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     std::uint32_t n = 0;
     screen_vertex* out = nullptr;  // corners of its own; none: the record names its mesh vertices
     if (any == 0) {
-      std::int64_t a2 = 0;  // facing first, from the snapped positions: a culled face takes no memory
-      for (std::uint32_t k = 0, j = cn - 1; k < cn; j = k++) {
-        const vertex& p = tvs[idx[j]];
-        const vertex& q = tvs[idx[k]];
-        a2 += mul_i32_wide_call(p.x, q.y) - mul_i32_wide_call(q.x, p.y);
-      }
+      // facing first, from the snapped positions: a culled face takes no
+      // memory. Twice the signed area as a fan of triangles from the first
+      // corner (the shoelace sum's integer, by the same identity: two
+      // products a triangle, not two a corner)
+      std::int64_t a2 = 0;
+      for (std::uint32_t k = 1; k + 1 < cn; ++k) a2 += cross3(tvs[idx[0]], tvs[idx[k]], tvs[idx[k + 1]]);
       if (mirrored) a2 = -a2;
       if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
       back = a2 > 0;
@@ -645,17 +645,13 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   const std::uint16_t bg565 = target_order<F>(pack_rgb565(sc.out.background[0], sc.out.background[1], sc.out.background[2]));
   for (int row = 0; row < target.lines; ++row) {
     if constexpr (is_rgb565(F.format)) {
-      auto* p = static_cast<std::uint16_t*>(target.color) + row * target.stride;
-      for (int x = 0; x < target.width; ++x) p[x] = bg565;
+      fill_u16(static_cast<std::uint16_t*>(target.color) + row * target.stride, target.width, bg565);
     } else {
       auto* p = static_cast<std::uint8_t*>(target.color) + 3 * row * target.stride;
       for (int x = 0; x < target.width; ++x)
         for (int c = 0; c < 3; ++c) p[3 * x + c] = sc.out.background[c];
     }
-    if constexpr (F.depth_test) {
-      std::uint16_t* z = target.depth + row * target.stride;
-      for (int x = 0; x < target.width; ++x) z[x] = 0xffff;
-    }
+    if constexpr (F.depth_test) fill_u16(depth_row<F>(target, row), target.width, 0xffff);
   }
   if (band >= geo.band_count || geo.polygon_count == 0) return;
   const raster_context ctx{&sc, target, &stats};
