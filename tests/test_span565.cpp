@@ -108,6 +108,50 @@ TEST(Span565, ExampleScenesMatchTheGeneralPath) {
   EXPECT_GE(scenes, 5);
 }
 
+// A set without the depth test (a scene of one convex object, [render]
+// depth_test = false): the eight-lane and scalar RGB565 loops and the general
+// path draw the same pixels, for the bench sphere as triangles (the plane
+// kernels) and as quads (the convex walk), flat and Gouraud.
+TEST(Span565, WithoutTheDepthTestTheLoopsAgree) {
+  constexpr auto no_depth = [](core::features f) {
+    f.depth_test = false;
+    return f;
+  };
+  constexpr core::features n8 = no_depth(lanes8), n1 = no_depth(lanes1), ng = no_depth(core::generic_rgb888);
+  const fs::path bench = fs::path(SCANSHADE_SOURCE_DIR) / "scenes" / "bench-sphere.toml";
+  // the same sphere as quads: the scene file with triangulate = false
+  const fs::path quads = fs::temp_directory_path() / "scanshade-test-span565-quads.toml";
+  {
+    std::FILE* in = std::fopen(bench.string().c_str(), "r");
+    std::FILE* out = std::fopen(quads.string().c_str(), "w");
+    ASSERT_TRUE(in != nullptr && out != nullptr);
+    char line[512];
+    while (std::fgets(line, sizeof line, in) != nullptr)
+      std::fputs(std::string(line).rfind("triangulate", 0) == 0 ? "triangulate = false\n" : line, out);
+    std::fclose(in);
+    std::fclose(out);
+  }
+  for (const fs::path& file : {bench, quads}) {
+    for (const auto mode : {sim::shading_mode::flat, sim::shading_mode::gouraud}) {
+      sim::scene_desc d = sim::load_scene(file.string());
+      sim::override_shading(d, mode);
+      d.render.depth_test = false;
+      const sim::quantised_scene q(d);
+      ASSERT_FALSE(q.needed_features(core::pixel_format::rgb565).depth_test);
+      for (const std::uint64_t frame : {0ull, 45ull, 1000ull}) {
+        const std::string name = file.stem().string() + (mode == sim::shading_mode::flat ? " flat" : " gouraud") +
+                                 " frame " + std::to_string(frame);
+        const frame_out v8 = render<n8>(q, frame), v1 = render<n1>(q, frame), g = render<ng>(q, frame);
+        ASSERT_GT(v1.pixels_shaded, 0u) << name;
+        EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
+        EXPECT_EQ(differing(v1.color, g.color), 0u) << name << ": RGB565 loops against RGB888 packed";
+        EXPECT_EQ(v8.pixels_shaded, v1.pixels_shaded) << name;
+        EXPECT_EQ(v1.pixels_shaded, g.pixels_shaded) << name;
+      }
+    }
+  }
+}
+
 // Random Gouraud and flat triangles over a small screen, overlapping at
 // random depths, many of them crossing the left or right edge.
 TEST(Span565, RandomOverlappingTrianglesMatchTheGeneralPath) {
