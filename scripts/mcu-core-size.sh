@@ -29,10 +29,11 @@ for set in "${sets[@]}"; do
   arm-none-eabi-g++ -mcpu=cortex-m0plus -mthumb -nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,-e,_start \
     "$work/$set.o" -o "$elf"
   text=$(arm-none-eabi-size -A "$elf" | awk '$1 == ".text" { print $2 }')
-  # helpers: the functions that come from libgcc and libc, not from the core's object
+  # helpers: the functions that come from libgcc and libc, not from the core's object,
+  # each counted once (libgcc gives some two names at one address: __aeabi_lmul, __muldi3)
   arm-none-eabi-nm --defined-only "$work/$set.o" | awk '{ print $3 }' | sort -u > "$work/own"
-  helpers=$(arm-none-eabi-nm -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/ { print $4, $2 + 0 }' |
-            sort -k1,1 | join -v1 - "$work/own" | awk '{ s += $2 } END { print s + 0 }')
+  helpers=$(arm-none-eabi-nm -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/ { print $4, $1, $2 + 0 }' |
+            sort -k1,1 | join -v1 - "$work/own" | sort -u -k2,2 | awk '{ s += $3 } END { print s + 0 }')
   printf '%-18s %8d %8d %8d\n' "$set" "$text" "$helpers" "$((text - helpers))"
   if [ "$verbose" = 1 ]; then
     arm-none-eabi-nm -C -S -t d --size-sort "$elf" | awk '$3 ~ /^[tTwW]$/' | tail -16 |
