@@ -97,7 +97,8 @@ with open(out + ".tmp", "w") as f:
     f.write("- **code**: `.text` + vector table (KiB). **tables**: the core's constant tables in `.rodata`\n"
             "  (RGB565 codes, 1/sqrt seeds, ...). **scene**: the baked scene's const data (mesh, materials,\n"
             "  specular table), also `.rodata`, in flash.\n"
-            "- **RAM**: `.data` + `.bss` (frame memory, band buffer and depth band); **stack**: the deepest\n"
+            "- **RAM**: `.data` + `.bss` (frame memory, band buffer, and the depth band where the scene has\n"
+            "  the depth test: the scenes of `scenes/mcu/` say `[render] depth_test = false`); **stack**: the deepest\n"
             "  stack use measured; **RAM total** = both (KiB).\n"
             "- **instr.**: instructions per frame (frame 0 / the later frame), as Unicorn executes them\n"
             "  (not cycles; on the M4 including the IT instructions). **lmul**, **div64**, **div32**: calls per frame (frame 0) of `__aeabi_lmul`\n"
@@ -105,8 +106,9 @@ with open(out + ".tmp", "w") as f:
             "  divide helpers (the Cortex-M0+ has no divide instruction; the M4 does, and multiplies\n"
             "  32x32->64 in one instruction).\n"
             "- **features**: *scene*, the set the bake derived (`baked::features`: only what the scene uses\n"
-            "  is compiled); *generic*, every feature (`core::generic_rgb565`, `SCANSHADE_MCU_GENERIC=ON`),\n"
-            "  the same scene: what specialising buys.\n"
+            "  is compiled); *generic*, every feature (`core::generic_rgb565`, `SCANSHADE_MCU_GENERIC=ON`)\n"
+            "  but the depth test where the scene turns it off (as the host draws it), the same scene: what\n"
+            "  specialising buys.\n"
             "- **match**: both frames identical to the host render, bit for bit.\n\n")
     f.write("| ELF | CPU | band lines | pool | features | code | tables | scene | RAM | stack | RAM total | instr. frame 0 | instr. later | lmul | div64 | div32 | match |\n")
     f.write("| --- | --- | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n")
