@@ -31,6 +31,9 @@ struct raster_context {
   const scene* sc;
   band_target target;
   frame_stats* stats;
+  // The 8-lane loops' count of pixels written, kept over a whole band when
+  // given (render_band adds it to stats once), else summed by each kernel
+  lanes::counter* band_lanes = nullptr;
 };
 
 namespace detail {
@@ -290,7 +293,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   const std::int32_t dz = ts.steps.dz;
   const std::int32_t dr = ts.steps.dc[0], dg = ts.steps.dc[1], db = ts.steps.dc[2];
   lanes::steps ls;
-  lanes::counter lane_count;
+  lanes::counter own_count;
+  lanes::counter& lane_count = F.span_lanes > 1 && ctx.band_lanes != nullptr ? *ctx.band_lanes : own_count;
   // 8 lanes: the planes at the left crossing, stepped down the left edge
   // exactly. The crossing moves by sq or sq + 1 pixels a row, so the planes
   // there move by gy + gx sq, plus gx on a carry: the same integers as
@@ -454,7 +458,9 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     }
   }
   detail::triangle_edges_leave(ts, row1, lng, sht);
-  if constexpr (F.span_lanes > 1) written += lane_count.sum();
+  if constexpr (F.span_lanes > 1) {
+    if (ctx.band_lanes == nullptr) written += own_count.sum();
+  }
   ctx.stats->pixels_shaded += written;
   return cov;
 }
@@ -644,7 +650,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   const std::int64_t x_max = t.width - 1;
   std::int64_t span_grad[max_attributes] = {};
   std::int64_t a_first[max_attributes] = {};
-  [[maybe_unused]] lanes::counter lane_count;
+  [[maybe_unused]] lanes::counter own_count;
+  [[maybe_unused]] lanes::counter& lane_count = F.span_lanes > 1 && ctx.band_lanes != nullptr ? *ctx.band_lanes : own_count;
   [[maybe_unused]] lanes::steps ls;
   [[maybe_unused]] lanes::span_start lss{};
   [[maybe_unused]] std::uint64_t written = 0;
@@ -715,7 +722,9 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
     ++right.row;
   }
   if constexpr (Lean565) {
-    if constexpr (F.span_lanes > 1) written += lane_count.sum();
+    if constexpr (F.span_lanes > 1) {
+      if (ctx.band_lanes == nullptr) written += own_count.sum();
+    }
     ctx.stats->pixels_shaded += written;
   }
   return covered;

@@ -654,7 +654,16 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     if constexpr (F.depth_test) fill_u16(depth_row<F>(target, row), target.width, 0xffff);
   }
   if (band >= geo.band_count || geo.polygon_count == 0) return;
-  const raster_context ctx{&sc, target, &stats};
+  // the 8-lane loops count the band's pixels in one counter, summed once
+  lanes::counter band_lanes;
+  const raster_context ctx{&sc, target, &stats, F.span_lanes > 1 ? &band_lanes : nullptr};
+  struct add_lanes {  // at every return below
+    lanes::counter& c;
+    frame_stats& st;
+    ~add_lanes() {
+      if constexpr (F.span_lanes > 1) st.pixels_shaded += c.sum();
+    }
+  } const add{band_lanes, stats};
   corner_buffer<F> buf;  // a polygon's corners, copied out where the set keeps compact vertices
   if (band != geo.next_band) {
     detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats, buf);
