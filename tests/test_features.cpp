@@ -197,6 +197,7 @@ TEST(Features, DepthTestOffIsTakenOnlyForOneConvexObject) {
       {one_object_file("primitive = \"torus\"", "torus"), "not convex"},
       {one_object_file("primitive = \"cube\"\ntwo_sided = true", "two-sided"), "two-sided"},
       {one_object_file("primitive = \"sphere\"", "two", second), "more than one object"},
+      {one_object_file("primitive = \"sphere\"\nsegments = 256\nrings = 128", "large"), "too large to check"},
   };
   for (const auto& [file, why] : refused) {
     const sim::scene_desc bad = sim::load_scene(file.string());

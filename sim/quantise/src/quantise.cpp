@@ -15,6 +15,7 @@ namespace scanshade::sim {
 namespace {
 
 constexpr double two30 = 1073741824.0;
+constexpr double convex_check_pairs = 67108864.0;  // 2^26 vertex-face pairs: convex_one_way's largest mesh
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) { throw input_error(file, 0, what); }
 
@@ -244,6 +245,9 @@ quantised_scene::quantised_scene(const scene_desc& d, const quantise_options& op
     const char* why = objects_.size() != 1  ? "it has more than one object"
                       : !polygons_.empty()   ? "it has screen polygons"
                       : objects_[0].two_sided ? "its object is two-sided"
+                      : static_cast<double>(mesh_faces_[objects_[0].mesh].size()) *
+                                static_cast<double>(mesh_vertices_[objects_[0].mesh].size()) > convex_check_pairs
+                          ? "its object's mesh is too large to check for convexity (more than 2^26 vertex-face pairs)"
                       : !convex_one_way(objects_[0].mesh)
                           ? "its object's mesh is not convex (a vertex lies in front of a face's plane) or its faces turn both ways"
                           : nullptr;
@@ -381,7 +385,7 @@ bool quantised_scene::convex_one_way(std::uint32_t m) const {
   const auto& verts = mesh_vertices_[m];
   const auto& faces = mesh_faces_[m];
   const auto& idx = mesh_indices_[m];
-  if (faces.empty() || static_cast<double>(faces.size()) * static_cast<double>(verts.size()) > 67108864.0) return false;
+  if (faces.empty() || static_cast<double>(faces.size()) * static_cast<double>(verts.size()) > convex_check_pairs) return false;
   double extent = 0;
   for (const auto& v : verts)
     for (double c : v.position) extent = std::max(extent, std::abs(c));
