@@ -379,13 +379,13 @@ bool quantised_scene::may_clip(const core::object& ob) const {
 // measures how rarely, and by how much). Checked on the quantised
 // positions: every vertex on the inner side of every face's plane, up to
 // 2^-20 of the mesh's extent (quantisation moves a coplanar corner off its
-// face's plane by a few Q30 LSB). Meshes of more than 2^26 vertex-face pairs
-// are not checked (false: the depth test stays).
+// face's plane by a few Q30 LSB). O(faces x vertices): the caller takes
+// meshes of at most convex_check_pairs.
 bool quantised_scene::convex_one_way(std::uint32_t m) const {
   const auto& verts = mesh_vertices_[m];
   const auto& faces = mesh_faces_[m];
   const auto& idx = mesh_indices_[m];
-  if (faces.empty() || static_cast<double>(faces.size()) * static_cast<double>(verts.size()) > convex_check_pairs) return false;
+  if (faces.empty()) return false;
   double extent = 0;
   for (const auto& v : verts)
     for (double c : v.position) extent = std::max(extent, std::abs(c));
@@ -406,14 +406,14 @@ bool quantised_scene::convex_one_way(std::uint32_t m) const {
     const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (len == 0) continue;  // no area in any pose: draws nothing
     for (int i = 0; i < 3; ++i) { n[i] /= len; c[i] /= fc.count; }
-    const double stored = n[0] * fc.normal.x + n[1] * fc.normal.y + n[2] * fc.normal.z;
+    // a clipped face faces by its stored normal, an unclipped one by its winding: they must agree
+    if (!(n[0] * fc.normal.x + n[1] * fc.normal.y + n[2] * fc.normal.z > 0)) return false;
     double lo = 0, hi = 0;
     for (const auto& v : verts) {
       const double d = n[0] * (v.position[0] - c[0]) + n[1] * (v.position[1] - c[1]) + n[2] * (v.position[2] - c[2]);
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    if (!(stored > 0)) return false;  // a clipped face faces by its stored normal, an unclipped one by its winding
     const int t = hi <= tol ? 1 : (lo >= -tol ? -1 : 0);
     if (t == 0 || (turn != 0 && t != turn)) return false;
     turn = t;

@@ -42,9 +42,9 @@ inline constexpr core::features phong_directional = [] {
   return f;
 }();
 
-// The same without the depth test, for a scene whose front faces never
-// overlap (one convex object, culled: quantised_scene::needed_features): no
-// depth band is cleared, read or written.
+// The same without the depth test, for a scene that says `[render]
+// depth_test = false` (one convex object drawn one-sided, checked when the
+// scene is quantised): no depth band is cleared, read or written.
 constexpr core::features without_depth(core::features f) {
   f.depth_test = false;
   return f;
