@@ -237,6 +237,48 @@ TEST(ReciprocalFixed, NarrowProductsGiveTheWideIntegers) {
   for (int i = 0; i < 2000000; ++i) check((std::uint64_t{1} << 61) + rng() % (std::uint64_t{1} << 61));
 }
 
+// span_reciprocal against floor((2^(61+e) + floor(w / 2)) / w) by the
+// tests' own 128-bit division, and against the value span_between took
+// before it (mul_div_round(2^62, 2^(e-1), w)): every width's edges (powers of
+// two and their neighbours, the seed table's cell edges at every scale) and
+// 2,000,000 random widths of random bit widths, 1 to 48.
+std::uint64_t span_reciprocal_exact(std::uint64_t w) {
+  const int e = bit_width_u64(w);
+  const i128 n = (static_cast<i128>(1) << (61 + e)) + static_cast<i128>(w >> 1);
+  return static_cast<std::uint64_t>(n / static_cast<i128>(w));
+}
+
+TEST(SpanReciprocal, TheExactQuotientWithoutADivision) {
+  std::uint64_t checked = 0;
+  auto check = [&](std::uint64_t w) {
+    if (w == 0 || w >= (std::uint64_t{1} << 48)) return;
+    ASSERT_EQ(span_reciprocal(w), span_reciprocal_exact(w)) << w;
+    ++checked;
+  };
+  for (int e = 1; e <= 48; ++e) {
+    const std::uint64_t lo = std::uint64_t{1} << (e - 1), hi = (std::uint64_t{1} << e) - 1;
+    for (std::uint64_t d = 0; d < 3; ++d) { check(lo + d); check(hi - d); check(lo + (lo >> 1) + d - 1); }
+    // the seed cells: w's top 8 bits change
+    if (e >= 8)
+      for (std::uint64_t c = 128; c < 256; ++c)
+        for (int d = -1; d <= 1; ++d) check((c << (e - 8)) + static_cast<std::uint64_t>(d));
+  }
+  std::mt19937_64 rng(48);
+  for (int i = 0; i < 2000000; ++i) {
+    const int e = 1 + static_cast<int>(rng() % 48);
+    check((std::uint64_t{1} << (e - 1)) | (rng() & ((std::uint64_t{1} << (e - 1)) - 1)));
+  }
+  for (int i = 0; i < 20000; ++i) {
+    const std::uint64_t w = 1 + rng() % ((std::uint64_t{1} << 48) - 1);
+    const int e = bit_width_u64(w);
+    ASSERT_EQ(span_reciprocal(w), static_cast<std::uint64_t>(mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1),
+                                                                           static_cast<std::int64_t>(w))))
+        << w;
+  }
+  std::printf("span_reciprocal: %llu widths exact\n", static_cast<unsigned long long>(checked));
+  EXPECT_GT(checked, 2000000u);
+}
+
 TEST(Dot, Q30AndQ60) {
   const vec3_q30 x{q30_one, 0, 0}, d{q30_one / 2, q30_one / 2, -q30_one / 2};
   EXPECT_EQ(dot_q30(x, x), q30_one);

@@ -136,6 +136,74 @@ constexpr std::int64_t reciprocal_fixed(std::uint64_t x) {
   return detail::shift_signed_round(y, s);
 }
 
+// The reciprocal of a span's width, as span_between (raster.hpp) defines it:
+// q = round(2^(61+e) / w) = floor((2^(61+e) + floor(w / 2)) / w) for
+// 0 < w < 2^48, e = bit_width(w), the integer mul_div_round(2^62, 2^(e-1), w)
+// gives, in (2^61, 2^62]; without a division (a 128-bit one is a library
+// call on every 32-bit target, and 128 restoring steps on one without
+// __int128: about 4,000 instructions a span on the Cortex-M0+).
+//
+// With w31 the top 31 bits of w (w = w31 2^s + wl, s = e - 31, 0 <= wl <
+// 2^s; for e <= 31, w31 = w 2^-s and wl = 0), and Y = floor(2^61 / w31)
+// with remainder m (a table seed, two Newton steps, made exact by its
+// remainder), 2^(61+e) / w = 2^92 / (w31 + wl 2^-s) is
+//
+//   2^31 Y + 2^31 m / w31 - 2^92 wl / (2^s w31^2) + (below 4),
+//
+// whose middle terms are taken with 1/w31 ~ Y 2^-61 (each below 2^32, off by
+// a few units); the estimate is then within 32 of q, so its remainder R =
+// 2^(61+e) + floor(w / 2) - q w is below 2^54 in magnitude and exact modulo
+// 2^64 (2^(61+e) vanishes there for e >= 3), and stepping q by one while R
+// is outside [0, w) makes it exact. Every product is 32 x 32 -> 64 bits
+// (mul_u32_wide) but the remainder's, taken modulo 2^64; the shifts by a
+// variable count are of 32-bit words (no 64-bit shift call on ARMv6-M).
+constexpr std::uint64_t span_reciprocal(std::uint64_t w) {
+  const int e = bit_width_u64(w);  // 1..48
+  const int s = e - 31;
+  const auto lo = static_cast<std::uint32_t>(w), hi = static_cast<std::uint32_t>(w >> 32);  // hi < 2^16
+  std::uint32_t w31 = 0, wl = 0;
+  if (s > 0) {
+    w31 = (hi << (32 - s)) | (lo >> s);
+    wl = lo & ((std::uint32_t{1} << s) - 1u);
+  } else {
+    w31 = lo << (-s);
+  }
+  // y ~ 2^60 / w31 in Q30 (w31 read as Q30 in [1, 2)): the seed and two
+  // Newton steps y' = y (2 - r y), as reciprocal_fixed; relative error below 2^-29
+  std::int64_t y = detail::recip_seeds.v[(w31 >> 23) - 128u];
+  for (int step = 0; step < 2; ++step) {
+    const std::int64_t ry =
+        shift_right_round(static_cast<std::int64_t>(mul_u32_wide(w31, static_cast<std::uint32_t>(y))), 30);
+    y = shift_right_round(static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(y),
+                                                                 static_cast<std::uint32_t>((std::int64_t{2} << 30) - ry))),
+                          30);
+  }
+  // Y = floor(2^61 / w31) in (2^30, 2^31], m = 2^61 - Y w31 in [0, w31)
+  auto big_y = static_cast<std::uint32_t>(2 * y);
+  auto m = static_cast<std::int64_t>((std::uint64_t{1} << 61) - mul_u32_wide(big_y, w31));
+  while (m < 0) { --big_y; m += w31; }
+  while (m >= static_cast<std::int64_t>(w31)) { ++big_y; m -= w31; }
+  const std::uint64_t b = mul_u32_wide(static_cast<std::uint32_t>(m), big_y) >> 30;  // ~ 2^31 m / w31
+  std::uint64_t c = 0;                                                               // ~ 2^92 wl / (2^s w31^2)
+  if (s > 0) {
+    const auto y2_hi = static_cast<std::uint32_t>(mul_u32_wide(big_y, big_y) >> 32);  // below 2^30
+    c = mul_u32_wide(y2_hi, wl << (17 - s)) >> 15;                                     // wl 2^(17-s) below 2^17
+  }
+  std::uint64_t q = (std::uint64_t{big_y} << 31) + b - c;
+  // R modulo 2^64: 2^(61+e) mod 2^64 + floor(w / 2) - (q w mod 2^64); the low
+  // half of q w from three 32-bit products (w's top half below 2^16)
+  const std::uint64_t n_lo = (e <= 2 ? std::uint64_t{1} << (61 + e) : 0u) + (w >> 1);
+  auto low_product = [](std::uint64_t a, std::uint32_t b_lo, std::uint32_t b_hi) {
+    const auto a_lo = static_cast<std::uint32_t>(a), a_hi = static_cast<std::uint32_t>(a >> 32);
+    return mul_u32_wide(a_lo, b_lo) + (std::uint64_t{a_lo * b_hi + a_hi * b_lo} << 32);
+  };
+  auto r = static_cast<std::int64_t>(n_lo - low_product(q, lo, hi));
+  const auto sw = static_cast<std::int64_t>(w);
+  while (r < 0) { --q; r += sw; }
+  while (r >= sw) { ++q; r -= sw; }
+  return q;
+}
+
 // ---- Angles ---------------------------------------------------------------
 // Angles are exact integers: micro-degrees. A frame's angle is
 // base + rate * frame reduced modulo one turn in integer arithmetic, so frame
