@@ -201,11 +201,56 @@ constexpr std::int64_t signed_saturate(u128 m, bool neg) {
 }
 }  // namespace detail
 
+namespace detail {
+// bits [r, r + 32) of the 64-bit value b:a, 0 <= r < 32 (the second shift
+// in two steps: no shift by 32 when r = 0)
+SCANSHADE_WIDE_INLINE constexpr std::uint32_t join_words(std::uint32_t a, std::uint32_t b, int r) {
+  return (a >> r) | ((b << (31 - r)) << 1);
+}
+}  // namespace detail
+
+// The product's magnitude as four 32-bit words, shifted right by s - 1 (a
+// word at a time, then within words), one added and one more bit shifted
+// out: round(p / 2^s) = (floor(p / 2^(s-1)) + 1) >> 1 for p >= 0. Every
+// shift by a variable count is of a 32-bit word (a 64-bit one is a library
+// call on 32-bit Arm, __aeabi_llsr / llsl).
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   const bool neg = (a < 0) != (b < 0);
-  detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
-  if (s > 0) p = detail::shr(detail::add_half(p, s - 1), s);
-  return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
+  const std::uint64_t ma = detail::magnitude(a), mb = detail::magnitude(b);
+  const auto a0 = static_cast<std::uint32_t>(ma), a1 = static_cast<std::uint32_t>(ma >> 32);
+  const auto b0 = static_cast<std::uint32_t>(mb), b1 = static_cast<std::uint32_t>(mb >> 32);
+  // (an operand below 2^32, as a span's fraction is, skips two of the four products)
+  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = b1 != 0 ? mul_u32_wide(a0, b1) : 0u,
+                      p10 = a1 != 0 ? mul_u32_wide(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide(a1, b1) : 0u;
+  std::uint32_t w0 = static_cast<std::uint32_t>(p00);
+  std::uint64_t t = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+  std::uint32_t w1 = static_cast<std::uint32_t>(t);
+  t = (t >> 32) + (p01 >> 32) + (p10 >> 32) + (p11 & 0xffffffffu);
+  std::uint32_t w2 = static_cast<std::uint32_t>(t);
+  std::uint32_t w3 = static_cast<std::uint32_t>((t >> 32) + (p11 >> 32));  // magnitudes below 2^63: below 2^126
+  const int u = s > 0 ? s - 1 : 0;  // 0..126
+  if ((u & 64) != 0) { w0 = w2; w1 = w3; w2 = 0; w3 = 0; }
+  if ((u & 32) != 0) { w0 = w1; w1 = w2; w2 = w3; w3 = 0; }
+  const int r = u & 31;
+  w0 = detail::join_words(w0, w1, r);
+  w1 = detail::join_words(w1, w2, r);
+  w2 = detail::join_words(w2, w3, r);
+  w3 >>= r;
+  if (s > 0) {  // + 1 (below 2^127 before: no carry out), then one more bit
+    w0 += 1u;
+    const std::uint32_t c0 = w0 == 0 ? 1u : 0u;
+    w1 += c0;
+    const std::uint32_t c1 = c0 != 0 && w1 == 0 ? 1u : 0u;
+    w2 += c1;
+    w3 += c1 != 0 && w2 == 0 ? 1u : 0u;
+    w0 = (w0 >> 1) | (w1 << 31);
+    w1 = (w1 >> 1) | (w2 << 31);
+    w2 = (w2 >> 1) | (w3 << 31);
+    w3 >>= 1;
+  }
+  if ((w1 >> 31) != 0 || w2 != 0 || w3 != 0) return neg ? -INT64_MAX : INT64_MAX;
+  const auto m = static_cast<std::int64_t>((std::uint64_t{w1} << 32) | w0);
+  return neg ? -m : m;
 }
 
 // A product below 2^63 (every set-up call but span_between's reciprocal) is
@@ -299,6 +344,20 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t div_by(std::int64_t n, const divisor_
     if (m - qd >= dv.d) ++q;
     return n < 0 ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
   }
+}
+
+// mul_div_round(a, b, d) for a 32-bit d > 0 given as its divisor_u32, the
+// same integer: where the operands' bit widths keep |a b| below 2^62, the
+// rounded quotient (|a b| + floor(d / 2)) / d by div_by, with the product's
+// sign (one division per divisor instead of one per quotient where a 64-bit
+// division is a library call); else mul_div_round itself.
+constexpr std::int64_t mul_div_round_by(std::int64_t a, std::int64_t b, const divisor_u32& dv) {
+  auto mag = [](std::int64_t v) { return v < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v); };
+  auto width = [](std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); };
+  const std::uint64_t ma = mag(a), mb = mag(b);
+  if (width(ma) + width(mb) > 62) return mul_div_round(a, b, static_cast<std::int64_t>(dv.d));
+  const std::int64_t q = div_by(static_cast<std::int64_t>(ma * mb + (dv.d >> 1)), dv);
+  return (a < 0) != (b < 0) ? -q : q;
 }
 
 }  // namespace scanshade
