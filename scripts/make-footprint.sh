@@ -122,6 +122,7 @@ with open(out + ".tmp", "w") as f:
                     and (pool is None or r["pool"] == pool))
     fl, go, ph, go8, pf = pick("flat", pool=84), pick("gouraud", pool=84), pick("phong"), pick("gouraud", "8"), pick("phong-fast")
     go32 = pick("gouraud", pool=32)
+    qd = pick("quads-gouraud", pool=84)
     f.write("\nAgainst the targets of issue 10 and issue 11 (fast Phong: `bench-sphere-phong-fast`, the Phong bench\n"
             "sphere with `[render] phong_tolerance = 1.0`) (Cortex-M0+, the bench sphere, the scene's features):\n\n")
     f.write("| what | target | measured |\n| --- | ---: | ---: |\n")
@@ -134,6 +135,8 @@ with open(out + ".tmp", "w") as f:
             f"({go32['i0']/1e6:.2f} M instructions frame 0, {go32['i0'] / go['i0']:.2f}x) |\n")
     f.write(f"| Gouraud instructions per frame (frame 0) | 4 M | {go['i0']/1e6:.2f} M |\n")
     f.write(f"| flat instructions per frame (frame 0) | 3 M | {fl['i0']/1e6:.2f} M |\n")
+    f.write(f"| Gouraud, the sphere kept as quads (`bench-sphere-quads-gouraud`: the convex polygon walk), instructions "
+            f"per frame (frame 0) | - | {qd['i0']/1e6:.2f} M ({qd['i0'] / go['i0']:.2f}x the triangles) |\n")
     f.write(f"| Phong instructions per frame (frame 0) | - | {ph['i0']/1e6:.2f} M |\n")
     f.write(f"| fast Phong (1 LSB) code (.text) | - | {kib(pf['code'])} KiB |\n")
     f.write(f"| fast Phong (1 LSB) instructions per frame (frame 0) | - | {pf['i0']/1e6:.2f} M |\n")

@@ -107,41 +107,6 @@ TEST(WidePieces, DivByMatchesTheDivision) {
   std::printf("[ measured ] %llu quotients checked\n", static_cast<unsigned long long>(checked));
 }
 
-// mul_div_round_by (one divisor for an edge's quotients: edge_start) is
-// mul_div_round's integer and the exact rounded quotient, for products of
-// every width (the div_by road below 2^62, mul_div_round's above), both
-// signs, and numerators on the multiples of d and half-way between them
-TEST(WidePieces, MulDivRoundByIsMulDivRound) {
-  std::uint64_t state = 0x9e3779b97f4a7c15u;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
-  std::uint64_t checked = 0;
-  auto check = [&](std::int64_t a, std::int64_t b, std::uint32_t d) {
-    const w::divisor_u32 dv = w::divisor_of(d);
-    const std::int64_t got = w::mul_div_round_by(a, b, dv);
-    ASSERT_EQ(got, w::mul_div_round(a, b, std::int64_t{d})) << a << " * " << b << " / " << d;
-    ASSERT_EQ(got, test_ref::mul_div_exact(a, b, std::int64_t{d})) << a << " * " << b << " / " << d;
-    ++checked;
-  };
-  for (int i = 0; i < 20000; ++i) {
-    const std::uint64_t r = next();
-    const std::uint32_t d = std::max<std::uint32_t>(1u, static_cast<std::uint32_t>(r >> (32 + (r & 31))));
-    const std::uint64_t u = next(), v = next();
-    const auto a = static_cast<std::int64_t>(u >> (1 + u % 63)) * ((u >> 9) & 1 ? -1 : 1);
-    const auto b = static_cast<std::int64_t>(v >> (1 + v % 63)) * ((v >> 9) & 1 ? -1 : 1);
-    check(a, b, d);
-    // a d / 2 + k and a d + k for small a: the ties and the exact multiples
-    const std::int64_t small = static_cast<std::int64_t>(u % 1000) - 500;
-    for (std::int64_t k = -1; k <= 1; ++k) {
-      check(small * std::int64_t{d} + k, 1, d);
-      check(small * std::int64_t{d} + std::int64_t{d / 2} + k, 1, d);
-    }
-  }
-  std::printf("[ measured ] %llu rounded quotients checked\n", static_cast<unsigned long long>(checked));
-}
-
 // isqrt_digits_u64 is floor(sqrt(v)): r^2 <= v < (r + 1)^2, at the squares
 // and their neighbours of every width and on a sweep
 TEST(WidePieces, IsqrtDigitsIsTheFloorOfTheRoot) {

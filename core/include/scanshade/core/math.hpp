@@ -145,7 +145,7 @@ constexpr std::int64_t reciprocal_fixed(std::uint64_t x) {
 //
 // With w31 the top 31 bits of w (w = w31 2^s + wl, s = e - 31, 0 <= wl <
 // 2^s; for e <= 31, w31 = w 2^-s and wl = 0), and Y = floor(2^61 / w31)
-// with remainder m (a table seed, two Newton steps, made exact by its
+// with remainder m (a linear seed, three Newton steps, made exact by its
 // remainder), 2^(61+e) / w = 2^92 / (w31 + wl 2^-s) is
 //
 //   2^31 Y + 2^31 m / w31 - 2^92 wl / (2^s w31^2) + (below 4),
@@ -168,26 +168,28 @@ constexpr std::uint64_t span_reciprocal(std::uint64_t w) {
   } else {
     w31 = lo << (-s);
   }
-  // y ~ 2^60 / w31 in Q30 (w31 read as Q30 in [1, 2)): the seed and two
-  // Newton steps y' = y (2 - r y), as reciprocal_fixed; relative error below 2^-29
-  std::int64_t y = detail::recip_seeds.v[(w31 >> 23) - 128u];
-  for (int step = 0; step < 2; ++step) {
+  // y ~ 2^60 / w31 in Q30 (w31 read as Q30, r in [1, 2)): the line 24/17 -
+  // 8/17 r (relative error at most 1/17; no table, which would be 512 bytes
+  // of a core that needs no other) and three Newton steps y' = y (2 - r y),
+  // the error squared at each: relative error below 2^-29
+  std::int64_t y = std::int64_t{1515870810} - static_cast<std::int64_t>(mul_u32_wide_call(w31, 2021161080u) >> 32);
+  for (int step = 0; step < 3; ++step) {
     const std::int64_t ry =
-        shift_right_round(static_cast<std::int64_t>(mul_u32_wide(w31, static_cast<std::uint32_t>(y))), 30);
-    y = shift_right_round(static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(y),
+        shift_right_round(static_cast<std::int64_t>(mul_u32_wide_call(w31, static_cast<std::uint32_t>(y))), 30);
+    y = shift_right_round(static_cast<std::int64_t>(mul_u32_wide_call(static_cast<std::uint32_t>(y),
                                                                  static_cast<std::uint32_t>((std::int64_t{2} << 30) - ry))),
                           30);
   }
   // Y = floor(2^61 / w31) in (2^30, 2^31], m = 2^61 - Y w31 in [0, w31)
   auto big_y = static_cast<std::uint32_t>(2 * y);
-  auto m = static_cast<std::int64_t>((std::uint64_t{1} << 61) - mul_u32_wide(big_y, w31));
+  auto m = static_cast<std::int64_t>((std::uint64_t{1} << 61) - mul_u32_wide_call(big_y, w31));
   while (m < 0) { --big_y; m += w31; }
   while (m >= static_cast<std::int64_t>(w31)) { ++big_y; m -= w31; }
-  const std::uint64_t b = mul_u32_wide(static_cast<std::uint32_t>(m), big_y) >> 30;  // ~ 2^31 m / w31
+  const std::uint64_t b = mul_u32_wide_call(static_cast<std::uint32_t>(m), big_y) >> 30;  // ~ 2^31 m / w31
   std::uint64_t c = 0;                                                               // ~ 2^92 wl / (2^s w31^2)
   if (s > 0) {
-    const auto y2_hi = static_cast<std::uint32_t>(mul_u32_wide(big_y, big_y) >> 32);  // below 2^30
-    c = mul_u32_wide(y2_hi, wl << (17 - s)) >> 15;                                     // wl 2^(17-s) below 2^17
+    const auto y2_hi = static_cast<std::uint32_t>(mul_u32_wide_call(big_y, big_y) >> 32);  // below 2^30
+    c = mul_u32_wide_call(y2_hi, wl << (17 - s)) >> 15;                                     // wl 2^(17-s) below 2^17
   }
   std::uint64_t q = (std::uint64_t{big_y} << 31) + b - c;
   // R modulo 2^64: 2^(61+e) mod 2^64 + floor(w / 2) - (q w mod 2^64); the low
@@ -195,7 +197,7 @@ constexpr std::uint64_t span_reciprocal(std::uint64_t w) {
   const std::uint64_t n_lo = (e <= 2 ? std::uint64_t{1} << (61 + e) : 0u) + (w >> 1);
   auto low_product = [](std::uint64_t a, std::uint32_t b_lo, std::uint32_t b_hi) {
     const auto a_lo = static_cast<std::uint32_t>(a), a_hi = static_cast<std::uint32_t>(a >> 32);
-    return mul_u32_wide(a_lo, b_lo) + (std::uint64_t{a_lo * b_hi + a_hi * b_lo} << 32);
+    return mul_u32_wide_call(a_lo, b_lo) + (std::uint64_t{a_lo * b_hi + a_hi * b_lo} << 32);
   };
   auto r = static_cast<std::int64_t>(n_lo - low_product(q, lo, hi));
   const auto sw = static_cast<std::int64_t>(w);

@@ -153,15 +153,13 @@ inline void edge_start(edge_walk_n<N>& e, const screen_vertex& va, const screen_
   const std::int64_t dy = std::int64_t{vb.y} - va.y;
   const std::int64_t dxs = std::int64_t{vb.x} - va.x;
   const std::int64_t ty = std::int64_t{yc} - va.y;
-  // every quotient is by dy (below 2^(screen_coordinate_bits + 1)): one divisor
-  const divisor_u32 by_dy = divisor_of(static_cast<std::uint32_t>(dy));
-  e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round_by(dxs << (32 - subpixel_bits), ty, by_dy);
-  e.dx = mul_div_round_by(dxs, std::int64_t{1} << 32, by_dy);
+  e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
+  e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
   for (int k = 0; k < K; ++k) {
     const std::int64_t a0 = attribute(va, s, k) << edge_extra_bits;
     const std::int64_t d = (attribute(vb, s, k) << edge_extra_bits) - a0;
-    e.a[k] = a0 + mul_div_round_by(d, ty, by_dy);
-    e.da[k] = mul_div_round_by(d, subpixel_one, by_dy);
+    e.a[k] = a0 + mul_div_round(d, ty, dy);
+    e.da[k] = mul_div_round(d, subpixel_one, dy);
   }
 }
 

@@ -83,6 +83,12 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::i
 // more code (1.2 KiB of the Cortex-M0+ flat core) than the call costs time.
 SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i32_wide_call(std::int32_t a, std::int32_t b) { return mul_i32_wide(a, b); }
 
+// The unsigned 32 x 32 -> 64 product as one function of its own where
+// wide_mul16, for the set-up and per-span routines that make several (the
+// portable mul_shift_round, div_by, span_reciprocal): inlined, its pieces
+// took 2 KiB of a Cortex-M0+ core.
+SCANSHADE_WIDE_CALL constexpr std::uint64_t mul_u32_wide_call(std::uint32_t a, std::uint32_t b) { return mul_u32_wide(a, b); }
+
 // a b for 64-bit operands whose values fit 32 bits (a caller's bounds): the
 // 32 x 32 product (mul_i32_wide_call) where wide_mul16, else the plain one
 // (a 64-bit host multiplies the 64-bit values as they are: narrowing them
@@ -220,8 +226,8 @@ constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   const auto a0 = static_cast<std::uint32_t>(ma), a1 = static_cast<std::uint32_t>(ma >> 32);
   const auto b0 = static_cast<std::uint32_t>(mb), b1 = static_cast<std::uint32_t>(mb >> 32);
   // (an operand below 2^32, as a span's fraction is, skips two of the four products)
-  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = b1 != 0 ? mul_u32_wide(a0, b1) : 0u,
-                      p10 = a1 != 0 ? mul_u32_wide(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide(a1, b1) : 0u;
+  const std::uint64_t p00 = mul_u32_wide_call(a0, b0), p01 = b1 != 0 ? mul_u32_wide_call(a0, b1) : 0u,
+                      p10 = a1 != 0 ? mul_u32_wide_call(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide_call(a1, b1) : 0u;
   std::uint32_t w0 = static_cast<std::uint32_t>(p00);
   std::uint64_t t = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   std::uint32_t w1 = static_cast<std::uint32_t>(t);
@@ -325,8 +331,8 @@ constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std::uint64_t b) {
   const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
   const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
-  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = mul_u32_wide(a0, b1), p10 = mul_u32_wide(a1, b0),
-                      p11 = mul_u32_wide(a1, b1);
+  const std::uint64_t p00 = mul_u32_wide_call(a0, b0), p01 = mul_u32_wide_call(a0, b1), p10 = mul_u32_wide_call(a1, b0),
+                      p11 = mul_u32_wide_call(a1, b1);
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
 }
@@ -346,18 +352,5 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t div_by(std::int64_t n, const divisor_
   }
 }
 
-// mul_div_round(a, b, d) for a 32-bit d > 0 given as its divisor_u32, the
-// same integer: where the operands' bit widths keep |a b| below 2^62, the
-// rounded quotient (|a b| + floor(d / 2)) / d by div_by, with the product's
-// sign (one division per divisor instead of one per quotient where a 64-bit
-// division is a library call); else mul_div_round itself.
-constexpr std::int64_t mul_div_round_by(std::int64_t a, std::int64_t b, const divisor_u32& dv) {
-  auto mag = [](std::int64_t v) { return v < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v); };
-  auto width = [](std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); };
-  const std::uint64_t ma = mag(a), mb = mag(b);
-  if (width(ma) + width(mb) > 62) return mul_div_round(a, b, static_cast<std::int64_t>(dv.d));
-  const std::int64_t q = div_by(static_cast<std::int64_t>(ma * mb + (dv.d >> 1)), dv);
-  return (a < 0) != (b < 0) ? -q : q;
-}
 
 }  // namespace scanshade
