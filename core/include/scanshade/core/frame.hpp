@@ -72,27 +72,41 @@ struct transformed_vertex : screen_vertex {
 
 // The transformed vertex of a set that lights at vertices, never clips and
 // draws front faces only (compact_vertices): what set-up reads of a corner
-// (position, depth, the intensities of a Gouraud set), none of what the
-// vertex stage needs only while it transforms (eye position, normal: the
-// vertex is lit as it is transformed). 16 or 28 bytes against 72.
+// (position, and the depth and intensities where the set has them), none of
+// what the vertex stage needs only while it transforms (eye position,
+// normal: the vertex is lit as it is transformed). A member the set does
+// not need takes no bytes ([[no_unique_address]] of an empty type): 8 to 28
+// bytes against 72 (the Gouraud bench sphere without the depth test, 20).
 constexpr bool compact_vertices(const features& f) { return !f.clipping && !f.two_sided && !f.phong; }
-template <bool Rgb>
+template <int>
+struct absent_member {};
+template <bool Rgb, bool Depth, bool Clip>
 struct compact_vertex {
-  std::int32_t x, y;     // 1/16 px
-  std::uint32_t z;       // depth raw
-  std::int32_t rgb[3];   // Q16 intensity
-  std::uint8_t outside;  // bit per clip plane the vertex is outside of
+  std::int32_t x, y;  // 1/16 px; without Clip, x = outside_x for a vertex outside a clip plane
+  [[no_unique_address]] std::conditional_t<Depth, std::uint32_t, absent_member<0>> z;      // depth raw
+  [[no_unique_address]] std::conditional_t<Rgb, std::int32_t[3], absent_member<1>> rgb;    // Q16 intensity
+  [[no_unique_address]] std::conditional_t<Clip, std::uint8_t, absent_member<2>> outside;  // bit per clip plane
 };
-template <>
-struct compact_vertex<false> {
-  std::int32_t x, y;
-  std::uint32_t z;
-  std::uint8_t outside;
-};
+static_assert(sizeof(compact_vertex<true, false, false>) == 20 && sizeof(compact_vertex<false, false, false>) == 8 &&
+              sizeof(compact_vertex<true, true, true>) == 28);
+// a compact vertex's x where it is outside a clip plane and the set keeps no
+// outside bits (a set without the clipper: the loader proved no vertex is,
+// so such a face is only counted as dropped)
+inline constexpr std::int32_t outside_x = INT32_MIN;
 template <features F>
-using transformed_vertex_of = std::conditional_t<compact_vertices(F), compact_vertex<F.gouraud>, transformed_vertex>;
+using transformed_vertex_of =
+    std::conditional_t<compact_vertices(F), compact_vertex<F.gouraud, F.depth_test, F.clipping>, transformed_vertex>;
 template <features F>
 inline constexpr std::uint32_t vertex_bytes = sizeof(transformed_vertex_of<F>);
+// The clip planes a transformed vertex of set F is outside of (bits).
+template <features F, class V>
+constexpr std::uint8_t outside_bits(const V& v) {
+  if constexpr (compact_vertices(F) && !F.clipping) {
+    return v.x == outside_x ? static_cast<std::uint8_t>((1u << clip_planes) - 1u) : std::uint8_t{0};
+  } else {
+    return v.outside;
+  }
+}
 
 // A polygon's corners, wherever they are (polygon_record::corners).
 struct polygon_corners {

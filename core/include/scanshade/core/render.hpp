@@ -187,9 +187,15 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       // every clip plane is lit now (a face may name it as a corner)
       std::int64_t p[3];
       transform_position(pose, me.vertices[i].position, p);
-      tv.outside = outside_mask(clip_distance(sc.cam, p));
-      if (tv.outside != 0) continue;
-      project_snap(sc.cam, p, tv.x, tv.y, tv.z);
+      const std::uint8_t outside = outside_mask(clip_distance(sc.cam, p));
+      if constexpr (F.clipping) tv.outside = outside;
+      if (outside != 0) {
+        if constexpr (!F.clipping) tv.x = outside_x;
+        continue;
+      }
+      std::uint32_t z = 0;
+      project_snap(sc.cam, p, tv.x, tv.y, z);
+      if constexpr (F.depth_test) tv.z = z;
       if constexpr (F.gouraud) {
         if (mode == shading::gouraud) {
           vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
@@ -250,7 +256,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         vertex& v0 = tvs[idx[0]];
         vertex& v1 = tvs[idx[1]];
         vertex& v2 = tvs[idx[2]];
-        if ((v0.outside | v1.outside | v2.outside) == 0) {
+        if ((outside_bits<F>(v0) | outside_bits<F>(v1) | outside_bits<F>(v2)) == 0) {
           const std::int64_t a2 = cross3(v0, v1, v2);
           if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
           if (a2 < 0) {
@@ -268,8 +274,8 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
     bool in_range = true;
     for (std::uint32_t k = 0; k < cn; ++k) {
       if (idx[k] >= nv) { in_range = false; break; }
-      any = static_cast<std::uint8_t>(any | tvs[idx[k]].outside);
-      all = static_cast<std::uint8_t>(all & tvs[idx[k]].outside);
+      any = static_cast<std::uint8_t>(any | outside_bits<F>(tvs[idx[k]]));
+      all = static_cast<std::uint8_t>(all & outside_bits<F>(tvs[idx[k]]));
     }
     if (!in_range || all != 0) continue;
 
@@ -436,7 +442,8 @@ inline polygon_corners corners_for(const polygon_record& pr, const frame_memory&
       screen_vertex& s = buf.v[k];
       s.x = t.x;
       s.y = t.y;
-      s.z = t.z;
+      if constexpr (F.depth_test) s.z = t.z;
+      else s.z = 0;  // (no kernel of the set reads depth)
       if constexpr (F.gouraud)
         for (int j = 0; j < 3; ++j) s.rgb[j] = t.rgb[j];
     }
