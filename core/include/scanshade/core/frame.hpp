@@ -165,7 +165,8 @@ struct frame_memory {
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
   active_polygon* active;              // the active list, in draw order
   std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
-  std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table)
+  std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table),
+                                       // or null and bin_entries16 below
   std::uint32_t bin_entry_capacity;    // at least the polygon count
   std::uint32_t* bin_starts;           // band_count + 1 offsets into bin_entries
   std::uint32_t band_capacity;
@@ -176,7 +177,19 @@ struct frame_memory {
   // bytes a vertex slot holds, vertex_bytes<F> of the set it was sized for;
   // 0: sizeof(transformed_vertex), every set's
   std::uint32_t vertex_bytes = 0;
+  // the bins as 16-bit indices, where bin_entry_capacity is at most 2^16
+  // (frame_work for a scene of at most that many polygons: half the memory)
+  std::uint16_t* bin_entries16 = nullptr;
 };
+
+// Entry k of the bins, in whichever width the memory keeps them.
+inline std::uint32_t bin_entry(const frame_memory& m, std::uint32_t k) {
+  return m.bin_entries16 != nullptr ? m.bin_entries16[k] : m.bin_entries[k];
+}
+inline void set_bin_entry(frame_memory& m, std::uint32_t k, std::uint32_t polygon) {
+  if (m.bin_entries16 != nullptr) m.bin_entries16[k] = static_cast<std::uint16_t>(polygon);  // polygon < capacity <= 2^16
+  else m.bin_entries[k] = polygon;
+}
 
 template <features F>
 inline transformed_vertex_of<F>* vertices_of(const frame_memory& m) {

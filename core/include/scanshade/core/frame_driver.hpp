@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "scanshade/core/band.hpp"
 #include "scanshade/core/features.hpp"
@@ -57,7 +58,7 @@ struct frame_capacity {
   std::uint32_t refs;             // polygon_ref: every polygon
   std::uint32_t objects;          // object_frame
   std::uint32_t setups;           // polygon_setup, active_polygon and free slots: the active pool
-  std::uint32_t bin_entries;      // std::uint32_t: each polygon once, under its first band
+  std::uint32_t bin_entries;      // each polygon once, under its first band (16 bits each in a frame_work of at most 2^16)
   std::uint32_t bands;            // bin_starts holds bands + 1
   std::uint32_t band_lines;       // rows of a band buffer
   std::uint32_t band_pixels;      // width * band_lines: depth values, and colour pixels per buffer
@@ -152,19 +153,25 @@ struct frame_work {
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
   alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
   std::uint32_t free_slots[cap.setups];
-  std::uint32_t bin_entries[cap.bin_entries];
+  // (16-bit bins where every polygon index fits: frame_memory::bin_entries16)
+  static constexpr bool narrow_bins = cap.bin_entries <= (std::uint32_t{1} << 16);
+  std::conditional_t<narrow_bins, std::uint16_t, std::uint32_t> bin_entries[cap.bin_entries];
   std::uint32_t bin_starts[cap.bands + 1];
   std::uint16_t depth[Depth ? cap.band_pixels : 1];  // (a set without the depth test reads none)
   alignas(4) unsigned char color[ColorBuffers][color_bytes];
 
   frame_memory memory() {
-    return {vertices, cap.vertices,
+    std::uint32_t* bins32 = nullptr;
+    if constexpr (!narrow_bins) bins32 = bin_entries;
+    frame_memory m{vertices, cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
             reinterpret_cast<polygon_ref*>(refs), cap.refs,
             reinterpret_cast<object_frame*>(objects), cap.objects,
             setups, cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
-            bin_entries, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
+            bins32, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
+    if constexpr (narrow_bins) m.bin_entries16 = bin_entries;
+    return m;
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };

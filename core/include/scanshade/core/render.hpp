@@ -554,7 +554,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     std::uint32_t k = 0;
     detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
       const polygon_ref& r = mem.refs[i];
-      if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) mem.bin_entries[k++] = i;
+      if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) set_bin_entry(mem, k++, i);
     });
     starts[1] = k;
     return geo;
@@ -569,7 +569,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
     std::int64_t b0, b1;
     detail::band_range(mem.refs[i], geo, h, b0, b1);
-    if (b0 <= b1) mem.bin_entries[starts[b0]++] = i;
+    if (b0 <= b1) set_bin_entry(mem, starts[b0]++, i);
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
   starts[0] = 0;
@@ -691,10 +691,9 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   }
   // set up the band's new polygons and merge them into the list, both in draw
   // order, from the back (the list has room for all)
-  const std::uint32_t* entering = mem.bin_entries + first;
   std::uint32_t i = kept, j = fresh, w = kept + fresh;
   while (j > 0) {
-    const std::uint32_t p = entering[j - 1];
+    const std::uint32_t p = bin_entry(mem, first + j - 1);
     if (i > 0 && detail::draw_key<F>(mem, geo, list[i - 1].polygon) > detail::draw_key<F>(mem, geo, p)) {
       list[--w] = list[--i];
       continue;
