@@ -375,7 +375,21 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         [[maybe_unused]] std::uint16_t* dp = F.depth_test ? depth + x0_32 : nullptr;
         std::uint16_t* cp = color + x0_32;
         std::uint32_t n = 0;
-        for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp) {
+        if constexpr (!F.depth_test) {
+          // every pixel is written: no count and no depth in the loop, the
+          // end pointer its only test (fewer live values: on a Cortex-M0+,
+          // fewer of them spilled at every pixel)
+          n = static_cast<std::uint32_t>(x1 - x0 + 1);
+          std::uint16_t* const end = cp + n;
+          do {
+            *cp++ = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
+                                                static_cast<int>(bl >> sb)));
+            r += udr;
+            g += udg;
+            bl += udb;
+          } while (cp != end);
+        }
+        for (auto k = F.depth_test ? static_cast<std::int32_t>(x1 - x0) + 1 : 0; k > 0; --k, ++cp) {
           bool pass = true;
           if constexpr (F.depth_test) {
             const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
