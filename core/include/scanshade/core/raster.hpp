@@ -100,6 +100,22 @@ SCANSHADE_KERNEL std::uint64_t flat_span(const band_target& t, const polygon_rec
   return written;
 }
 
+// A run of Gouraud pixels with no depth test, from cp up to end: a function
+// of its own taking its values as arguments, so that on a Cortex-M0+ they
+// stay in registers (in the row loop's closure they were reloaded and
+// spilled at every pixel).
+template <features F>
+[[gnu::noinline]] inline void gouraud_run_565(std::uint16_t* cp, std::uint16_t* const end, std::uint32_t r, std::uint32_t g,
+                                          std::uint32_t b, const std::uint32_t dr, const std::uint32_t dg, const std::uint32_t db) {
+  constexpr int sb = F.span_bits;
+  do {
+    *cp++ = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb), static_cast<int>(b >> sb)));
+    r += dr;
+    g += dg;
+    b += db;
+  } while (cp != end);
+}
+
 template <features F>
 SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, int row, int xa, int xb, std::int64_t z,
                                             std::int64_t dz, const std::int64_t* a_first, const span_steps& steps) {
@@ -380,14 +396,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           // end pointer its only test (fewer live values: on a Cortex-M0+,
           // fewer of them spilled at every pixel)
           n = static_cast<std::uint32_t>(x1 - x0 + 1);
-          std::uint16_t* const end = cp + n;
-          do {
-            *cp++ = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
-                                                static_cast<int>(bl >> sb)));
-            r += udr;
-            g += udg;
-            bl += udb;
-          } while (cp != end);
+          detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
         }
         for (auto k = F.depth_test ? static_cast<std::int32_t>(x1 - x0) + 1 : 0; k > 0; --k, ++cp) {
           bool pass = true;
