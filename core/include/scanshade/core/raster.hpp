@@ -581,9 +581,11 @@ namespace detail {
 // A span's first value and gradient between its two crossings l and r, for
 // the span starting at pixel x0: the convex combination A_l + (A_r - A_l) d / w,
 // exact however narrow the span (its gradient is huge when it covers a single
-// pixel), with one reciprocal inv = 2^(61+e) / w (span_reciprocal, no
-// division, for any span narrower than 2^16 px: every span of a polygon
-// inside the guard band).
+// pixel), with one reciprocal inv = 2^(61+e) / w: on a target without
+// 128-bit integers span_reciprocal (no division; every span of a polygon
+// inside the guard band is narrower than its 2^16 px), elsewhere the
+// compiler's 128-bit division (one divide instruction on x86-64; the same
+// integer either way).
 template <int K, class EW>
 inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t* grad,
                          std::int64_t* first) {
@@ -591,9 +593,13 @@ inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t
   const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;  // Q32 px
   if (w > 0) {
     const int e = bit_width_u64(static_cast<std::uint64_t>(w));
+#if defined(__SIZEOF_INT128__)
+    const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+#else
     const std::int64_t inv = w < (std::int64_t{1} << 48)
                                  ? static_cast<std::int64_t>(span_reciprocal(static_cast<std::uint64_t>(w)))
                                  : mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+#endif
     const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
     for (int k = 0; k < K; ++k) {
       const std::int64_t delta = r.a[k] - l.a[k];
