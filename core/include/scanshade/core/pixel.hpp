@@ -78,14 +78,15 @@ struct quantise_table {
 inline constexpr quantise_table<5> quantise5{};
 inline constexpr quantise_table<6> quantise6{};
 
-// The same codes already shifted into place: packing is three loads and two ors.
+// The same codes already shifted into place: packing is three loads and two
+// ors. One array, r's codes, then g's, then b's (v[256 + g], v[512 + b]).
 struct rgb565_tables {
-  std::uint16_t r[256]{}, g[256]{}, b[256]{};
+  std::uint16_t v[768]{};
   constexpr rgb565_tables() {
     for (std::size_t i = 0; i < 256; ++i) {
-      r[i] = static_cast<std::uint16_t>(quantise5.v[i] << 11);
-      g[i] = static_cast<std::uint16_t>(quantise6.v[i] << 5);
-      b[i] = quantise5.v[i];
+      v[i] = static_cast<std::uint16_t>(quantise5.v[i] << 11);
+      v[256 + i] = static_cast<std::uint16_t>(quantise6.v[i] << 5);
+      v[512 + i] = quantise5.v[i];
     }
   }
 };
@@ -100,9 +101,9 @@ inline constexpr std::int8_t bayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 
 // loads and two ors, which -Os otherwise calls once per pixel (a Cortex-M0+
 // Gouraud frame spent more on the call than on the packing).
 [[gnu::always_inline]] constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
-  return static_cast<std::uint16_t>(detail::rgb565_codes.r[static_cast<std::uint8_t>(r)] |
-                                    detail::rgb565_codes.g[static_cast<std::uint8_t>(g)] |
-                                    detail::rgb565_codes.b[static_cast<std::uint8_t>(b)]);
+  return static_cast<std::uint16_t>(detail::rgb565_codes.v[static_cast<std::uint8_t>(r)] |
+                                    detail::rgb565_codes.v[256 + static_cast<std::uint8_t>(g)] |
+                                    detail::rgb565_codes.v[512 + static_cast<std::uint8_t>(b)]);
 }
 
 constexpr int clamp_u8(int v) { return v < 0 ? 0 : (v > 255 ? 255 : v); }

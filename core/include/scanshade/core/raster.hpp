@@ -108,8 +108,14 @@ template <features F>
 [[gnu::noinline]] inline void gouraud_run_565(std::uint16_t* cp, std::uint16_t* const end, std::uint32_t r, std::uint32_t g,
                                           std::uint32_t b, const std::uint32_t dr, const std::uint32_t dg, const std::uint32_t db) {
   constexpr int sb = F.span_bits;
+  // the three tables are one array (r, then g, then b): with g and b moved up
+  // by their table's start, each channel's value is its index (the lean
+  // kernels' values are inside 0..255 at every pixel of a span)
+  const std::uint16_t* const codes = detail::rgb565_codes.v;
+  g += std::uint32_t{256} << sb;
+  b += std::uint32_t{512} << sb;
   do {
-    *cp++ = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb), static_cast<int>(b >> sb)));
+    *cp++ = target_order<F>(static_cast<std::uint16_t>(codes[r >> sb] | codes[g >> sb] | codes[b >> sb]));
     r += dr;
     g += dg;
     b += db;
