@@ -570,7 +570,7 @@ void compare_span_between(std::mt19937_64& rng, std::uint64_t& taken, std::uint6
   }
   std::int64_t g0[core::max_attributes] = {}, f0[core::max_attributes] = {};
   std::int64_t g1[core::max_attributes] = {}, f1[core::max_attributes] = {};
-  core::detail::span_between<K>(l, r, x0, g0, f0);
+  core::detail::span_between<K, true>(l, r, x0, g0, f0);
   if (!core::detail::span_between_wide<K>(l, r, x0, g1, f1)) {
     ++declined;
     return;

@@ -591,8 +591,10 @@ namespace detail {
 // 128-bit integers span_reciprocal (no division; every span of a polygon
 // inside the guard band is narrower than its 2^16 px), elsewhere the
 // compiler's 128-bit division (one divide instruction on x86-64; the same
-// integer either way).
-template <int K, class EW>
+// integer either way). Reciprocal false: mul_div_round's on every target,
+// for a set whose polygons are triangles that the walk draws only where
+// the planes cannot (rare; span_reciprocal is 500 B of a Cortex-M0+ core).
+template <int K, bool Reciprocal, class EW>
 inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t* grad,
                          std::int64_t* first) {
   const std::int64_t w = r.x - l.x;  // Q32 px, > 0 when a pixel is covered
@@ -600,12 +602,13 @@ inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t
   if (w > 0) {
     const int e = bit_width_u64(static_cast<std::uint64_t>(w));
 #if defined(__SIZEOF_INT128__)
-    const std::int64_t inv = mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
+    constexpr bool by_reciprocal = false;
 #else
-    const std::int64_t inv = w < (std::int64_t{1} << 48)
+    constexpr bool by_reciprocal = Reciprocal;
+#endif
+    const std::int64_t inv = by_reciprocal && w < (std::int64_t{1} << 48)
                                  ? static_cast<std::int64_t>(span_reciprocal(static_cast<std::uint64_t>(w)))
                                  : mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
-#endif
     const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
     for (int k = 0; k < K; ++k) {
       const std::int64_t delta = r.a[k] - l.a[k];
@@ -708,7 +711,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
       // the first pixel's value is the convex combination A_l + (A_r - A_l) d / w,
       // exact however narrow the span (its gradient is huge when it covers a single pixel)
       if (!detail::span_between_wide<K>(left.e, right.e, x0, span_grad, a_first))
-        detail::span_between<K>(left.e, right.e, x0, span_grad, a_first);
+        detail::span_between<K, (polygon_order_of(F) > 3)>(left.e, right.e, x0, span_grad, a_first);
       const span_steps steps = inner_steps<F, K>(span_grad, s.rgb);
       const int r = static_cast<int>(row - t.y0);
       bool fast = false;

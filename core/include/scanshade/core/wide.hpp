@@ -84,9 +84,8 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::i
 SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i32_wide_call(std::int32_t a, std::int32_t b) { return mul_i32_wide(a, b); }
 
 // The unsigned 32 x 32 -> 64 product as one function of its own where
-// wide_mul16, for the set-up and per-span routines that make several (the
-// portable mul_shift_round, div_by, span_reciprocal): inlined, its pieces
-// took 2 KiB of a Cortex-M0+ core.
+// wide_mul16, for a routine that makes several (span_reciprocal: its eight
+// inlined took 0.5 KiB of a Cortex-M0+ core).
 SCANSHADE_WIDE_CALL constexpr std::uint64_t mul_u32_wide_call(std::uint32_t a, std::uint32_t b) { return mul_u32_wide(a, b); }
 
 // a b for 64-bit operands whose values fit 32 bits (a caller's bounds): the
@@ -163,8 +162,9 @@ struct u128 {
 constexpr u128 mul_u64(std::uint64_t a, std::uint64_t b) {
   const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
   const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
-  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = mul_u32_wide(a0, b1), p10 = mul_u32_wide(a1, b0),
-                      p11 = mul_u32_wide(a1, b1);
+  // (an operand below 2^32, as a span's fraction is, skips two of the four pieces)
+  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = b1 != 0 ? mul_u32_wide(a0, b1) : 0u,
+                      p10 = a1 != 0 ? mul_u32_wide(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide(a1, b1) : 0u;
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   return {p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xffffffffu)};
 }
@@ -223,17 +223,10 @@ SCANSHADE_WIDE_INLINE constexpr std::uint32_t join_words(std::uint32_t a, std::u
 constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b, int s) {
   const bool neg = (a < 0) != (b < 0);
   const std::uint64_t ma = detail::magnitude(a), mb = detail::magnitude(b);
-  const auto a0 = static_cast<std::uint32_t>(ma), a1 = static_cast<std::uint32_t>(ma >> 32);
-  const auto b0 = static_cast<std::uint32_t>(mb), b1 = static_cast<std::uint32_t>(mb >> 32);
-  // (an operand below 2^32, as a span's fraction is, skips two of the four products)
-  const std::uint64_t p00 = mul_u32_wide_call(a0, b0), p01 = b1 != 0 ? mul_u32_wide_call(a0, b1) : 0u,
-                      p10 = a1 != 0 ? mul_u32_wide_call(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide_call(a1, b1) : 0u;
-  std::uint32_t w0 = static_cast<std::uint32_t>(p00);
-  std::uint64_t t = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
-  std::uint32_t w1 = static_cast<std::uint32_t>(t);
-  t = (t >> 32) + (p01 >> 32) + (p10 >> 32) + (p11 & 0xffffffffu);
-  std::uint32_t w2 = static_cast<std::uint32_t>(t);
-  std::uint32_t w3 = static_cast<std::uint32_t>((t >> 32) + (p11 >> 32));  // magnitudes below 2^63: below 2^126
+  // (mul_u64's product, the one mul_div_round takes: one copy of the pieces)
+  const detail::u128 p = detail::mul_u64(ma, mb);  // magnitudes below 2^63: below 2^126
+  std::uint32_t w0 = static_cast<std::uint32_t>(p.lo), w1 = static_cast<std::uint32_t>(p.lo >> 32);
+  std::uint32_t w2 = static_cast<std::uint32_t>(p.hi), w3 = static_cast<std::uint32_t>(p.hi >> 32);
   const int u = s > 0 ? s - 1 : 0;  // 0..126
   if ((u & 64) != 0) { w0 = w2; w1 = w3; w2 = 0; w3 = 0; }
   if ((u & 32) != 0) { w0 = w1; w1 = w2; w2 = w3; w3 = 0; }
@@ -331,8 +324,8 @@ constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std::uint64_t b) {
   const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
   const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
-  const std::uint64_t p00 = mul_u32_wide_call(a0, b0), p01 = mul_u32_wide_call(a0, b1), p10 = mul_u32_wide_call(a1, b0),
-                      p11 = mul_u32_wide_call(a1, b1);
+  const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = mul_u32_wide(a0, b1), p10 = mul_u32_wide(a1, b0),
+                      p11 = mul_u32_wide(a1, b1);
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
 }
