@@ -79,14 +79,16 @@ inline constexpr quantise_table<5> quantise5{};
 inline constexpr quantise_table<6> quantise6{};
 
 // The same codes already shifted into place: packing is three loads and two
-// ors. One array, r's codes, then g's, then b's (v[256 + g], v[512 + b]).
+// ors. One array, r's codes, then g's from rgb565_g_codes, then b's from
+// rgb565_b_codes.
+inline constexpr std::size_t rgb565_g_codes = 256, rgb565_b_codes = 512;
 struct rgb565_tables {
   std::uint16_t v[768]{};
   constexpr rgb565_tables() {
     for (std::size_t i = 0; i < 256; ++i) {
       v[i] = static_cast<std::uint16_t>(quantise5.v[i] << 11);
-      v[256 + i] = static_cast<std::uint16_t>(quantise6.v[i] << 5);
-      v[512 + i] = quantise5.v[i];
+      v[rgb565_g_codes + i] = static_cast<std::uint16_t>(quantise6.v[i] << 5);
+      v[rgb565_b_codes + i] = quantise5.v[i];
     }
   }
 };
@@ -102,8 +104,8 @@ inline constexpr std::int8_t bayer4[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 
 // Gouraud frame spent more on the call than on the packing).
 [[gnu::always_inline]] constexpr std::uint16_t pack_rgb565(int r, int g, int b) {
   return static_cast<std::uint16_t>(detail::rgb565_codes.v[static_cast<std::uint8_t>(r)] |
-                                    detail::rgb565_codes.v[256 + static_cast<std::uint8_t>(g)] |
-                                    detail::rgb565_codes.v[512 + static_cast<std::uint8_t>(b)]);
+                                    detail::rgb565_codes.v[detail::rgb565_g_codes + static_cast<std::uint8_t>(g)] |
+                                    detail::rgb565_codes.v[detail::rgb565_b_codes + static_cast<std::uint8_t>(b)]);
 }
 
 constexpr int clamp_u8(int v) { return v < 0 ? 0 : (v > 255 ? 255 : v); }

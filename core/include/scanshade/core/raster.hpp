@@ -112,8 +112,8 @@ template <features F>
   // by their table's start, each channel's value is its index (the lean
   // kernels' values are inside 0..255 at every pixel of a span)
   const std::uint16_t* const codes = detail::rgb565_codes.v;
-  g += std::uint32_t{256} << sb;
-  b += std::uint32_t{512} << sb;
+  g += std::uint32_t{detail::rgb565_g_codes} << sb;
+  b += std::uint32_t{detail::rgb565_b_codes} << sb;
   do {
     *cp++ = target_order<F>(static_cast<std::uint16_t>(codes[r >> sb] | codes[g >> sb] | codes[b >> sb]));
     r += dr;
@@ -403,24 +403,20 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           // fewer of them spilled at every pixel)
           n = static_cast<std::uint32_t>(x1 - x0 + 1);
           detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
-        }
-        for (auto k = F.depth_test ? static_cast<std::int32_t>(x1 - x0) + 1 : 0; k > 0; --k, ++cp) {
-          bool pass = true;
-          if constexpr (F.depth_test) {
+        } else {
+          for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp, ++dp) {
             const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-            pass = z16 < *dp;
-            if (pass) *dp = z16;
-            ++dp;
+            if (z16 < *dp) {
+              *dp = z16;
+              *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
+                                                static_cast<int>(bl >> sb)));
+              ++n;
+            }
+            zu += udz;
+            r += udr;
+            g += udg;
+            bl += udb;
           }
-          if (pass) {
-            *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
-                                              static_cast<int>(bl >> sb)));
-            ++n;
-          }
-          zu += udz;
-          r += udr;
-          g += udg;
-          bl += udb;
         }
         written += n;
       } else {

@@ -345,5 +345,4 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t div_by(std::int64_t n, const divisor_
   }
 }
 
-
 }  // namespace scanshade
