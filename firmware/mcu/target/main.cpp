@@ -45,7 +45,7 @@ constexpr core::scene_limits limits = [] {
 }();
 static_assert(F.format == core::pixel_format::rgb565, "flush takes host-order RGB565");
 
-core::frame_work<limits, F.format, 1, core::setup_bytes<F>, core::vertex_bytes<F>, F.depth_test> work;  // pool slots, vertices and depth band as F needs
+core::frame_work_of<limits, F> work;  // pool slots, vertices, records and depth band as F needs
 
 // The animation frames this image renders (the emulator compares both with the host).
 constexpr std::uint64_t frames[] = {0, SCANSHADE_MCU_LATER_FRAME};

@@ -140,13 +140,22 @@ static_assert(sizeof(polygon_ref) == 12, "a polygon in three words");
 struct object_frame;  // per object, per frame: its pose and its vertices (vertex.hpp)
 
 // A polygon in the active list: crossing the band being drawn, set up in
-// pool slot `slot` of frame_memory::setups, with its record.
+// pool slot `slot` of frame_memory::setups (and, where its set keeps
+// records, with its record in frame_memory::slot_records[slot]).
 struct active_polygon {
-  polygon_record record;
   std::uint32_t polygon;    // index into frame_memory::refs
   std::uint32_t slot;       // index into frame_memory::setups
   std::uint32_t last_band;  // the band of its last row: retired before the band below
 };
+
+// Whether set f keeps each active polygon's record beside its set-up, for
+// kernels that read it at every band (a flat face's intensity, lit when the
+// record is derived; Phong's material, back face and object; whatever
+// corners a clipped or screen polygon has). A set of compact vertices
+// without flat shading keeps none: its triangle kernels read only the
+// set-up, and the rare polygon walked from its corners derives its record
+// again (record_of: a few loads, no lighting), 48 bytes less a pool slot.
+constexpr bool keeps_records(const features& f) { return !compact_vertices(f) || f.flat; }
 
 struct frame_memory {
   void* vertices;                      // every object's vertices, object after object:
@@ -164,6 +173,8 @@ struct frame_memory {
                                        // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
   std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
   active_polygon* active;              // the active list, in draw order
+  polygon_record* slot_records;        // per pool slot, the record of the polygon set up there
+                                       // (null: memory for sets that keep none, keeps_records)
   std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
   std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table),
                                        // or null and bin_entries16 below

@@ -133,13 +133,14 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
 // (arrays of the element types would not be: vec3_q30's member initialisers
 // give screen_vertex and transformed_vertex non-trivial constructors). The
 // elements are implicit-lifetime types, which the byte arrays create.
-// SetupBytes, VertexBytes, Depth: setup_bytes<F>, vertex_bytes<F> and
-// F.depth_test of the feature set that draws (the pool's slots, the
-// transformed vertices, whether the band has depth values); the defaults
-// serve every set.
+// SetupBytes, VertexBytes, Depth, Records: setup_bytes<F>, vertex_bytes<F>,
+// F.depth_test and keeps_records(F) of the feature set that draws (the
+// pool's slots, the transformed vertices, whether the band has depth values,
+// whether the pool keeps records); the defaults serve every set, and
+// frame_work_of<L, F> is the memory of exactly set F.
 template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1,
           std::uint32_t SetupBytes = sizeof(polygon_setup), std::uint32_t VertexBytes = sizeof(transformed_vertex),
-          bool Depth = true>
+          bool Depth = true, bool Records = true>
 struct frame_work {
   static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
   static constexpr frame_capacity cap = capacity(L);
@@ -152,6 +153,7 @@ struct frame_work {
   alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
   alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
+  alignas(polygon_record) unsigned char slot_records[sizeof(polygon_record) * (Records ? cap.setups : 1)];
   std::uint32_t free_slots[cap.setups];
   // (16-bit bins where every polygon index fits: frame_memory::bin_entries16)
   static constexpr bool narrow_bins = cap.bin_entries <= (std::uint32_t{1} << 16);
@@ -168,13 +170,16 @@ struct frame_work {
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
             reinterpret_cast<polygon_ref*>(refs), cap.refs,
             reinterpret_cast<object_frame*>(objects), cap.objects,
-            setups, cap.setups, reinterpret_cast<active_polygon*>(active), free_slots,
+            setups, cap.setups, reinterpret_cast<active_polygon*>(active),
+            Records ? reinterpret_cast<polygon_record*>(slot_records) : nullptr, free_slots,
             bins32, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
     if constexpr (narrow_bins) m.bin_entries16 = bin_entries;
     return m;
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };
+template <scene_limits L, features F, std::uint32_t ColorBuffers = 1>
+using frame_work_of = frame_work<L, F.format, ColorBuffers, setup_bytes<F>, vertex_bytes<F>, F.depth_test, keeps_records(F)>;
 
 // Renders animation frame `frame`: build_frame (vertex stage, bins),
 // then each band top to bottom into `buffer`, calling flush(const

@@ -537,7 +537,8 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
   const std::uint32_t slot_bytes = mem.setup_bytes != 0 ? mem.setup_bytes : static_cast<std::uint32_t>(sizeof(polygon_setup));
-  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || slot_bytes < setup_bytes<F>) {
+  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || slot_bytes < setup_bytes<F> ||
+      (keeps_records(F) && mem.slot_records == nullptr)) {
     // cannot bin or set up: keep nothing rather than write past the caller's memory
     stats.dropped += geo.polygon_count;
     geo.polygon_count = 0;
@@ -581,14 +582,21 @@ namespace detail {
 template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
                                       std::uint32_t n, frame_stats& stats, corner_buffer<F>& buf) {
+  polygon_record derived{};  // (a set that keeps no records: the record of a polygon walked from its corners)
   for (std::uint32_t e = 0; e < n; ++e) {
-    const polygon_record& pr = list[e].record;
     polygon_setup_of<F>& ps = setup_slot<F>(mem, list[e].slot);
     // the triangle kernels step what set-up stored; the polygon walkers read corners
+    const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
+    const polygon_record* pr = &derived;
+    if constexpr (keeps_records(F)) {
+      pr = &mem.slot_records[list[e].slot];
+    } else {
+      // (no kernel of the set but these reads the record: keeps_records)
+      if (walked || ps.k == kernel::triangle) derived = record_of<F>(*ctx.sc, mem, mem.refs[list[e].polygon]);
+    }
     polygon_corners corners{};
-    if (!compact_vertices(F) || ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave)
-      corners = corners_for<F>(pr, mem, buf);
-    const std::uint64_t covered = draw_polygon<F>(ctx, pr, ps, corners);
+    if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
+    const std::uint64_t covered = draw_polygon<F>(ctx, *pr, ps, corners);
     polygon_ref& ref = mem.refs[list[e].polygon];
     if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
@@ -620,11 +628,12 @@ template <features F>
       n = 0;
     }
     active_polygon& a = mem.active[n];
-    a.record = record_of<F>(sc, mem, mem.refs[i]);
     a.polygon = i;
     a.slot = n;
     a.last_band = static_cast<std::uint32_t>(b1);
-    setup_polygon<F>(setup_slot<F>(mem, n), a.record, sc, corners_for<F>(a.record, mem, buf));
+    const polygon_record rec = record_of<F>(sc, mem, mem.refs[i]);
+    setup_polygon<F>(setup_slot<F>(mem, n), rec, sc, corners_for<F>(rec, mem, buf));
+    if constexpr (keeps_records(F)) mem.slot_records[n] = rec;
     ++n;
     ++total;
   });
@@ -702,11 +711,12 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     std::int64_t b0, b1;
     detail::band_range(mem.refs[p], geo, sc.out.height, b0, b1);
     active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
-    a.record = record_of<F>(sc, mem, mem.refs[p]);
     a.polygon = p;
     a.slot = slot;
     a.last_band = static_cast<std::uint32_t>(b1);
-    setup_polygon<F>(setup_slot<F>(mem, slot), a.record, sc, corners_for<F>(a.record, mem, buf));
+    const polygon_record rec = record_of<F>(sc, mem, mem.refs[p]);
+    setup_polygon<F>(setup_slot<F>(mem, slot), rec, sc, corners_for<F>(rec, mem, buf));
+    if constexpr (keeps_records(F)) mem.slot_records[slot] = rec;
     --j;
   }
   geo.active_count = kept + fresh;

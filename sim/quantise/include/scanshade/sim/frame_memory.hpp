@@ -26,6 +26,7 @@ class host_frame_memory {
         objects_(cap_.objects),
         setups_(cap_.setups),
         active_(cap_.setups),
+        slot_records_(cap_.setups),
         free_slots_(cap_.setups),
         bin_entries_(cap_.bin_entries),
         bin_starts_(cap_.bands + 1),
@@ -33,7 +34,7 @@ class host_frame_memory {
     const std::uint32_t count = color_buffers == 2 ? 2 : 1;
     for (std::uint32_t i = 0; i < count; ++i) color_[i].resize((std::size_t{cap_.band_pixels} * core::pixel_bytes(format) + 1) / 2);
     mem_ = {vertices_.data(), cap_.vertices, screen_vertices_.data(), cap_.screen_vertices, polygons_.data(), cap_.polygons,
-            refs_.data(), cap_.refs, objects_.data(), cap_.objects, setups_.data(), cap_.setups, active_.data(), free_slots_.data(), bin_entries_.data(), cap_.bin_entries,
+            refs_.data(), cap_.refs, objects_.data(), cap_.objects, setups_.data(), cap_.setups, active_.data(), slot_records_.data(), free_slots_.data(), bin_entries_.data(), cap_.bin_entries,
             bin_starts_.data(), cap_.bands};
     buffer_ = {{color_[0].data(), color_[count - 1].data()}, count, depth_.data(), cap_.band_lines, limits.width};
   }
@@ -54,6 +55,7 @@ class host_frame_memory {
   std::vector<core::object_frame> objects_;
   std::vector<core::polygon_setup> setups_;
   std::vector<core::active_polygon> active_;
+  std::vector<core::polygon_record> slot_records_;
   std::vector<std::uint32_t> free_slots_, bin_entries_, bin_starts_;
   std::vector<std::uint16_t> depth_, color_[2];
   core::frame_memory mem_{};
