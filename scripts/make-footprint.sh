@@ -155,10 +155,11 @@ with open(out + ".tmp", "w") as f:
     held = {"vertices": "transformed vertices, one per mesh vertex (`transformed_vertex_of<F>`)",
             "screen_vertices": "corners of polygons with corners of their own (clipped, Gouraud back faces, screen polygons)",
             "polygons": "records of those polygons",
-            "refs": "every polygon emitted, 12 bytes (`polygon_ref`)",
+            "refs": "every polygon emitted, 8 bytes (`narrow_ref`: `F.wide_indices` false) or 12 (`polygon_ref`)",
             "objects": "per object: its pose and first vertex",
             "setups": "the active pool: set-ups of the polygons crossing the band (`polygon_setup_of<F>`)",
-            "active": "the active list: a record per pool slot",
+            "active": "the active list: polygon, slot and last band per pool slot",
+            "slot_records": "the records of the polygons set up in the pool, where the set keeps them (`keeps_records`)",
             "free_slots": "pool slots retired", "bin_entries": "each polygon once, under its first band",
             "bin_starts": "where each band's bin starts", "depth": "the depth band (16 bits a pixel)",
             "color": "the colour band (RGB565)"}

@@ -48,7 +48,7 @@ frame_result render(const sim::quantised_scene& q, frame_buffers& b, std::uint64
   frame_result r;
   core::frame_geometry geo = core::build_frame<F>(s, frame, b.mem, 0, r.stats);
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-    r.most_vertices = std::max(r.most_vertices, core::record_of<F>(s, b.mem, b.mem.refs[i]).count);
+    r.most_vertices = std::max(r.most_vertices, core::record_of<F>(s, b.mem, i).count);
   const core::band_target t{b.color.data(), b.depth.data(), s.out.width, s.out.width, 0, s.out.height};
   core::render_band<F>(s, b.mem, geo, 0, t, r.stats);
   return r;

@@ -132,6 +132,80 @@ TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
   EXPECT_EQ(checked, 12);
 }
 
+// Narrow refs (frame.hpp, narrow_ref: 8 bytes against 12), which a set
+// without wide indices keeps (features::wide_indices: at most 2^16 polygons
+// and 256 objects): on every scene, banded and whole, the frames are the
+// facade's (12-byte refs), and so is every polygon's record.
+constexpr core::features f_narrow = [] {
+  core::features f = f_host;
+  f.wide_indices = false;
+  return f;
+}();
+constinit core::frame_work<big, f_narrow.format, 1, sizeof(core::polygon_setup), sizeof(core::transformed_vertex), true, true,
+                           false>
+    work_narrow;
+constinit core::frame_work<big_frame, f_narrow.format, 1, sizeof(core::polygon_setup), sizeof(core::transformed_vertex), true,
+                           true, false>
+    work_narrow_frame;
+
+TEST(FrameDriver, NarrowRefsDrawTheSameFramesAndRecords) {
+  static_assert(sizeof(work_narrow.refs) * 3 == sizeof(work_be2.refs) * 2);
+  static_assert(std::is_same_v<core::frame_work_of<big, f_narrow>, decltype(work_narrow)>);
+  std::uint32_t compared = 0;
+  for (const std::string& file : scene_files()) {
+    SCOPED_TRACE(file);
+    const sim::scene_desc d = sim::load_scene(file);
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    for (const int lines : {16, 0}) {
+      sim::host_frame_memory wide(core::limits_of(sc, static_cast<std::uint32_t>(lines)), f_host.format);
+      for (std::uint64_t frame : {0u, 7u}) {
+        core::frame_stats st{};
+        const std::vector<std::uint16_t> px = lines == 16 ? driver_frame<f_narrow>(sc, frame, work_narrow, st)
+                                                          : driver_frame<f_narrow>(sc, frame, work_narrow_frame, st);
+        EXPECT_EQ(st.dropped, 0u);
+        EXPECT_EQ(px, facade_frame(d, frame, lines)) << "frame " << frame;
+        core::frame_memory narrow = lines == 16 ? work_narrow.memory() : work_narrow_frame.memory();
+        ASSERT_EQ(narrow.refs, nullptr);
+        core::frame_stats sw{}, sn{};
+        const core::frame_geometry gw =
+            core::build_frame<f_host>(sc, frame, wide.memory(), static_cast<std::uint32_t>(lines), sw);
+        const core::frame_geometry gn = core::build_frame<f_narrow>(sc, frame, narrow, static_cast<std::uint32_t>(lines), sn);
+        ASSERT_EQ(gw.polygon_count, gn.polygon_count);
+        for (std::uint32_t i = 0; i < gw.polygon_count; ++i) {
+          const core::polygon_record rw = core::record_of<f_host>(sc, wide.memory(), i);
+          const core::polygon_record rn = core::record_of<f_narrow>(sc, narrow, i);
+          EXPECT_EQ(rw.row_min, rn.row_min) << i;
+          EXPECT_EQ(rw.row_max, rn.row_max) << i;
+          EXPECT_EQ(rw.object, rn.object) << i;
+          EXPECT_EQ(rw.face, rn.face) << i;
+          EXPECT_EQ(rw.corners, rn.corners) << i;
+          EXPECT_EQ(rw.back_face, rn.back_face) << i;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000u);  // (4,016 polygons on the project's scenes)
+}
+
+// A set without wide indices in memory that keeps only wide refs draws
+// nothing and counts every polygon it would have emitted as dropped (no
+// index is cut to 16 bits).
+TEST(FrameDriver, NarrowRefsNeedTheirMemory) {
+  const sim::scene_desc d = sim::load_scene(std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/bench-sphere-gouraud.toml");
+  const sim::quantised_scene q(d);
+  core::frame_memory mem = work_be2.memory(), narrow = work_narrow.memory();
+  ASSERT_EQ(mem.narrow_refs, nullptr);
+  core::frame_stats st{}, fits{};
+  const core::frame_geometry geo = core::build_frame<f_narrow>(q.scene(), 0, mem, 16, st);
+  core::build_frame<f_narrow>(q.scene(), 0, narrow, 16, fits);
+  EXPECT_EQ(geo.polygon_count, 0u);
+  EXPECT_EQ(st.polygons_emitted, 0u);
+  EXPECT_GT(fits.polygons_emitted, 0u);
+  EXPECT_EQ(st.dropped, fits.polygons_emitted);
+}
+
 // The active pool smaller than the polygons crossing a band: the band is
 // drawn in several passes over the pool (its depth band kept between them),
 // and the frames are those of a pool that holds every polygon, pixel for
@@ -276,7 +350,7 @@ TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
     EXPECT_EQ(st.clipped, 0u);
     EXPECT_EQ(px, facade_frame(d, frame, 16));
     for (std::uint32_t i = 0; i < st.polygons_emitted; ++i) {
-      const core::polygon_record r = core::record_of<f_host>(sc, work.memory(), work.memory().refs[i]);
+      const core::polygon_record r = core::record_of<f_host>(sc, work.memory(), i);
       backs += r.back_face;
       own += r.corners == nullptr;
       EXPECT_EQ(r.corners == nullptr, r.back_face && r.mode == core::shading::gouraud) << "polygon " << i;

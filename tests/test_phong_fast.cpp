@@ -51,7 +51,7 @@ path_counts count_paths(const scene_desc& d, double tol) {
   // that reaches the frame's rows is set up as that band would
   path_counts c;
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    const core::polygon_record r = core::record_of<core::generic_rgb888>(sc, mem, mem.refs[i]);
+    const core::polygon_record r = core::record_of<core::generic_rgb888>(sc, mem, i);
     if (r.row_max < 0 || r.row_min >= sc.out.height) continue;
     core::setup_polygon<core::generic_rgb888>(setups[0], r, sc, core::corners_of(r, mem.screen_vertices, core::vertices_of<core::generic_rgb888>(mem)));
     if (setups[0].k == core::kernel::triangle_phong_fast) {

@@ -85,7 +85,8 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
     << "  f.color = " << b(f.color) << ";\n  f.depth_test = " << b(f.depth_test) << ";\n  f.dither = " << b(f.dither) << ";\n"
     << "  f.screen_polygons = " << b(f.screen_polygons) << ";\n  f.two_sided = " << b(f.two_sided) << ";\n"
     << "  f.non_uniform_scale = " << b(f.non_uniform_scale) << ";\n  f.clipping = " << b(f.clipping) << ";\n"
-    << "  f.polygon_vertices = " << f.polygon_vertices << ";\n  f.fast_phong = " << b(f.fast_phong) << ";\n  f.format = " << format_name(f.format) << ";\n"
+    << "  f.polygon_vertices = " << f.polygon_vertices << ";\n  f.fast_phong = " << b(f.fast_phong) << ";\n"
+    << "  f.wide_indices = " << b(f.wide_indices) << ";\n  f.format = " << format_name(f.format) << ";\n"
     << "  f.span_bits = " << f.span_bits << ";\n  f.renormalise_newton = " << f.renormalise_newton << ";\n  return f;\n}();\n\n";
 
   // The frame memory: the scene's limits, which core::capacity turns into

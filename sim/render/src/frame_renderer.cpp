@@ -45,7 +45,7 @@ struct frame_renderer::impl {
     static_assert(!core::compact_vertices(F), "last_geometry hands out full transformed vertices");
     records.clear();
     const core::frame_memory& m = frame.memory();
-    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) records.push_back(core::record_of<F>(q.scene(), m, m.refs[i]));
+    for (std::uint32_t i = 0; i < geo.polygon_count; ++i) records.push_back(core::record_of<F>(q.scene(), m, i));
   }
 };
 

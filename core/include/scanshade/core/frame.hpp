@@ -137,6 +137,19 @@ struct polygon_ref {
 };
 static_assert(sizeof(polygon_ref) == 12, "a polygon in three words");
 
+// A polygon_ref of a set without wide indices (a scene of at most 2^16
+// polygons and 256 objects, features::wide_indices): 8 bytes, the same
+// members narrower.
+struct narrow_ref {
+  std::uint16_t index;
+  std::uint8_t object;
+  std::uint8_t flags;             // polygon_ref's
+  std::int16_t row_min, row_max;
+};
+static_assert(sizeof(narrow_ref) == 8, "a polygon in two words");
+template <features F>
+using polygon_ref_of = std::conditional_t<F.wide_indices, polygon_ref, narrow_ref>;
+
 struct object_frame;  // per object, per frame: its pose and its vertices (vertex.hpp)
 
 // A polygon in the active list: crossing the band being drawn, set up in
@@ -191,7 +204,17 @@ struct frame_memory {
   // the bins as 16-bit indices, where bin_entry_capacity is at most 2^16
   // (frame_work for a scene of at most that many polygons: half the memory)
   std::uint16_t* bin_entries16 = nullptr;
+  // the refs of a set without wide indices (refs_of; frame_work_of keeps
+  // only these, host memory both)
+  narrow_ref* narrow_refs = nullptr;
 };
+
+// The refs as set F keeps them.
+template <features F>
+inline polygon_ref_of<F>* refs_of(const frame_memory& m) {
+  if constexpr (F.wide_indices) return m.refs;
+  else return m.narrow_refs;
+}
 
 // Entry k of the bins, in whichever width the memory keeps them.
 inline std::uint32_t bin_entry(const frame_memory& m, std::uint32_t k) {

@@ -75,7 +75,7 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
 // needs clipping is only emitted where max_polygon_vertices more still fit
 // (with no face that may clip, only two-sided objects' faces and the screen
 // polygons have corners of their own, and a record; every other polygon is
-// 12 bytes, a polygon_ref); each
+// 12 bytes, a polygon_ref, or 8, a narrow_ref); each
 // polygon is binned once, under the band of its first row; the pool holds
 // active_polygons set-ups (every polygon's when 0).
 constexpr frame_capacity capacity(const scene_limits& l) {
@@ -133,14 +133,15 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
 // (arrays of the element types would not be: vec3_q30's member initialisers
 // give screen_vertex and transformed_vertex non-trivial constructors). The
 // elements are implicit-lifetime types, which the byte arrays create.
-// SetupBytes, VertexBytes, Depth, Records: setup_bytes<F>, vertex_bytes<F>,
-// F.depth_test and keeps_records(F) of the feature set that draws (the
-// pool's slots, the transformed vertices, whether the band has depth values,
-// whether the pool keeps records); the defaults serve every set, and
+// SetupBytes, VertexBytes, Depth, Records, WideRefs: setup_bytes<F>,
+// vertex_bytes<F>, F.depth_test, keeps_records(F) and F.wide_indices of the
+// feature set that draws (the pool's slots, the transformed vertices,
+// whether the band has depth values, whether the pool keeps records, the
+// refs' width); the defaults serve every set with wide indices, and
 // frame_work_of<L, F> is the memory of exactly set F.
 template <scene_limits L, pixel_format Fmt = pixel_format::rgb565_be, std::uint32_t ColorBuffers = 1,
           std::uint32_t SetupBytes = sizeof(polygon_setup), std::uint32_t VertexBytes = sizeof(transformed_vertex),
-          bool Depth = true, bool Records = true>
+          bool Depth = true, bool Records = true, bool WideRefs = true>
 struct frame_work {
   static_assert(ColorBuffers == 1 || ColorBuffers == 2, "one colour buffer, or two that alternate");
   static constexpr frame_capacity cap = capacity(L);
@@ -149,7 +150,9 @@ struct frame_work {
   alignas(transformed_vertex) unsigned char vertices[VertexBytes * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
-  alignas(polygon_ref) unsigned char refs[sizeof(polygon_ref) * cap.refs];
+  static_assert(WideRefs || (cap.refs <= (std::uint32_t{1} << 16) && cap.objects <= 256),
+                "narrow refs (features::wide_indices false) hold at most 2^16 polygons and 256 objects");
+  alignas(polygon_ref) unsigned char refs[(WideRefs ? sizeof(polygon_ref) : sizeof(narrow_ref)) * cap.refs];
   alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
   alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
@@ -168,18 +171,20 @@ struct frame_work {
     frame_memory m{vertices, cap.vertices,
             reinterpret_cast<screen_vertex*>(screen_vertices), cap.screen_vertices,
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
-            reinterpret_cast<polygon_ref*>(refs), cap.refs,
+            WideRefs ? reinterpret_cast<polygon_ref*>(refs) : nullptr, cap.refs,
             reinterpret_cast<object_frame*>(objects), cap.objects,
             setups, cap.setups, reinterpret_cast<active_polygon*>(active),
             Records ? reinterpret_cast<polygon_record*>(slot_records) : nullptr, free_slots,
             bins32, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
     if constexpr (narrow_bins) m.bin_entries16 = bin_entries;
+    if constexpr (!WideRefs) m.narrow_refs = reinterpret_cast<narrow_ref*>(refs);
     return m;
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }
 };
 template <scene_limits L, features F, std::uint32_t ColorBuffers = 1>
-using frame_work_of = frame_work<L, F.format, ColorBuffers, setup_bytes<F>, vertex_bytes<F>, F.depth_test, keeps_records(F)>;
+using frame_work_of =
+    frame_work<L, F.format, ColorBuffers, setup_bytes<F>, vertex_bytes<F>, F.depth_test, keeps_records(F), F.wide_indices>;
 
 // Renders animation frame `frame`: build_frame (vertex stage, bins),
 // then each band top to bottom into `buffer`, calling flush(const

@@ -35,33 +35,37 @@ constexpr std::int16_t clamp_row(std::int32_t row, std::int32_t height) {
   return static_cast<std::int16_t>(row < -1 ? -1 : row > height ? height : row);
 }
 
+template <features F>
 struct emitter {
   frame_memory* mem;
   frame_geometry* geo;
   frame_stats* stats;
   std::int32_t height;
   std::uint32_t vertex_count = 0;  // transformed vertices of the objects emitted so far
+  // refs this set can keep: none in memory without refs of its width (refs_of)
+  std::uint32_t ref_capacity = refs_of<F>(*mem) != nullptr ? mem->ref_capacity : 0;
 
   // room for a polygon with n corners of its own and its record
   screen_vertex* reserve(std::uint32_t n) {
     if (geo->screen_vertex_count + n > mem->screen_vertex_capacity || geo->record_count >= mem->polygon_capacity ||
-        geo->polygon_count >= mem->ref_capacity)
+        geo->polygon_count >= ref_capacity)
       return nullptr;
     return mem->screen_vertices + geo->screen_vertex_count;
   }
   // room for a polygon whose corners are transformed vertices (no copy, no record)
-  bool ref_room() const { return geo->polygon_count < mem->ref_capacity; }
+  bool ref_room() const { return geo->polygon_count < ref_capacity; }
   // The record the next commit keeps, filled in place (valid once reserve
   // has succeeded): a record built elsewhere and copied in costs more than
   // the rest of a small polygon's emission.
   polygon_record& slot() { return mem->polygons[geo->record_count]; }
   SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags, std::int32_t row_min,
                              std::int32_t row_max) {
-    polygon_ref& r = mem->refs[geo->polygon_count++];
-    r.index = index;
-    r.object = static_cast<std::uint16_t>(object);
+    auto& r = refs_of<F>(*mem)[geo->polygon_count++];
+    using ref = std::remove_reference_t<decltype(r)>;
+    r.index = static_cast<decltype(ref::index)>(index);  // (narrow: fewer than 2^16 polygons, 256 objects)
+    r.object = static_cast<decltype(ref::object)>(object);
     r.flags = flags;
-    r.unused = 0;
+    if constexpr (F.wide_indices) r.unused = 0;
     r.row_min = clamp_row(row_min, height);
     r.row_max = clamp_row(row_max, height);
     if (flags & polygon_ref::back_face) ++geo->back_faces;
@@ -114,7 +118,8 @@ inline rgb_q16 face_flat(const scene& sc, const object& ob, const object_pose& p
 // face's intensity lit now, the same integers the vertex stage would have
 // stored).
 template <features F>
-inline polygon_record record_of(const scene& sc, const frame_memory& mem, const polygon_ref& ref) {
+inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::uint32_t k) {
+  const polygon_ref_of<F>& ref = refs_of<F>(mem)[k];
   if (ref.flags & polygon_ref::own) {
     polygon_record r = mem.polygons[ref.index];
     r.drawn = (ref.flags & polygon_ref::drawn) != 0;
@@ -146,7 +151,7 @@ inline polygon_record record_of(const scene& sc, const frame_memory& mem, const 
 namespace detail {
 
 template <features F>
-inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, frame_memory& mem, emitter& em) {
+inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, frame_memory& mem, emitter<F>& em) {
   const object& ob = sc.objects[oi];
   const mesh& me = sc.meshes[ob.mesh];
   const material& mat = sc.materials[ob.material];
@@ -377,7 +382,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
 }
 
 template <features F>
-inline void emit_screen_polygons(const scene& sc, emitter& em) {
+inline void emit_screen_polygons(const scene& sc, emitter<F>& em) {
   const std::int64_t origin[3] = {0, 0, 0};  // screen polygons: lights see the surface at the eye-space origin
   for (std::uint32_t pi = 0; pi < sc.polygon_count; ++pi) {
     const screen_polygon& sp = sc.polygons[pi];
@@ -472,9 +477,11 @@ constexpr std::uint32_t band_of_row(std::uint32_t row, std::uint32_t m, std::uin
 
 namespace detail {
 
-// The bands polygon r touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
-inline void band_range(const polygon_ref& r, const frame_geometry& geo, std::int32_t height, std::int64_t& b0,
-                       std::int64_t& b1) {
+// The bands polygon k touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
+template <features F>
+inline void band_range(const frame_memory& mem, std::uint32_t k, const frame_geometry& geo, std::int32_t height,
+                       std::int64_t& b0, std::int64_t& b1) {
+  const polygon_ref_of<F>& r = refs_of<F>(mem)[k];
   auto band_of = [&geo](std::int64_t row) {
     return static_cast<std::int64_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
   };
@@ -497,13 +504,13 @@ inline void in_draw_order(const frame_memory& mem, const frame_geometry& geo, Vi
     return;
   }
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-    if (!(mem.refs[i].flags & polygon_ref::back_face)) visit(i);
+    if (!(refs_of<F>(mem)[i].flags & polygon_ref::back_face)) visit(i);
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i)
-    if (mem.refs[i].flags & polygon_ref::back_face) visit(i);
+    if (refs_of<F>(mem)[i].flags & polygon_ref::back_face) visit(i);
 }
 template <features F>
 constexpr std::uint32_t draw_key(const frame_memory& mem, const frame_geometry& geo, std::uint32_t i) {
-  return F.two_sided && (mem.refs[i].flags & polygon_ref::back_face) ? geo.polygon_count + i : i;
+  return F.two_sided && (refs_of<F>(mem)[i].flags & polygon_ref::back_face) ? geo.polygon_count + i : i;
 }
 
 }  // namespace detail
@@ -520,7 +527,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   geo.band_lines = band_lines == 0 || band_lines > height ? height : band_lines;
   geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
   band_reciprocal(geo.band_lines, geo.band_m, geo.band_shift);
-  detail::emitter em{&mem, &geo, &stats, sc.out.height};
+  detail::emitter<F> em{&mem, &geo, &stats, sc.out.height};
   const std::uint32_t vertex_slot = mem.vertex_bytes != 0 ? mem.vertex_bytes : static_cast<std::uint32_t>(sizeof(transformed_vertex));
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
     if (vertex_slot >= vertex_bytes<F>) {
@@ -554,7 +561,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     // one band: the polygons that reach the frame's rows, in order
     std::uint32_t k = 0;
     detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
-      const polygon_ref& r = mem.refs[i];
+      const polygon_ref_of<F>& r = refs_of<F>(mem)[i];
       if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) set_bin_entry(mem, k++, i);
     });
     starts[1] = k;
@@ -563,13 +570,13 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // counting sort of the polygons that reach the frame's rows by their first band
   for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
     std::int64_t b0, b1;
-    detail::band_range(mem.refs[i], geo, h, b0, b1);
+    detail::band_range<F>(mem, i, geo, h, b0, b1);
     if (b0 <= b1) ++starts[b0 + 1];
   }
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
     std::int64_t b0, b1;
-    detail::band_range(mem.refs[i], geo, h, b0, b1);
+    detail::band_range<F>(mem, i, geo, h, b0, b1);
     if (b0 <= b1) set_bin_entry(mem, starts[b0]++, i);
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
@@ -592,12 +599,12 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
       pr = &mem.slot_records[list[e].slot];
     } else {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (walked || ps.k == kernel::triangle) derived = record_of<F>(*ctx.sc, mem, mem.refs[list[e].polygon]);
+      if (walked || ps.k == kernel::triangle) derived = record_of<F>(*ctx.sc, mem, list[e].polygon);
     }
     polygon_corners corners{};
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
     const std::uint64_t covered = draw_polygon<F>(ctx, *pr, ps, corners);
-    polygon_ref& ref = mem.refs[list[e].polygon];
+    auto& ref = refs_of<F>(mem)[list[e].polygon];
     if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
       ++stats.polygons_drawn;
@@ -619,7 +626,7 @@ template <features F>
   bool split = false;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
     std::int64_t b0, b1;
-    band_range(mem.refs[i], geo, sc.out.height, b0, b1);
+    band_range<F>(mem, i, geo, sc.out.height, b0, b1);
     if (b0 > band || b1 < band) return;
     if (n == pool) {  // the pool is full: draw this pass, start the next
       draw_active<F>(ctx, mem, mem.active, n, stats, buf);
@@ -631,7 +638,7 @@ template <features F>
     a.polygon = i;
     a.slot = n;
     a.last_band = static_cast<std::uint32_t>(b1);
-    const polygon_record rec = record_of<F>(sc, mem, mem.refs[i]);
+    const polygon_record rec = record_of<F>(sc, mem, i);
     setup_polygon<F>(setup_slot<F>(mem, n), rec, sc, corners_for<F>(rec, mem, buf));
     if constexpr (keeps_records(F)) mem.slot_records[n] = rec;
     ++n;
@@ -709,12 +716,12 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     }
     const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
     std::int64_t b0, b1;
-    detail::band_range(mem.refs[p], geo, sc.out.height, b0, b1);
+    detail::band_range<F>(mem, p, geo, sc.out.height, b0, b1);
     active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
     a.polygon = p;
     a.slot = slot;
     a.last_band = static_cast<std::uint32_t>(b1);
-    const polygon_record rec = record_of<F>(sc, mem, mem.refs[p]);
+    const polygon_record rec = record_of<F>(sc, mem, p);
     setup_polygon<F>(setup_slot<F>(mem, slot), rec, sc, corners_for<F>(rec, mem, buf));
     if constexpr (keeps_records(F)) mem.slot_records[slot] = rec;
     --j;

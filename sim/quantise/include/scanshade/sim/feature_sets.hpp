@@ -60,7 +60,8 @@ constexpr bool covers(const core::features& have, const core::features& need) {
          ok(have.color, need.color) && ok(have.depth_test, need.depth_test) && ok(have.dither, need.dither) &&
          ok(have.screen_polygons, need.screen_polygons) && ok(have.clipping, need.clipping) &&
          ok(have.two_sided, need.two_sided) && ok(have.non_uniform_scale, need.non_uniform_scale) &&
-         have.polygon_vertices >= need.polygon_vertices && ok(have.fast_phong, need.fast_phong) && have.format == need.format;
+         have.polygon_vertices >= need.polygon_vertices && ok(have.fast_phong, need.fast_phong) &&
+         ok(have.wide_indices, need.wide_indices) && have.format == need.format;
 }
 
 enum class kind { generic, gouraud_dir, phong_dir, gouraud_dir_no_depth, phong_dir_no_depth };

@@ -23,6 +23,7 @@ class host_frame_memory {
         screen_vertices_(cap_.screen_vertices),
         polygons_(cap_.polygons),
         refs_(cap_.refs),
+        narrow_refs_(cap_.refs),
         objects_(cap_.objects),
         setups_(cap_.setups),
         active_(cap_.setups),
@@ -36,6 +37,8 @@ class host_frame_memory {
     mem_ = {vertices_.data(), cap_.vertices, screen_vertices_.data(), cap_.screen_vertices, polygons_.data(), cap_.polygons,
             refs_.data(), cap_.refs, objects_.data(), cap_.objects, setups_.data(), cap_.setups, active_.data(), slot_records_.data(), free_slots_.data(), bin_entries_.data(), cap_.bin_entries,
             bin_starts_.data(), cap_.bands};
+    // (for a set without wide indices, where the scene has at most 2^16 polygons and 256 objects)
+    if (cap_.refs <= (std::uint32_t{1} << 16) && cap_.objects <= 256) mem_.narrow_refs = narrow_refs_.data();
     buffer_ = {{color_[0].data(), color_[count - 1].data()}, count, depth_.data(), cap_.band_lines, limits.width};
   }
   host_frame_memory(const host_frame_memory&) = delete;
@@ -52,6 +55,7 @@ class host_frame_memory {
   std::vector<core::screen_vertex> screen_vertices_;
   std::vector<core::polygon_record> polygons_;
   std::vector<core::polygon_ref> refs_;
+  std::vector<core::narrow_ref> narrow_refs_;
   std::vector<core::object_frame> objects_;
   std::vector<core::polygon_setup> setups_;
   std::vector<core::active_polygon> active_;
