@@ -206,10 +206,12 @@ TEST(FrameDriver, NarrowRefsNeedTheirMemory) {
   EXPECT_EQ(st.dropped, fits.polygons_emitted);
 }
 
-// The active pool smaller than the polygons crossing a band: the band is
-// drawn in several passes over the pool (its depth band kept between them),
-// and the frames are those of a pool that holds every polygon, pixel for
-// pixel, with nothing dropped; a pool of one polygon takes a pass per polygon.
+// The active list smaller than the polygons crossing a band: the band is
+// drawn in several passes (its depth band kept between them), and the frames
+// are those of a list that holds every polygon, pixel for pixel, with nothing
+// dropped; a list of one polygon takes a pass per polygon. Fewer kept set-ups
+// than polygons crossing into a later band (those without one are set up
+// again at each band they cross) draw the same frames too.
 TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
   std::vector<std::string> files = scene_files();
   files.push_back(std::string(SCANSHADE_SOURCE_DIR) + "/tests/data/scene-load/full.toml");       // two-sided, screen polygons
@@ -225,11 +227,14 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
       // a pool of every polygon first: it never splits a band, and says how
       // many cross the busiest one, the smallest pool that splits none
       std::uint32_t most = 0;
-      auto draw = [&](std::uint32_t pool) {
+      auto draw = [&](std::uint32_t pool, std::uint32_t kept = 0) {
         core::scene_limits l = core::limits_of(sc, lines);
         l.active_polygons = pool;
+        l.kept_setups = kept;
         sim::host_frame_memory work(l, f_host.format);
-        EXPECT_EQ(work.capacity().setups, pool == 0 ? work.capacity().polygons : std::min(pool, work.capacity().polygons));
+        const std::uint32_t list = pool == 0 ? work.capacity().polygons : std::min(pool, work.capacity().polygons);
+        EXPECT_EQ(work.capacity().active, list);
+        EXPECT_EQ(work.capacity().setups, (kept == 0 ? list : std::min(kept, list)) + 1);
         core::frame_stats st{};
         std::vector<std::uint16_t> px(want.size());
         const core::frame_geometry geo = core::render_frame<f_host>(sc, 3, work.memory(), work.bands(), [&](const core::band_view& b) {
@@ -240,7 +245,10 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
           return true;
         }, st);
         EXPECT_EQ(st.dropped, 0u);
-        EXPECT_EQ(px, want) << "bands of " << lines << ", pool " << pool;
+        EXPECT_EQ(px, want) << "bands of " << lines << ", list " << pool << ", kept " << kept;
+        if (kept > 0) {
+          EXPECT_LE(geo.most_kept, kept);
+        }
         split += geo.passes;
         return geo;
       };
@@ -252,6 +260,13 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
       EXPECT_GT(draw(most - 1).passes, 0u);
       EXPECT_GT(draw(1).passes, 0u);
       draw(2);
+      EXPECT_EQ(draw(most, 1).passes, 0u);
+      const std::uint32_t kept_all = all.most_kept;
+      if (kept_all > 1) {
+        EXPECT_EQ(draw(most, kept_all / 2).passes, 0u);
+        EXPECT_EQ(draw(most, kept_all).most_kept, kept_all);
+      }
+      draw(most - 1, 1);
     }
   }
   EXPECT_GT(split, 0u);
@@ -301,7 +316,8 @@ TEST(FrameDriver, CapacityIsTheFacadeSizing) {
       EXPECT_EQ(c.screen_vertices, q.total_face_vertices());
       EXPECT_EQ(c.polygons, std::max<std::uint32_t>(1, q.total_polygons()));
       EXPECT_EQ(c.bands, bands);
-      EXPECT_EQ(c.setups, c.polygons) << "the default pool: a set-up per polygon";
+      EXPECT_EQ(c.active, c.polygons) << "the default list: every polygon";
+      EXPECT_EQ(c.setups, c.polygons + 1) << "the default pool: a set-up per polygon, and the scratch slot";
       EXPECT_EQ(c.bin_entries, c.polygons) << "each polygon once, under its first band";
       EXPECT_EQ(c.band_pixels, static_cast<std::uint32_t>(sc.out.width) * bl);
     }
@@ -603,23 +619,27 @@ TEST(FrameDriver, TheMcuSpheresBusiestBand) {
   const sim::quantised_scene q(d);
   const core::scene& sc = q.scene();
   for (const std::uint32_t lines : {16u, 8u}) {
+    std::uint32_t most_kept = 0;
     auto spin = [&](std::uint32_t pool, std::uint32_t& most, std::uint32_t& passes) {
       core::scene_limits l = core::limits_of(sc, lines);
       l.active_polygons = pool;
       sim::host_frame_memory work(l, f_host.format);
-      most = passes = 0;
+      most = passes = most_kept = 0;
       for (std::uint64_t fr = 0; fr < 720; ++fr) {
         core::frame_stats st{};
         const core::frame_geometry g =
             core::render_frame<f_host>(sc, fr, work.memory(), work.bands(), [](const core::band_view&) { return true; }, st);
         most = std::max(most, g.most_active);
+        most_kept = std::max(most_kept, g.most_kept);
         passes += g.passes;
       }
     };
     std::uint32_t most = 0, passes = 0, m = 0;
     spin(0, most, passes);
-    std::printf("bench-sphere, %u-line bands, frames 0..719: at most %u of %u triangles cross one band\n", lines, most,
-                static_cast<std::uint32_t>(q.total_polygons()));
+    std::printf("bench-sphere, %u-line bands, frames 0..719: at most %u of %u triangles cross one band, "
+                "at most %u keep a set-up at once (cross into a later band)\n", lines, most,
+                static_cast<std::uint32_t>(q.total_polygons()), most_kept);
+    EXPECT_LE(most_kept, most);
     spin(most, m, passes);
     EXPECT_EQ(passes, 0u);
     spin(most - 1, m, passes);

@@ -13,11 +13,14 @@ if(NOT SCANSHADE_ARM_GCC OR NOT SCANSHADE_ARM_NM)
 endif()
 set(SCANSHADE_MCU_SCENE_DIR "${PROJECT_SOURCE_DIR}/scenes/mcu" CACHE PATH "scenes to build for the microcontrollers")
 set(SCANSHADE_MCU_BAND_LINES 16 CACHE STRING "rows per band of the microcontroller builds")
-# the set-ups held at once (0: one per polygon); a band crossed by more
+# the active list's polygons (0: every polygon); a band crossed by more
 # polygons is drawn in several passes, the same pixels. 84: the most triangles
-# crossing one 16-line band of the bench sphere over frames 0..719
-# (test_frame_driver FrameDriver.TheMcuSpheresBusiestBand prints it; 68 for 8 lines)
-set(SCANSHADE_MCU_ACTIVE_POLYGONS 84 CACHE STRING "set-ups the microcontroller builds hold at once (0: one per polygon)")
+# crossing one 16-line band of the bench sphere over frames 0..719; of them,
+# at most 36 cross into a later band at once and keep a set-up (the others
+# are set up as they are drawn): SCANSHADE_MCU_KEPT_SETUPS
+# (test_frame_driver FrameDriver.TheMcuSpheresBusiestBand prints both; 68 and 36 for 8 lines)
+set(SCANSHADE_MCU_ACTIVE_POLYGONS 84 CACHE STRING "polygons the microcontroller builds' active list holds (0: every polygon)")
+set(SCANSHADE_MCU_KEPT_SETUPS 36 CACHE STRING "set-ups they keep from band to band (0: one per active polygon)")
 set(cpus cortex-m0plus cortex-m4)
 set(later_frame 37)
 file(GLOB scenes CONFIGURE_DEPENDS "${SCANSHADE_MCU_SCENE_DIR}/*.toml")
@@ -37,6 +40,7 @@ ExternalProject_Add(mcu_firmware
     "-DSCANSHADE_MCU_CPUS=${cpus_arg}"
     -DSCANSHADE_MCU_BAND_LINES=${SCANSHADE_MCU_BAND_LINES}
     -DSCANSHADE_MCU_ACTIVE_POLYGONS=${SCANSHADE_MCU_ACTIVE_POLYGONS}
+    -DSCANSHADE_MCU_KEPT_SETUPS=${SCANSHADE_MCU_KEPT_SETUPS}
     -DSCANSHADE_MCU_LATER_FRAME=${later_frame}
   LIST_SEPARATOR |
   BUILD_ALWAYS ON

@@ -12,7 +12,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(SCANSHADE_MCU_SCENES "" CACHE STRING "scene files to bake, one pair of ELFs each")
 set(SCANSHADE_MCU_CPUS "cortex-m0plus;cortex-m4" CACHE STRING "CPUs (-mcpu) to build each scene for")
 set(SCANSHADE_MCU_BAND_LINES 16 CACHE STRING "rows per band")
-set(SCANSHADE_MCU_ACTIVE_POLYGONS 0 CACHE STRING "set-ups held at once (0: one per polygon; a band crossed by more is drawn in passes)")
+set(SCANSHADE_MCU_ACTIVE_POLYGONS 0 CACHE STRING "polygons the active list holds (0: every polygon; a band crossed by more is drawn in passes)")
+set(SCANSHADE_MCU_KEPT_SETUPS 0 CACHE STRING "set-ups kept from band to band (0: one per active polygon; others are set up as drawn)")
 set(SCANSHADE_MCU_LATER_FRAME 37 CACHE STRING "the second animation frame each ELF renders")
 option(SCANSHADE_MCU_GENERIC "build with the generic feature set instead of the scene's (for comparison)" OFF)
 
@@ -43,7 +44,7 @@ foreach(scene IN LISTS SCANSHADE_MCU_SCENES)
     target_compile_options(${t} PRIVATE -mcpu=${cpu})
     target_link_options(${t} PRIVATE -mcpu=${cpu} -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${t}.map)
     target_compile_definitions(${t} PRIVATE SCANSHADE_MCU_BAND_LINES=${SCANSHADE_MCU_BAND_LINES}
-      SCANSHADE_MCU_ACTIVE_POLYGONS=${SCANSHADE_MCU_ACTIVE_POLYGONS}
+      SCANSHADE_MCU_ACTIVE_POLYGONS=${SCANSHADE_MCU_ACTIVE_POLYGONS} SCANSHADE_MCU_KEPT_SETUPS=${SCANSHADE_MCU_KEPT_SETUPS}
       SCANSHADE_MCU_LATER_FRAME=${SCANSHADE_MCU_LATER_FRAME} SCANSHADE_MCU_GENERIC=$<BOOL:${SCANSHADE_MCU_GENERIC}>)
     target_link_libraries(${t} PRIVATE scanshade_core mcu_options)
     scanshade_bake(${t} ${scene})

@@ -18,6 +18,9 @@ namespace core = scanshade::core;
 #ifndef SCANSHADE_MCU_ACTIVE_POLYGONS
 #define SCANSHADE_MCU_ACTIVE_POLYGONS 0
 #endif
+#ifndef SCANSHADE_MCU_KEPT_SETUPS
+#define SCANSHADE_MCU_KEPT_SETUPS 0
+#endif
 
 namespace {
 
@@ -34,13 +37,15 @@ constexpr core::features F = [] {
 constexpr core::features F = baked::features;
 #endif
 
-// The scene's limits in bands of SCANSHADE_MCU_BAND_LINES rows, with a pool of
-// SCANSHADE_MCU_ACTIVE_POLYGONS set-ups (0: one per polygon); a band crossed
-// by more polygons than the pool holds is drawn in several passes, the same
-// pixels.
+// The scene's limits in bands of SCANSHADE_MCU_BAND_LINES rows, with an
+// active list of SCANSHADE_MCU_ACTIVE_POLYGONS polygons (0: every polygon; a
+// band crossed by more is drawn in several passes, the same pixels), of
+// which SCANSHADE_MCU_KEPT_SETUPS keep their set-ups from band to band (0:
+// all; a polygon crossing bands without one is set up again at each).
 constexpr core::scene_limits limits = [] {
   core::scene_limits l = baked::limits(SCANSHADE_MCU_BAND_LINES);
   l.active_polygons = SCANSHADE_MCU_ACTIVE_POLYGONS;
+  l.kept_setups = SCANSHADE_MCU_KEPT_SETUPS;
   return l;
 }();
 static_assert(F.format == core::pixel_format::rgb565, "flush takes host-order RGB565");

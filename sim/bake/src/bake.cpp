@@ -93,7 +93,7 @@ std::string bake_header(const quantised_scene& q, const bake_options& opt) {
   // the sizes of core::frame_work's arrays.
   o << "inline constexpr int width = " << s.out.width << ";\ninline constexpr int height = " << s.out.height << ";\n"
     << "// core::limits_of(scene, band_lines)" << (f.clipping ? "" : ", without room for clipping (no face may clip)")
-    << "; active_polygons 0 (a set-up per polygon): a board sets the pool it can hold\n"
+    << "; active_polygons and kept_setups 0 (every polygon): a board sets what it can hold\n"
     << "constexpr scanshade::core::scene_limits limits(std::uint32_t band_lines) {\n"
     << "  scanshade::core::scene_limits l{" << lim.mesh_vertices << ", " << lim.faces << ", " << lim.face_vertices << ", "
     << lim.screen_polygons << ", " << lim.screen_vertices << ", " << lim.width << ", " << lim.height << ", band_lines};\n"

@@ -152,12 +152,15 @@ using polygon_ref_of = std::conditional_t<F.wide_indices, polygon_ref, narrow_re
 
 struct object_frame;  // per object, per frame: its pose and its vertices (vertex.hpp)
 
-// A polygon in the active list: crossing the band being drawn, set up in
-// pool slot `slot` of frame_memory::setups (and, where its set keeps
-// records, with its record in frame_memory::slot_records[slot]).
+// A polygon in the active list: crossing the band being drawn, its set-up
+// kept in pool slot `slot` of frame_memory::setups (and, where its set keeps
+// records, its record in frame_memory::slot_records[slot]), or `unkept`:
+// set up as it is drawn, at each band (a polygon within one band, or one
+// that found no free slot).
 struct active_polygon {
+  static constexpr std::uint32_t unkept = 0xffffffffu;
   std::uint32_t polygon;    // index into frame_memory::refs
-  std::uint32_t slot;       // index into frame_memory::setups
+  std::uint32_t slot;       // index into frame_memory::setups, or unkept
   std::uint32_t last_band;  // the band of its last row: retired before the band below
 };
 
@@ -182,10 +185,11 @@ struct frame_memory {
   std::uint32_t ref_capacity;
   object_frame* objects;               // per object
   std::uint32_t object_capacity;
-  void* setups;                        // the active pool: set-ups of the polygons crossing the current band,
+  void* setups;                        // the pool: set-ups kept from band to band, and last the scratch
+                                       // slot where the others are set up as they are drawn;
                                        // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
-  std::uint32_t setup_capacity;        // pool slots (at least 1); active and free_slots hold as many entries
-  active_polygon* active;              // the active list, in draw order
+  std::uint32_t setup_capacity;        // pool slots (at least 1, the scratch slot); free_slots holds one fewer
+  active_polygon* active;              // the active list, in draw order (active_capacity entries)
   polygon_record* slot_records;        // per pool slot, the record of the polygon set up there
                                        // (null: memory for sets that keep none, keeps_records)
   std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
@@ -207,6 +211,9 @@ struct frame_memory {
   // the refs of a set without wide indices (refs_of; frame_work_of keeps
   // only these, host memory both)
   narrow_ref* narrow_refs = nullptr;
+  // the active list's entries: the most polygons drawn in one pass over a
+  // band (a band crossed by more is drawn in passes)
+  std::uint32_t active_capacity = 0;
 };
 
 // The refs as set F keeps them.
@@ -253,13 +260,14 @@ struct frame_geometry {
   std::uint32_t band_shift = 0;
   // the active list holds the polygons crossing band next_band - 1, set up and
   // stepped down to next_band's first row; render_band(next_band) continues
-  // it, any other band (or after a band that needed more than the pool) builds it anew
+  // it, any other band (or after a band that needed more than the list holds) builds it anew
   std::uint32_t next_band = 0;
   std::uint32_t active_count = 0;
-  std::uint32_t free_count = 0;  // slots on the free_slots stack
-  std::uint32_t fresh_slots = 0; // slots [fresh_slots, pool) never used this frame (not on the stack)
-  std::uint32_t passes = 0;      // extra passes over the pool (bands crossed by more polygons than it holds)
-  std::uint32_t most_active = 0; // the most polygons crossing one band drawn: the pool that needs no extra pass
+  std::uint32_t free_count = 0;  // kept slots on the free_slots stack
+  std::uint32_t fresh_slots = 0; // kept slots [fresh_slots, scratch slot) not used since the list was built
+  std::uint32_t passes = 0;      // extra passes over a band (bands crossed by more polygons than the list holds)
+  std::uint32_t most_active = 0; // the most polygons crossing one band drawn: the list that needs no extra pass
+  std::uint32_t most_kept = 0;   // the most set-ups kept at once (polygons crossing into a later band)
 };
 
 }  // namespace scanshade::core

@@ -34,10 +34,16 @@ struct scene_limits {
   std::uint32_t screen_vertices;   // the sum of the screen polygons' vertex counts
   std::uint32_t width, height;     // pixels
   std::uint32_t band_lines;        // rows per band; 0 or more than height: the whole frame
-  // set-ups held at once (the active pool); 0: one per polygon, so that no
-  // band needs a second pass. A band crossed by more polygons is drawn in
-  // passes of a full pool each: the same pixels, more set-up work.
+  // polygons the active list holds (those crossing one band); 0: every
+  // polygon, so that no band needs a second pass. A band crossed by more
+  // polygons is drawn in passes of a full list each: the same pixels, more
+  // set-up work.
   std::uint32_t active_polygons = 0;
+  // of those, the set-ups kept from band to band (a polygon that crosses
+  // into a later band keeps one while there is a free slot; any other is set
+  // up as it is drawn, at each band, in one scratch slot: the same pixels);
+  // 0: one per active polygon
+  std::uint32_t kept_setups = 0;
   // whether a face may cross a clip plane (false where the bake proved none
   // does, features::clipping): without, a face emits only its own vertices
   bool may_clip = true;
@@ -57,7 +63,8 @@ struct frame_capacity {
   std::uint32_t polygons;         // polygon_record: the polygons with corners of their own
   std::uint32_t refs;             // polygon_ref: every polygon
   std::uint32_t objects;          // object_frame
-  std::uint32_t setups;           // polygon_setup, active_polygon and free slots: the active pool
+  std::uint32_t setups;           // polygon_setup (the kept ones and the scratch slot) and free slots
+  std::uint32_t active;           // active_polygon: the active list
   std::uint32_t bin_entries;      // each polygon once, under its first band (16 bits each in a frame_work of at most 2^16)
   std::uint32_t bands;            // bin_starts holds bands + 1
   std::uint32_t band_lines;       // rows of a band buffer
@@ -76,8 +83,9 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
 // (with no face that may clip, only two-sided objects' faces and the screen
 // polygons have corners of their own, and a record; every other polygon is
 // 12 bytes, a polygon_ref, or 8, a narrow_ref); each
-// polygon is binned once, under the band of its first row; the pool holds
-// active_polygons set-ups (every polygon's when 0).
+// polygon is binned once, under the band of its first row; the active list
+// holds active_polygons (every polygon when 0), the pool kept_setups of them
+// (all when 0) and the scratch slot.
 constexpr frame_capacity capacity(const scene_limits& l) {
   frame_capacity c{};
   c.band_lines = band_lines_for(l.band_lines, l.height);
@@ -91,7 +99,8 @@ constexpr frame_capacity capacity(const scene_limits& l) {
   const std::uint32_t records = l.screen_polygons + (l.may_clip ? l.faces : l.two_sided_faces);
   c.polygons = records > 0 ? records : 1;
   c.objects = l.objects > 0 ? l.objects : 1;
-  c.setups = l.active_polygons == 0 || l.active_polygons > c.refs ? c.refs : l.active_polygons;
+  c.active = l.active_polygons == 0 || l.active_polygons > c.refs ? c.refs : l.active_polygons;
+  c.setups = (l.kept_setups == 0 || l.kept_setups > c.active ? c.active : l.kept_setups) + 1;
   c.bin_entries = c.refs;
   c.band_pixels = l.width * c.band_lines;
   return c;
@@ -124,7 +133,7 @@ constexpr bool fits(const scene_limits& have, const scene_limits& need) {
   const frame_capacity h = capacity(have), n = capacity(need);
   return h.vertices >= n.vertices && h.screen_vertices >= n.screen_vertices && h.polygons >= n.polygons &&
          h.refs >= n.refs && h.objects >= n.objects &&
-         h.setups >= 1 && h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
+         h.setups >= 1 && h.active >= 1 && h.bin_entries >= n.bin_entries && h.bands >= n.bands && h.band_lines >= n.band_lines &&
          have.width >= need.width;
 }
 
@@ -155,7 +164,7 @@ struct frame_work {
   alignas(polygon_ref) unsigned char refs[(WideRefs ? sizeof(polygon_ref) : sizeof(narrow_ref)) * cap.refs];
   alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
-  alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.setups];
+  alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.active];
   alignas(polygon_record) unsigned char slot_records[sizeof(polygon_record) * (Records ? cap.setups : 1)];
   std::uint32_t free_slots[cap.setups];
   // (16-bit bins where every polygon index fits: frame_memory::bin_entries16)
@@ -178,6 +187,7 @@ struct frame_work {
             bins32, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
     if constexpr (narrow_bins) m.bin_entries16 = bin_entries;
     if constexpr (!WideRefs) m.narrow_refs = reinterpret_cast<narrow_ref*>(refs);
+    m.active_capacity = cap.active;
     return m;
   }
   band_buffer bands() { return {{color[0], color[ColorBuffers - 1]}, ColorBuffers, depth, cap.band_lines, L.width}; }

@@ -544,7 +544,8 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
   const std::uint32_t slot_bytes = mem.setup_bytes != 0 ? mem.setup_bytes : static_cast<std::uint32_t>(sizeof(polygon_setup));
-  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || slot_bytes < setup_bytes<F> ||
+  if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || mem.active_capacity == 0 ||
+      slot_bytes < setup_bytes<F> ||
       (keeps_records(F) && mem.slot_records == nullptr)) {
     // cannot bin or set up: keep nothing rather than write past the caller's memory
     stats.dropped += geo.polygon_count;
@@ -586,34 +587,70 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
 
 namespace detail {
 
+// The pool slot where polygons without a kept set-up are set up as they are
+// drawn (the last; the slots below it are kept from band to band).
+inline std::uint32_t scratch_slot(const frame_memory& mem) { return mem.setup_capacity - 1; }
+
+// Draws the list's polygons in order. A polygon's set-up is kept from band to
+// band where it crosses into a later band and a slot is free: it takes one
+// at its first band's draw and frees it at its last's. Any other is set up
+// as it is drawn, at each band, in the scratch slot. A slot is so held only
+// from a polygon's first band to its last, and set-up happens as late as it
+// can (a fresh set-up drawn from a later band covers the same pixels with
+// the same values as one stepped down from its first row).
 template <features F>
-inline void draw_active(const raster_context& ctx, frame_memory& mem, const active_polygon* list,
-                                      std::uint32_t n, frame_stats& stats, corner_buffer<F>& buf) {
-  polygon_record derived{};  // (a set that keeps no records: the record of a polygon walked from its corners)
+inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geometry& geo, active_polygon* list,
+                        std::uint32_t n, std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
+  polygon_record derived{};  // (the record of a polygon set up now, or walked from its corners)
+  const scene& sc = *ctx.sc;
   for (std::uint32_t e = 0; e < n; ++e) {
-    polygon_setup_of<F>& ps = setup_slot<F>(mem, list[e].slot);
+    active_polygon& a = list[e];
+    const bool kept = a.slot != active_polygon::unkept;
+    const polygon_record* pr = &derived;
+    if (!kept) {
+      if (a.last_band > band) {  // crosses into a later band: keep its set-up, where a slot is free
+        if (geo.free_count > 0) a.slot = mem.free_slots[--geo.free_count];
+        else if (geo.fresh_slots < scratch_slot(mem)) a.slot = geo.fresh_slots++;
+        const std::uint32_t in_use = geo.fresh_slots - geo.free_count;
+        if (in_use > geo.most_kept) geo.most_kept = in_use;
+      }
+      derived = record_of<F>(sc, mem, a.polygon);
+      if constexpr (keeps_records(F)) {
+        if (a.slot != active_polygon::unkept) {
+          mem.slot_records[a.slot] = derived;
+          pr = &mem.slot_records[a.slot];
+        }
+      }
+      setup_polygon<F>(setup_slot<F>(mem, a.slot != active_polygon::unkept ? a.slot : scratch_slot(mem)), derived, sc,
+                       corners_for<F>(derived, mem, buf));
+    }
+    const std::uint32_t slot = a.slot != active_polygon::unkept ? a.slot : scratch_slot(mem);
+    polygon_setup_of<F>& ps = setup_slot<F>(mem, slot);
     // the triangle kernels step what set-up stored; the polygon walkers read corners
     const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
-    const polygon_record* pr = &derived;
     if constexpr (keeps_records(F)) {
-      pr = &mem.slot_records[list[e].slot];
+      if (kept) pr = &mem.slot_records[slot];
     } else {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (walked || ps.k == kernel::triangle) derived = record_of<F>(*ctx.sc, mem, list[e].polygon);
+      if (kept && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon);
     }
     polygon_corners corners{};
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
     const std::uint64_t covered = draw_polygon<F>(ctx, *pr, ps, corners);
-    auto& ref = refs_of<F>(mem)[list[e].polygon];
+    auto& ref = refs_of<F>(mem)[a.polygon];
     if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
       ++stats.polygons_drawn;
     }
+    if (a.slot != active_polygon::unkept && a.last_band <= band) {  // its last band: the slot is free again
+      mem.free_slots[geo.free_count++] = a.slot;
+      a.slot = active_polygon::unkept;
+    }
   }
 }
 
-// Every polygon crossing `band`, in draw order, set up afresh: into the pool
-// as the active list when they fit, else in passes of a full pool each (the
+// Every polygon crossing `band`, in draw order: as the active list when they
+// fit (set up as draw_active says), else in passes of a full list each (the
 // band's depth buffer keeps what earlier passes drew, so the pixels are those
 // of one pass), leaving the list to be built anew at the next band. A fresh
 // set-up drawn from a later band covers the same pixels with the same values
@@ -621,30 +658,31 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, const acti
 template <features F>
 [[gnu::noinline]] inline void rebuild_band(const scene& sc, const raster_context& ctx, frame_memory& mem, frame_geometry& geo,
                          std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
-  const std::uint32_t pool = mem.setup_capacity;
+  const std::uint32_t room = mem.active_capacity;
   std::uint32_t n = 0, total = 0;
   bool split = false;
+  geo.free_count = 0;
+  geo.fresh_slots = 0;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
     std::int64_t b0, b1;
     band_range<F>(mem, i, geo, sc.out.height, b0, b1);
     if (b0 > band || b1 < band) return;
-    if (n == pool) {  // the pool is full: draw this pass, start the next
-      draw_active<F>(ctx, mem, mem.active, n, stats, buf);
+    if (n == room) {  // the list is full: draw this pass, start the next
+      draw_active<F>(ctx, mem, geo, mem.active, n, band, stats, buf);
       ++geo.passes;
       split = true;
       n = 0;
+      geo.free_count = 0;  // (the list is not continued: every slot is free again)
+      geo.fresh_slots = 0;
     }
     active_polygon& a = mem.active[n];
     a.polygon = i;
-    a.slot = n;
+    a.slot = active_polygon::unkept;
     a.last_band = static_cast<std::uint32_t>(b1);
-    const polygon_record rec = record_of<F>(sc, mem, i);
-    setup_polygon<F>(setup_slot<F>(mem, n), rec, sc, corners_for<F>(rec, mem, buf));
-    if constexpr (keeps_records(F)) mem.slot_records[n] = rec;
     ++n;
     ++total;
   });
-  draw_active<F>(ctx, mem, mem.active, n, stats, buf);
+  draw_active<F>(ctx, mem, geo, mem.active, n, band, stats, buf);
   if (total > geo.most_active) geo.most_active = total;
   if (split) {
     geo.next_band = geo.band_count;  // no list to continue
@@ -652,8 +690,6 @@ template <features F>
     return;
   }
   geo.active_count = n;
-  geo.free_count = 0;
-  geo.fresh_slots = n;
   geo.next_band = band + 1;
 }
 
@@ -661,7 +697,8 @@ template <features F>
 
 // Clears a band to the background and draws the polygons crossing it, in
 // draw order: the active list of the band above, less the polygons whose last
-// row was above this band, plus those whose first row is in it, set up now.
+// row was above this band, plus those whose first row is in it (set up as they
+// are drawn: draw_active).
 template <features F>
 inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo, std::uint32_t band,
                         const band_target& target, frame_stats& stats) {
@@ -697,10 +734,10 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   std::uint32_t kept = 0;
   for (std::uint32_t e = 0; e < geo.active_count; ++e) {
     if (list[e].last_band >= band) list[kept++] = list[e];
-    else mem.free_slots[geo.free_count++] = list[e].slot;
+    else if (list[e].slot != active_polygon::unkept) mem.free_slots[geo.free_count++] = list[e].slot;  // (freed when drawn)
   }
   const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
-  if (fresh > geo.free_count + (mem.setup_capacity - geo.fresh_slots)) {  // more than the pool holds cross this band
+  if (kept + fresh > mem.active_capacity) {  // more than the list holds cross this band
     geo.active_count = kept;
     detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats, buf);
     return;
@@ -714,22 +751,18 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
       list[--w] = list[--i];
       continue;
     }
-    const std::uint32_t slot = geo.free_count > 0 ? mem.free_slots[--geo.free_count] : geo.fresh_slots++;
     std::int64_t b0, b1;
     detail::band_range<F>(mem, p, geo, sc.out.height, b0, b1);
     active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
     a.polygon = p;
-    a.slot = slot;
+    a.slot = active_polygon::unkept;  // (set up when drawn: draw_active)
     a.last_band = static_cast<std::uint32_t>(b1);
-    const polygon_record rec = record_of<F>(sc, mem, p);
-    setup_polygon<F>(setup_slot<F>(mem, slot), rec, sc, corners_for<F>(rec, mem, buf));
-    if constexpr (keeps_records(F)) mem.slot_records[slot] = rec;
     --j;
   }
   geo.active_count = kept + fresh;
   geo.next_band = band + 1;
   if (geo.active_count > geo.most_active) geo.most_active = geo.active_count;
-  detail::draw_active<F>(ctx, mem, list, geo.active_count, stats, buf);
+  detail::draw_active<F>(ctx, mem, geo, list, geo.active_count, band, stats, buf);
 }
 
 }  // namespace scanshade::core

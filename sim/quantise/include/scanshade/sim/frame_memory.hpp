@@ -26,7 +26,7 @@ class host_frame_memory {
         narrow_refs_(cap_.refs),
         objects_(cap_.objects),
         setups_(cap_.setups),
-        active_(cap_.setups),
+        active_(cap_.active),
         slot_records_(cap_.setups),
         free_slots_(cap_.setups),
         bin_entries_(cap_.bin_entries),
@@ -37,6 +37,7 @@ class host_frame_memory {
     mem_ = {vertices_.data(), cap_.vertices, screen_vertices_.data(), cap_.screen_vertices, polygons_.data(), cap_.polygons,
             refs_.data(), cap_.refs, objects_.data(), cap_.objects, setups_.data(), cap_.setups, active_.data(), slot_records_.data(), free_slots_.data(), bin_entries_.data(), cap_.bin_entries,
             bin_starts_.data(), cap_.bands};
+    mem_.active_capacity = cap_.active;
     // (for a set without wide indices, where the scene has at most 2^16 polygons and 256 objects)
     if (cap_.refs <= (std::uint32_t{1} << 16) && cap_.objects <= 256) mem_.narrow_refs = narrow_refs_.data();
     buffer_ = {{color_[0].data(), color_[count - 1].data()}, count, depth_.data(), cap_.band_lines, limits.width};
