@@ -601,38 +601,31 @@ inline std::uint32_t scratch_slot(const frame_memory& mem) { return mem.setup_ca
 template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geometry& geo, active_polygon* list,
                         std::uint32_t n, std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
-  polygon_record derived{};  // (the record of a polygon set up now, or walked from its corners)
+  polygon_record derived;  // (the record of a polygon set up now, or walked from its corners: set before it is read)
   const scene& sc = *ctx.sc;
   for (std::uint32_t e = 0; e < n; ++e) {
     active_polygon& a = list[e];
-    const bool kept = a.slot != active_polygon::unkept;
-    const polygon_record* pr = &derived;
-    if (!kept) {
-      if (a.last_band > band) {  // crosses into a later band: keep its set-up, where a slot is free
-        if (geo.free_count > 0) a.slot = mem.free_slots[--geo.free_count];
-        else if (geo.fresh_slots < scratch_slot(mem)) a.slot = geo.fresh_slots++;
-        const std::uint32_t in_use = geo.fresh_slots - geo.free_count;
-        if (in_use > geo.most_kept) geo.most_kept = in_use;
-      }
-      derived = record_of<F>(sc, mem, a.polygon);
-      if constexpr (keeps_records(F)) {
-        if (a.slot != active_polygon::unkept) {
-          mem.slot_records[a.slot] = derived;
-          pr = &mem.slot_records[a.slot];
-        }
-      }
-      setup_polygon<F>(setup_slot<F>(mem, a.slot != active_polygon::unkept ? a.slot : scratch_slot(mem)), derived, sc,
-                       corners_for<F>(derived, mem, buf));
+    const bool fresh = a.slot == active_polygon::unkept;
+    if (fresh && a.last_band > band) {  // crosses into a later band: keep its set-up, where a slot is free
+      if (geo.free_count > 0) a.slot = mem.free_slots[--geo.free_count];
+      else if (geo.fresh_slots < scratch_slot(mem)) a.slot = geo.fresh_slots++;
     }
-    const std::uint32_t slot = a.slot != active_polygon::unkept ? a.slot : scratch_slot(mem);
+    const bool kept = a.slot != active_polygon::unkept;
+    const std::uint32_t slot = kept ? a.slot : scratch_slot(mem);
     polygon_setup_of<F>& ps = setup_slot<F>(mem, slot);
-    // the triangle kernels step what set-up stored; the polygon walkers read corners
-    const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
+    polygon_record* pr = &derived;
     if constexpr (keeps_records(F)) {
       if (kept) pr = &mem.slot_records[slot];
-    } else {
+    }
+    if (fresh) {  // set up now, from this band's first row
+      *pr = record_of<F>(sc, mem, a.polygon);
+      setup_polygon<F>(ps, *pr, sc, corners_for<F>(*pr, mem, buf));
+    }
+    // the triangle kernels step what set-up stored; the polygon walkers read corners
+    const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
+    if constexpr (!keeps_records(F)) {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (kept && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon);
+      if (!fresh && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon);
     }
     polygon_corners corners{};
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
@@ -642,11 +635,14 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geom
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
       ++stats.polygons_drawn;
     }
-    if (a.slot != active_polygon::unkept && a.last_band <= band) {  // its last band: the slot is free again
+    if (kept && a.last_band <= band) {  // its last band: the slot is free again
       mem.free_slots[geo.free_count++] = a.slot;
       a.slot = active_polygon::unkept;
     }
   }
+  // (a freed slot is taken again before a new one: the slots taken since the
+  // list was built are the most kept at once)
+  if (geo.fresh_slots > geo.most_kept) geo.most_kept = geo.fresh_slots;
 }
 
 // Every polygon crossing `band`, in draw order: as the active list when they
@@ -672,8 +668,6 @@ template <features F>
       ++geo.passes;
       split = true;
       n = 0;
-      geo.free_count = 0;  // (the list is not continued: every slot is free again)
-      geo.fresh_slots = 0;
     }
     active_polygon& a = mem.active[n];
     a.polygon = i;
@@ -729,13 +723,12 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     detail::rebuild_band<F>(sc, ctx, mem, geo, band, stats, buf);
     return;
   }
-  // retire the polygons whose last row lies above this band
+  // retire the polygons whose last row lies above this band (their slots
+  // were freed as their last band was drawn)
   active_polygon* list = mem.active;
   std::uint32_t kept = 0;
-  for (std::uint32_t e = 0; e < geo.active_count; ++e) {
+  for (std::uint32_t e = 0; e < geo.active_count; ++e)
     if (list[e].last_band >= band) list[kept++] = list[e];
-    else if (list[e].slot != active_polygon::unkept) mem.free_slots[geo.free_count++] = list[e].slot;  // (freed when drawn)
-  }
   const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
   if (kept + fresh > mem.active_capacity) {  // more than the list holds cross this band
     geo.active_count = kept;
