@@ -175,6 +175,55 @@ TEST(Span565, RandomOverlappingTrianglesMatchTheGeneralPath) {
   }
 }
 
+// A flat triangle of a set without the depth test has no plane (setup.hpp,
+// may_walk), so one with a corner beyond the planes' bounds (4096 px) takes
+// the triangle kernel instead of the convex walk, and the walk is absent from
+// such a set: the same pixels as the walk, which a set with the depth test
+// takes for it (its depth plane is out of bounds), for random triangles
+// reaching far into the guard band, each drawn alone.
+TEST(Span565, FlatTrianglesBeyondThePlanesBoundsNeedNoWalk) {
+  static constexpr core::features no_planes = [] {
+    core::features f = lanes1;
+    f.gouraud = f.phong = f.fast_phong = f.specular = f.blinn = f.phong_specular = false;
+    f.depth_test = false;
+    f.clipping = false;
+    f.polygon_vertices = 3;
+    return f;
+  }();
+  static constexpr core::features walks = [] {
+    core::features f = no_planes;
+    f.depth_test = true;
+    return f;
+  }();
+  static_assert(!core::may_walk(no_planes) && core::may_walk(walks));
+  std::mt19937 rng(4096);
+  std::uniform_real_distribution<double> near_x(-8.0, 56.0), near_y(-8.0, 40.0), far(-12000.0, 12000.0), cs(0.0, 255.0);
+  int drawn = 0;
+  for (int i = 0; i < 400; ++i) {
+    sim::scene_desc d;
+    d.path = "far";
+    d.output.width = 48;
+    d.output.height = 32;
+    sim::screen_polygon_desc p;
+    p.shading = sim::shading_mode::flat;
+    // one or two corners far out, the others near the screen
+    const int far_corners = 1 + i % 2;
+    for (int k = 0; k < 3; ++k) {
+      const bool out = k < far_corners;
+      const double x = out && (i % 3 != 1) ? far(rng) : near_x(rng), y = out && (i % 3 != 2) ? far(rng) : near_y(rng);
+      p.vertices.push_back({x, y, 0.5, {cs(rng), cs(rng), cs(rng)}, {0, 0, 1}});
+    }
+    p.flat_intensity = {cs(rng), cs(rng), cs(rng)};
+    d.polygons.push_back(p);
+    const sim::quantised_scene q(d);
+    const frame_out a = render<no_planes>(q, 0), b = render<walks>(q, 0);
+    EXPECT_EQ(differing(a.color, b.color), 0u) << "triangle " << i;
+    EXPECT_EQ(a.pixels_shaded, b.pixels_shaded) << "triangle " << i;
+    drawn += a.pixels_shaded > 0 ? 1 : 0;
+  }
+  EXPECT_GT(drawn, 100);  // (most of them reach the screen)
+}
+
 // The comparisons above run both loops whatever the target; this says which
 // of them the target's programs run by default (features.hpp), so that a
 // cross build's passing run is known to have covered it: the eight lanes

@@ -882,7 +882,7 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
         return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 4, true>(ctx, pr, s, cs, base); });
       return 0;
     case kernel::convex:
-      if constexpr (F.flat) {
+      if constexpr (F.flat && may_walk(F)) {
         if (s.count == 1) return walked([&](convex_setup_of<F>& cs) { return draw_convex<F, 1, false>(ctx, pr, s, cs, base); });
       }
       if constexpr (seven) {

@@ -259,7 +259,7 @@ inline constexpr int plane_reciprocal_bits = 62;
 static_assert(plane_reciprocal_bits - plane_area_bits == 27);
 
 // The frame of triangle (a, b, c) for plane_of; false when a vertex is
-// outside plane_coordinate_bits (see the chain above). cross (twice the
+// outside plane_coordinate_bits (see the chain above) and planes are wanted. cross (twice the
 // signed area, 1/256 px^2; > 0: b is right of a-c) may be 0, and then
 // nothing else is set. Without `planes` (a triangle with no plane to set
 // up) the reciprocal is not taken.
@@ -267,7 +267,9 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
                                       bool planes = true) {
   constexpr std::int32_t lim = std::int32_t{1} << plane_coordinate_bits;
   auto small = [](std::int32_t q) { return q < lim && q > -lim; };
-  if (!(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
+  // (without planes, any snapped corners: the edges are exact at every
+  // coordinate of the guard band, edge_cover, and cross fits 64 bits)
+  if (planes && !(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
   f = {std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x, std::int64_t{c.y} - a.y, 0, 0, 1, 0, a.x, a.y};
   f.cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
   if (f.cross == 0) return true;
@@ -413,6 +415,12 @@ constexpr int polygon_order_of(const features& f) {
 }
 template <features F>
 using polygon_setup_of = polygon_setup_n<max_attributes_of(F), polygon_order_of(F), F.fast_phong && F.phong>;
+// Whether a polygon of set f may take the convex walk: one of more than
+// three corners, or a triangle outside its planes' bounds, which needs a
+// plane to be (a set that interpolates nothing, flat shading without the
+// depth test, sets up no plane: its triangles all take the triangle
+// kernels, and the walk is absent from its code).
+constexpr bool may_walk(const features& f) { return polygon_order_of(f) > 3 || f.depth_test || f.gouraud || f.phong; }
 template <features F>
 using triangle_setup_of = triangle_setup_n<max_attributes_of(F)>;
 template <features F>
@@ -510,7 +518,10 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   for (int k = first; k < s.count && k < kmax && ok; ++k)
     ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
   if (!ok) {
-    if constexpr (stores_walk<polygon_setup_of<F>>) {
+    if constexpr (!may_walk(F)) {  // (no plane: frame_of holds for every triangle with area)
+      (void)area2;
+      ps.k = kernel::none;
+    } else if constexpr (stores_walk<polygon_setup_of<F>>) {
       detail::setup_convex(ps, base, order, 3, area2, lean);
     } else {  // the kind of walk only (it covers rows: checked above), as setup_convex names it; set up when drawn
       (void)area2;
