@@ -14,7 +14,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 verbose=0
 if [ "${1:-}" = "-v" ]; then verbose=1; shift; fi
 sets=("$@")
-[ ${#sets[@]} -gt 0 ] || sets=(flat_only gouraud_only phong_blinn flat_triangles gouraud_triangles)
+[ ${#sets[@]} -gt 0 ] || sets=(flat_only gouraud_only phong_blinn flat_triangles gouraud_triangles flat_triangles_no_depth)
 for tool in arm-none-eabi-g++ arm-none-eabi-size arm-none-eabi-nm; do
   command -v "$tool" >/dev/null || { echo "error: $tool not found: run scripts/deps.sh (gcc-arm-none-eabi)" >&2; exit 3; }
 done

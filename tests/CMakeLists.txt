@@ -157,7 +157,7 @@ add_dependencies(test_web_page scanshade-sim)
 # of line; the test reads their symbols (nm -C) and fails when a set compiles
 # a kernel that it excludes, or lacks one of its own.
 add_library(feature_kernels OBJECT feature_sets/flat_only.cpp feature_sets/gouraud_only.cpp feature_sets/phong_blinn.cpp
-                                   feature_sets/flat_triangles.cpp)
+                                   feature_sets/flat_triangles.cpp feature_sets/flat_triangles_no_depth.cpp)
 target_link_libraries(feature_kernels PRIVATE scanshade_core scanshade_warnings)
 target_compile_options(feature_kernels PRIVATE -O2 -fno-exceptions -fno-rtti)
 add_test(NAME FeatureKernels.ExcludedKernelsAbsent

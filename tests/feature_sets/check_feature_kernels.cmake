@@ -31,6 +31,9 @@ set(has_gouraud_only gouraud_565 gouraud_span gouraud_565_span conv4 conv565 con
 set(has_phong_blinn  phong_span tri4 conv4 concave)
 # triangles only: the convex walker stays (a triangle outside the planes' bounds takes it), ear cutting goes
 set(has_flat_triangles flat_565 flat_span conv1)
+# flat triangles without the depth test: no plane, so no triangle takes the walk (setup.hpp, may_walk),
+# and without dither the RGB565 kernel draws them all: no general flat span either
+set(has_flat_triangles_no_depth flat_565)
 
 foreach(object IN LISTS objects)
   get_filename_component(name "${object}" NAME)

@@ -1,7 +1,8 @@
 // The frame functions of one feature set (SCANSHADE_KERNEL_SET), explicitly
 // instantiated, with every kernel kept out of line (SCANSHADE_KERNEL) so that
 // the object's symbols name the kernels this set compiles. Included by
-// flat_only.cpp, gouraud_only.cpp, phong_blinn.cpp and flat_triangles.cpp; the test
+// flat_only.cpp, gouraud_only.cpp, phong_blinn.cpp, flat_triangles.cpp and
+// flat_triangles_no_depth.cpp; the test
 // FeatureKernels.ExcludedKernelsAbsent (check_feature_kernels.cmake) reads
 // their symbols with nm.
 #define SCANSHADE_KERNEL [[gnu::noinline]] inline

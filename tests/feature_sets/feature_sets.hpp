@@ -56,5 +56,12 @@ constexpr core::features triangles(core::features f) {
 }
 constexpr core::features flat_triangles = triangles(flat_only);
 constexpr core::features gouraud_triangles = triangles(gouraud_only);
+// Flat triangles without the depth test (one convex object, [render]
+// depth_test = false): no plane to set up, so no convex walk either.
+constexpr core::features flat_triangles_no_depth = [] {
+  core::features f = flat_triangles;
+  f.depth_test = false;
+  return f;
+}();
 
 }  // namespace scanshade::feature_sets
