@@ -166,6 +166,30 @@ TEST(SimTool, OneFrameIsTimedOnlyWhenAsked) {
   EXPECT_EQ(run_render(a, frames).renders, 3u);
 }
 
+// The active list and kept set-ups a board needs (docs/tools.md, most_active
+// and most_kept): in 16-line bands some polygons of the bench sphere cross
+// into a later band and keep a set-up; in one band none does, and the list
+// holds every polygon that reaches the frame's rows.
+TEST(SimTool, JsonSaysTheListAndSetUpsABoardNeeds) {
+  const fs::path dir = scratch("json-list");
+  const std::string scene = std::string(SCANSHADE_SOURCE_DIR) + "/scenes/mcu/bench-sphere-gouraud.toml";
+  auto number = [](const std::string& out, const std::string& key) {
+    const std::size_t at = out.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key << " in " << out;
+    return at == std::string::npos ? -1L : std::stol(out.substr(at + key.size() + 4));
+  };
+  const result banded = sim("render '" + scene + "' --band-lines 16 --frames 8 --json", dir);
+  ASSERT_EQ(banded.status, 0) << banded.err;
+  const long active = number(banded.out, "most_active"), kept = number(banded.out, "most_kept");
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, active);
+  EXPECT_LT(active, number(banded.out, "polygons_drawn"));
+  const result whole = sim("render '" + scene + "' --frames 1 --json", dir);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_EQ(number(whole.out, "most_kept"), 0);
+  EXPECT_GE(number(whole.out, "most_active"), number(whole.out, "polygons_drawn"));
+}
+
 // Item 12: --frames N with --json alone times N frames and writes nothing.
 TEST(SimTool, FramesWithJsonAloneAreTimed) {
   const fs::path dir = scratch("json-frames");

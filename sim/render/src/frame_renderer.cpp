@@ -38,7 +38,7 @@ struct frame_renderer::impl {
       return true;
     }, st);
     records_fn = &impl::derive_records<F>;
-    return {st.polygons, st.polygons_drawn, st.pixels_shaded};
+    return {st.polygons, st.polygons_drawn, st.pixels_shaded, geo.most_active, geo.most_kept};
   }
   template <core::features F>
   void derive_records() {

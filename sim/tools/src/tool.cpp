@@ -1,6 +1,7 @@
 // scanshade-sim's render and report commands (docs/tools.md).
 #include "scanshade/sim/tool.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -107,6 +108,7 @@ render_outcome run_render(const render_args& a, std::ostream& out) {
   const bool progress = isatty(fileno(stderr)) && a.frames > 1;
   std::vector<double> ms;
   frame_stats first_stats{};
+  std::uint32_t most_active = 0, most_kept = 0;  // over the frames
   rgb_image image;
   image.width = renderer.width();
   image.height = renderer.height();
@@ -125,6 +127,8 @@ render_outcome run_render(const render_args& a, std::ostream& out) {
     const std::uint64_t frame = a.first_frame + i;
     const frame_stats st = timed_render(frame, keep);
     if (i == 0) first_stats = st;
+    most_active = std::max(most_active, st.most_active);
+    most_kept = std::max(most_kept, st.most_kept);
     if (!a.out_dir.empty()) {
       // named by the animation frame: --frame 40 --frames 2 writes frame-0040.png and frame-0041.png
       char name[64];
@@ -154,7 +158,7 @@ render_outcome run_render(const render_args& a, std::ostream& out) {
     o << "{\"scene\": \"" << json_escape(a.scene) << "\", \"width\": " << image.width << ", \"height\": " << image.height
       << ", \"frames\": " << a.frames << ", \"polygons\": " << first_stats.polygons
       << ", \"polygons_drawn\": " << first_stats.polygons_drawn << ", \"pixels_shaded\": " << first_stats.pixels_shaded
-      << ", \"ms_per_frame\": " << median(ms);
+      << ", \"most_active\": " << most_active << ", \"most_kept\": " << most_kept << ", \"ms_per_frame\": " << median(ms);
     if (ref && a.reference) o << reference_json(*ref);
     o << "}";
     out << o.str() << std::endl;

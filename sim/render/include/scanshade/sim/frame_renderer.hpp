@@ -41,6 +41,12 @@ struct frame_stats {
   std::uint32_t polygons = 0;        // polygons in the scene
   std::uint32_t polygons_drawn = 0;  // after culling and clipping, with at least one pixel
   std::uint64_t pixels_shaded = 0;   // pixels that passed the depth test and were written
+  // in the render's bands: the most polygons crossing one band, and the most
+  // of them that kept a set-up at once (crossing into a later band): the
+  // active list and the kept set-ups a board needs for this frame
+  // (core::scene_limits::active_polygons, kept_setups; docs/mcu.md)
+  std::uint32_t most_active = 0;
+  std::uint32_t most_kept = 0;
 };
 
 }  // namespace scanshade::sim
