@@ -355,7 +355,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   // chooses nothing at run time.
   const std::int32_t width = t.width;
   const std::ptrdiff_t stride = t.stride;
-  const std::int64_t x_max = width - 1;
+  const edge_word x_max = width - 1;
   const std::int64_t row_b = ts.row_b;
   edge_cover lng{}, sht{};
   detail::triangle_edges_at(ts, row0, lng, sht);
@@ -370,9 +370,10 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
   std::uint16_t* depth = depth_row<F>(t, static_cast<std::ptrdiff_t>(row0 - t.y0));  // a row of the band
   auto one_row = [&](edge_cover& le, edge_cover& re) SCANSHADE_HOT_LAMBDA {
-    const std::int64_t lq = le.q, rq = re.q;
-    const std::int64_t x0 = lq < 0 ? 0 : lq;
-    const std::int64_t x1 = rq - 1 > x_max ? x_max : rq - 1;
+    // (pixel columns: the edges' own word, 32 bits on a 32-bit target)
+    const edge_word lq = le.q, rq = re.q;
+    const edge_word x0 = lq < 0 ? 0 : lq;
+    const edge_word x1 = rq - 1 > x_max ? x_max : rq - 1;
     if (x0 <= x1) {
       cov += static_cast<std::uint64_t>(x1 - x0 + 1);
       if constexpr (F.span_lanes > 1) {
