@@ -366,7 +366,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   const auto row0_32 = static_cast<std::int32_t>(row0);
   std::int64_t vz = pz.c + mul_i64_i32(pz.gy, row0_32), vr = pr_.c + mul_i64_i32(pr_.gy, row0_32),
                vg = pg.c + mul_i64_i32(pg.gy, row0_32), vb = pb.c + mul_i64_i32(pb.gy, row0_32);
-  std::uint64_t cov = 0, written = 0;
+  // (a band's pixels at most: 32 bits, one word a row on a 32-bit target)
+  std::uint32_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
   std::uint16_t* depth = depth_row<F>(t, static_cast<std::ptrdiff_t>(row0 - t.y0));  // a row of the band
   auto one_row = [&](edge_cover& le, edge_cover& re) SCANSHADE_HOT_LAMBDA {
@@ -375,7 +376,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     const edge_word x0 = lq < 0 ? 0 : lq;
     const edge_word x1 = rq - 1 > x_max ? x_max : rq - 1;
     if (x0 <= x1) {
-      cov += static_cast<std::uint64_t>(x1 - x0 + 1);
+      cov += static_cast<std::uint32_t>(x1 - x0 + 1);
       if constexpr (F.span_lanes > 1) {
         lanes::u64x4 at_x0 = lv_left;
         if (lq < 0) at_x0 -= lv_gx * u(lq);
@@ -478,14 +479,17 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     // same rows and values as the walk above.
     edge_cover& le = ts.long_left ? lng : sht;
     edge_cover& re = ts.long_left ? sht : lng;
-    for (std::int64_t row = row0; row <= row1; ++row) {
-      if (row == row_b + 1 && row != row0) sht = detail::triangle_lower(ts);  // b-c from the row after b
+    // (rows in 32 bits: below max_image_px)
+    const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
+    const std::int32_t lower_from = ts.row_b + 1;
+    for (std::int32_t row = first; row <= last; ++row) {
+      if (row == lower_from && row != first) sht = detail::triangle_lower(ts);  // b-c from the row after b
       one_row(le, re);
     }
   }
   detail::triangle_edges_leave(ts, row1, lng, sht);
   if constexpr (F.span_lanes > 1) {
-    if (ctx.band_lanes == nullptr) written += own_count.sum();
+    if (ctx.band_lanes == nullptr) written += static_cast<std::uint32_t>(own_count.sum());
   }
   ctx.stats->pixels_shaded += written;
   return cov;
