@@ -106,8 +106,8 @@ inline rgb_q16 face_flat(const scene& sc, const object& ob, const object_pose& p
   vec3_q30 fn = mat_apply(pose.normal, face.normal);
   if (!uniform) fn = renormalise(fn);
   if (back) fn = negate(fn);
-  std::int64_t centroid[3] = {0, 0, 0};
-  transform_position(pose, face.centroid, centroid);
+  std::int64_t centroid[3] = {0, 0, 0};  // (read only by point lights and a local viewer: illuminate)
+  if constexpr (F.point || F.local_viewer) transform_position(pose, face.centroid, centroid);
   return illuminate<F>(sc, sc.lights, sc.light_count, sc.materials[ob.material], fn, centroid);
 }
 
