@@ -474,8 +474,7 @@ core::features quantised_scene::needed_features(core::pixel_format format) const
   // passes the margin, directional lights only, the viewer at infinity; elsewhere it is dead code
   f.fast_phong = f.phong && scene_.fast_phong_tolerance_q16 > core::fast_phong_margin_q16 && !f.point && !f.local_viewer;
   // a polygon's ref in 16-bit indices where every polygon and object has one (core::narrow_ref)
-  const core::scene_limits l = core::limits_of(scene_, 0);
-  f.wide_indices = l.faces + l.screen_polygons > (std::uint32_t{1} << 16) || l.objects > 256;
+  f.wide_indices = !core::narrow_refs_fit(core::capacity(core::limits_of(scene_, 0)));
   return f;
 }
 

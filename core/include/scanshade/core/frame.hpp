@@ -192,7 +192,7 @@ struct frame_memory {
   active_polygon* active;              // the active list, in draw order (active_capacity entries)
   polygon_record* slot_records;        // per pool slot, the record of the polygon set up there
                                        // (null: memory for sets that keep none, keeps_records)
-  std::uint32_t* free_slots;           // pool slots retired from the active list (a stack)
+  std::uint32_t* free_slots;           // kept slots free again (a stack)
   std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table),
                                        // or null and bin_entries16 below
   std::uint32_t bin_entry_capacity;    // at least the polygon count

@@ -106,6 +106,10 @@ constexpr frame_capacity capacity(const scene_limits& l) {
   return c;
 }
 
+// Whether memory of capacity c can keep narrow refs (a set without wide
+// indices): every polygon and object index fits a narrow_ref's.
+constexpr bool narrow_refs_fit(const frame_capacity& c) { return c.refs <= (std::uint32_t{1} << 16) && c.objects <= 256; }
+
 // The limits of a scene as it is (a baked scene can take them at compile time).
 constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
   scene_limits l{};
@@ -159,7 +163,7 @@ struct frame_work {
   alignas(transformed_vertex) unsigned char vertices[VertexBytes * cap.vertices];
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
-  static_assert(WideRefs || (cap.refs <= (std::uint32_t{1} << 16) && cap.objects <= 256),
+  static_assert(WideRefs || narrow_refs_fit(cap),
                 "narrow refs (features::wide_indices false) hold at most 2^16 polygons and 256 objects");
   alignas(polygon_ref) unsigned char refs[(WideRefs ? sizeof(polygon_ref) : sizeof(narrow_ref)) * cap.refs];
   alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];

@@ -23,7 +23,7 @@ class host_frame_memory {
         screen_vertices_(cap_.screen_vertices),
         polygons_(cap_.polygons),
         refs_(cap_.refs),
-        narrow_refs_(cap_.refs),
+        narrow_refs_(core::narrow_refs_fit(cap_) ? cap_.refs : 0),
         objects_(cap_.objects),
         setups_(cap_.setups),
         active_(cap_.active),
@@ -39,7 +39,7 @@ class host_frame_memory {
             bin_starts_.data(), cap_.bands};
     mem_.active_capacity = cap_.active;
     // (for a set without wide indices, where the scene has at most 2^16 polygons and 256 objects)
-    if (cap_.refs <= (std::uint32_t{1} << 16) && cap_.objects <= 256) mem_.narrow_refs = narrow_refs_.data();
+    if (core::narrow_refs_fit(cap_)) mem_.narrow_refs = narrow_refs_.data();
     buffer_ = {{color_[0].data(), color_[count - 1].data()}, count, depth_.data(), cap_.band_lines, limits.width};
   }
   host_frame_memory(const host_frame_memory&) = delete;
