@@ -258,6 +258,76 @@ TEST(Illumination, RandomScenesAgainstTheFormula) {
   EXPECT_LT(worst, 0.02);  // measured 0.0085; NUMERICS.md budgets 0.1 for the whole pipeline
 }
 
+// The directional terms (prepare_directional, illuminate_directional: a set
+// without point lights and local viewer) are illuminate's integers, whatever
+// the lights, the material and the normal; a set without colour too.
+template <core::features F>
+void directional_terms_equal_illuminate(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0, 1);
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    sim::scene_desc d = base_scene();
+    const double a = 0.4 * pos(rng);
+    d.ambient = F.color ? glm::dvec3{0.4 * pos(rng), 0.4 * pos(rng), 0.4 * pos(rng)} : glm::dvec3{a, a, a};
+    const int nl = static_cast<int>(rng() % 5u);  // none to four
+    for (int k = 0; k < nl; ++k) {
+      const double b = 0.8 * pos(rng);
+      d.lights.push_back(directional({u(rng), u(rng), u(rng) - 0.5},
+                                     F.color ? glm::dvec3{0.8 * pos(rng), 0.8 * pos(rng), 0.8 * pos(rng)} : glm::dvec3{b, b, b}));
+    }
+    const double shin[] = {1, 4, 32, 100, 1000, 10000};
+    const double g = 255 * pos(rng);
+    const sim::specular_model models[] = {sim::specular_model::phong, sim::specular_model::blinn};
+    d.materials.push_back(mat(F.color ? glm::dvec3{255 * pos(rng), 255 * pos(rng), 255 * pos(rng)} : glm::dvec3{g, g, g},
+                              pos(rng), 1.5 * pos(rng), rng() % 4u ? pos(rng) : 0.0, shin[rng() % 6u], models[rng() % 2u]));
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    const core::material& m = sc.materials[0];
+    core::directional_terms dt;
+    ASSERT_TRUE(core::prepare_directional<F>(dt, sc.polygon_lights, sc.light_count, m));
+    for (int j = 0; j < 20; ++j) {
+      glm::dvec3 n(u(rng), u(rng), u(rng));
+      if (glm::length(n) < 0.1) continue;
+      const vec3_q30 nq = q30v(glm::normalize(n));
+      const std::int64_t p[3] = {0, 0, 0};
+      const core::rgb_q16 want = core::illuminate<F>(sc, sc.polygon_lights, sc.light_count, m, nq, p);
+      const core::rgb_q16 got = core::illuminate_directional<F>(dt, nq);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(got.c[c], want.c[c]) << "scene " << i << " normal " << j << " channel " << c;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 30000);
+}
+
+constexpr core::features directional_set = [] {
+  core::features f = core::generic_rgb888;
+  f.point = false;
+  f.local_viewer = false;
+  return f;
+}();
+constexpr core::features directional_grey_set = [] {
+  core::features f = directional_set;
+  f.color = false;
+  return f;
+}();
+
+TEST(Illumination, DirectionalTermsAreIlluminatesIntegers) {
+  directional_terms_equal_illuminate<directional_set>(7);
+  directional_terms_equal_illuminate<directional_grey_set>(8);
+}
+
+TEST(Illumination, DirectionalTermsHoldALimitedNumberOfLights) {
+  sim::scene_desc d = base_scene();
+  for (std::uint32_t k = 0; k <= core::directional_max_lights; ++k) d.lights.push_back(directional({0, 0, -1}));
+  d.materials.push_back(mat({200, 100, 50}, 0.1, 0.5, 0.5, 32, sim::specular_model::phong));
+  const sim::quantised_scene q(d);
+  const core::scene& sc = q.scene();
+  core::directional_terms dt;
+  EXPECT_FALSE(core::prepare_directional<directional_set>(dt, sc.polygon_lights, sc.light_count, sc.materials[0]));
+  EXPECT_TRUE(core::prepare_directional<directional_set>(dt, sc.polygon_lights, core::directional_max_lights, sc.materials[0]));
+}
+
 // ---- vertex normals (the loader's formula) --------------------------------------------
 
 TEST(VertexNormals, PlainSumOfUnitFaceNormalsNotAreaWeighted) {

@@ -168,4 +168,108 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
   return out;
 }
 
+// illuminate for a set whose lights are all directional and whose viewer is
+// at infinity (no point lights, no local viewer: V = (0, 0, 1), N.V = n.z,
+// L.V = l.z, H the light's own): what does not depend on the normal, taken
+// once for a polygon's material. Per pixel only the dot products with the
+// normal, the specular table and one product per channel and term remain:
+// the same integers as illuminate, in about half its instructions.
+inline constexpr std::uint32_t directional_max_lights = 8;  // more: illuminate
+
+struct directional_light_terms {
+  vec3_q30 l;                 // towards the light
+  vec3_q30 h;                 // the half vector (Blinn)
+  std::int64_t diffuse[3];    // kd Od_c Il_c, Q16
+  std::int64_t specular[3];   // ks 255 Il_c, Q16
+};
+
+struct directional_terms {
+  std::int32_t ambient[3];    // the sum's start, saturated
+  std::uint32_t lights;
+  bool specular;              // the material has a specular term
+  bool blinn;                 // N.H (else R.V)
+  const specular_table* table;
+  directional_light_terms light[directional_max_lights];
+};
+
+template <features F>
+constexpr bool directional_only = !F.point && !F.local_viewer;
+
+// The terms of `mat` under `lights`; false where there are more lights than
+// the terms hold (the caller takes illuminate).
+template <features F>
+constexpr bool prepare_directional(directional_terms& d, const light* lights, std::uint32_t light_count,
+                                   const material& mat) {
+  static_assert(directional_only<F>);
+  constexpr int channels = F.color ? 3 : 1;
+  if (light_count > directional_max_lights) return false;
+  for (int c = 0; c < channels; ++c)
+    d.ambient[c] = mat.ambient[c] > intensity_max_raw ? static_cast<std::int32_t>(intensity_max_raw) : mat.ambient[c];
+  d.specular = false;
+  d.blinn = false;
+  if constexpr (F.specular) {
+    d.specular = mat.model != specular_model::none;
+    if constexpr (F.blinn && F.phong_specular) d.blinn = mat.model == specular_model::blinn;
+    else d.blinn = F.blinn;
+  }
+  d.table = &mat.table;
+  d.lights = 0;
+  if constexpr (F.directional) {
+    for (std::uint32_t li = 0; li < light_count; ++li) {
+      const light& lt = lights[li];
+      if (lt.kind == light_kind::point) continue;  // the scene loader never pairs such a scene with such a set
+      directional_light_terms& t = d.light[d.lights++];
+      t.l = lt.direction;
+      t.h = lt.half_vector;
+      for (int c = 0; c < channels; ++c) {
+        t.diffuse[c] = shift_right_round(mul_i32_wide_call(mat.diffuse[c], lt.intensity[c]), 16);
+        t.specular[c] = shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16);
+      }
+    }
+  }
+  return true;
+}
+
+// prepare_directional where the set allows it; false elsewhere.
+template <features F>
+constexpr bool prepare_directional_if(directional_terms& d, const light* lights, std::uint32_t light_count,
+                                      const material& mat) {
+  if constexpr (directional_only<F>) return prepare_directional<F>(d, lights, light_count, mat);
+  else return false;
+}
+
+// I for a unit eye-space normal n under prepared terms: illuminate's integers.
+template <features F>
+constexpr rgb_q16 illuminate_directional(const directional_terms& d, const vec3_q30& n) {
+  static_assert(directional_only<F>);
+  constexpr int channels = F.color ? 3 : 1;
+  std::int64_t acc[3];
+  for (int c = 0; c < channels; ++c) acc[c] = d.ambient[c];
+  for (std::uint32_t li = 0; li < d.lights; ++li) {
+    const directional_light_terms& t = d.light[li];
+    const std::int32_t nl = dot_q30(n, t.l);
+    if (nl <= 0) continue;
+    std::int64_t spec_q30 = 0;
+    if constexpr (F.specular) {
+      if (d.specular) {
+        std::int32_t s = 0;
+        if (d.blinn) s = dot_q30(n, t.h);
+        else  // R.V = 2 (N.L)(N.V) - L.V, N.V = n.z and L.V = l.z (V = (0, 0, 1))
+          s = static_cast<std::int32_t>(
+              clamp_i64(shift_right_round(2 * std::int64_t{nl} * n.z, 30) - t.l.z, -q30_one, q30_one));
+        spec_q30 = specular_factor_q30(*d.table, s);
+      }
+    }
+    for (int c = 0; c < channels; ++c) {
+      std::int64_t term = shift_right_round(mul_i64_i32(t.diffuse[c], nl), 30);
+      if constexpr (F.specular) term += shift_right_round(t.specular[c] * spec_q30, 30);
+      acc[c] = saturating_add_intensity(acc[c], term);
+    }
+  }
+  rgb_q16 out{};
+  for (int c = 0; c < channels; ++c) out.c[c] = static_cast<std::int32_t>(acc[c]);
+  if constexpr (!F.color) out.c[1] = out.c[2] = out.c[0];
+  return out;
+}
+
 }  // namespace scanshade::core

@@ -176,6 +176,12 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
   constexpr bool pos = K == 7;  // attributes_for: positions are attributes 4..6
   if (pos) for (int k = 0; k < 3; ++k) p[k] = a_first[4 + k];
   const int sign = pr.back_face ? -1 : 1;
+  const bool poly = pr.object >= sc.object_count;
+  const light* lights = poly ? sc.polygon_lights : sc.lights;
+  // directional lights, viewer at infinity: the material's terms once a span
+  constexpr bool directional = !pos && directional_only<F>;
+  directional_terms dt;
+  const bool prepared = directional && prepare_directional_if<F>(dt, lights, sc.light_count, mat);
   for (int x = xa; x <= xb; ++x, z += dz) {
     if (depth_pass<F>(zrow, x, z)) {
       // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
@@ -187,10 +193,14 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
       const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
-      std::int64_t pq[3];
-      for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
-      const bool poly = pr.object >= sc.object_count;
-      const rgb_q16 c = illuminate<F>(sc, poly ? sc.polygon_lights : sc.lights, sc.light_count, mat, u, pq);
+      rgb_q16 c;
+      if (prepared) {
+        if constexpr (directional) c = illuminate_directional<F>(dt, u);
+      } else {
+        std::int64_t pq[3];
+        for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
+        c = illuminate<F>(sc, lights, sc.light_count, mat, u, pq);
+      }
       store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(shift_right_round(c.c[0], intensity_bits))),
                      clamp_u8(static_cast<int>(shift_right_round(c.c[1], intensity_bits))),
                      clamp_u8(static_cast<int>(shift_right_round(c.c[2], intensity_bits))), dither);
