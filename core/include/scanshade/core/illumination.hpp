@@ -149,7 +149,9 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
           // R.V = 2 (N.L)(N.V) - L.V
           const std::int64_t nv = dot_q30(n, view);
           const std::int64_t lv = dot_q30(l, view);
-          s = static_cast<std::int32_t>(clamp_i64(shift_right_round(2 * std::int64_t{nl} * nv, 30) - lv, -q30_one, q30_one));
+          // nl and nv are int32 values (dot_q30): a 32 x 32 product (wide.hpp)
+          s = static_cast<std::int32_t>(
+              clamp_i64(shift_right_round(2 * mul_i32_wide(nl, static_cast<std::int32_t>(nv)), 30) - lv, -q30_one, q30_one));
         }
         spec_q30 = specular_factor_q30(mat.table, s);
       }
@@ -158,7 +160,8 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
       // (32 x 32 and 64 x 32 products by their operands' widths: wide.hpp)
       std::int64_t term = shift_right_round(mul_i64_i32(shift_right_round(mul_i32_wide_call(mat.diffuse[c], lt.intensity[c]), 16), nl), 30);
       if constexpr (F.specular)
-        term += shift_right_round(shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16) * spec_q30, 30);
+        term += shift_right_round(mul_i64_i32(shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16),
+                                              static_cast<std::int32_t>(spec_q30)), 30);  // the factor in [0, 2^30]
       if (att_q30 != q30_one) term = mul_shift_round(term, att_q30, 30);
       acc[c] = saturating_add_intensity(acc[c], term);
     }
@@ -254,15 +257,16 @@ constexpr rgb_q16 illuminate_directional(const directional_terms& d, const vec3_
       if (d.specular) {
         std::int32_t s = 0;
         if (d.blinn) s = dot_q30(n, t.h);
-        else  // R.V = 2 (N.L)(N.V) - L.V, N.V = n.z and L.V = l.z (V = (0, 0, 1))
+        else  // R.V = 2 (N.L)(N.V) - L.V, N.V = n.z and L.V = l.z (V = (0, 0, 1)); nl, n.z int32
           s = static_cast<std::int32_t>(
-              clamp_i64(shift_right_round(2 * std::int64_t{nl} * n.z, 30) - t.l.z, -q30_one, q30_one));
+              clamp_i64(shift_right_round(2 * mul_i32_wide(nl, n.z), 30) - t.l.z, -q30_one, q30_one));
         spec_q30 = specular_factor_q30(*d.table, s);
       }
     }
     for (int c = 0; c < channels; ++c) {
       std::int64_t term = shift_right_round(mul_i64_i32(t.diffuse[c], nl), 30);
-      if constexpr (F.specular) term += shift_right_round(t.specular[c] * spec_q30, 30);
+      // the factor is in [0, 2^30]: a 64 x 32 product (wide.hpp: no 64-bit multiply call on ARMv6-M)
+      if constexpr (F.specular) term += shift_right_round(mul_i64_i32(t.specular[c], static_cast<std::int32_t>(spec_q30)), 30);
       acc[c] = saturating_add_intensity(acc[c], term);
     }
   }
