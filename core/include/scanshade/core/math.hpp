@@ -91,7 +91,7 @@ constexpr std::int64_t rsqrt_fixed(std::uint64_t x) {
   if (x == 0) return 0;
   const int e = bit_width_u64(x) - 1;
   // x = m * 4^k with m in [2^60, 2^62)
-  int k = (e - 60) >= 0 ? (e - 60) / 2 : -((61 - e) / 2);
+  const int k = (e - 60) >> 1;  // floor((e - 60) / 2) (an arithmetic shift)
   const std::uint64_t m = k >= 0 ? (x >> (2 * k)) : (x << (-2 * k));
   const std::int64_t r = static_cast<std::int64_t>(m >> 30);  // Q30 in [1, 4)
   std::int64_t y = detail::rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)];

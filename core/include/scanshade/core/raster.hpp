@@ -201,9 +201,14 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
         for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
         c = illuminate<F>(sc, lights, sc.light_count, mat, u, pq);
       }
-      store_pixel<F>(t, x, row, clamp_u8(static_cast<int>(shift_right_round(c.c[0], intensity_bits))),
-                     clamp_u8(static_cast<int>(shift_right_round(c.c[1], intensity_bits))),
-                     clamp_u8(static_cast<int>(shift_right_round(c.c[2], intensity_bits))), dither);
+      // rounded to 0..255: the sum saturates at 255 and its terms are non-negative for a scene's
+      // non-negative intensities, so one test finds the common case; a negative value clamps to 0
+      // whether its rounding tie goes up or away from zero
+      constexpr std::int32_t half = std::int32_t{1} << (intensity_bits - 1);
+      const int r = (c.c[0] + half) >> intensity_bits, g = (c.c[1] + half) >> intensity_bits,
+                b = (c.c[2] + half) >> intensity_bits;
+      if (((r | g | b) & ~0xff) == 0) store_pixel<F>(t, x, row, r, g, b, dither);
+      else store_pixel<F>(t, x, row, clamp_u8(r), clamp_u8(g), clamp_u8(b), dither);
       ++written;
     }
     n[0] += da[1]; n[1] += da[2]; n[2] += da[3];
