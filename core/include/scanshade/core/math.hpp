@@ -101,10 +101,12 @@ constexpr std::int64_t rsqrt_fixed(std::uint64_t x) {
   auto mul = [](std::int64_t a, std::int64_t b) {
     return static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)));
   };
+  // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
+  auto round = [](std::int64_t v, int sh) { return (v + (std::int64_t{1} << (sh - 1))) >> sh; };
   for (int step = 0; step < Steps; ++step) {
-    const std::int64_t y2 = shift_right_round(mul(y, y), 30);       // Q30
-    const std::int64_t ry2 = shift_right_round(mul(r, y2), 30);     // Q30, near 1
-    y = shift_right_round(mul(y, (std::int64_t{3} << 30) - ry2), 31);
+    const std::int64_t y2 = round(mul(y, y), 30);       // Q30
+    const std::int64_t ry2 = round(mul(r, y2), 30);     // Q30, near 1
+    y = round(mul(y, (std::int64_t{3} << 30) - ry2), 31);
   }
   // 1/sqrt(x) = y / 2^30 * 2^-30 * 2^-k * 2^(FX/2); times 2^FO
   const int s = 60 + k - FX / 2 - FO;
