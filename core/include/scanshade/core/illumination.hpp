@@ -151,7 +151,7 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
           const std::int64_t lv = dot_q30(l, view);
           // nl and nv are int32 values (dot_q30): a 32 x 32 product (wide.hpp)
           s = static_cast<std::int32_t>(
-              clamp_i64(shift_right_round(2 * mul_i32_wide(nl, static_cast<std::int32_t>(nv)), 30) - lv, -q30_one, q30_one));
+              clamp_i64(shift_right_round(2 * mul_i32_wide_call(nl, static_cast<std::int32_t>(nv)), 30) - lv, -q30_one, q30_one));
         }
         spec_q30 = specular_factor_q30(mat.table, s);
       }
@@ -177,13 +177,14 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
 // once for a polygon's material. Per pixel only the dot products with the
 // normal, the specular table and one product per channel and term remain:
 // the same integers as illuminate, in about half its instructions.
-inline constexpr std::uint32_t directional_max_lights = 8;  // more: illuminate
+// (on the stack of every Phong span: 48 bytes a light)
+inline constexpr std::uint32_t directional_max_lights = 4;  // more: illuminate
 
 struct directional_light_terms {
   vec3_q30 l;                 // towards the light
   vec3_q30 h;                 // the half vector (Blinn)
-  std::int64_t diffuse[3];    // kd Od_c Il_c, Q16
-  std::int64_t specular[3];   // ks 255 Il_c, Q16
+  std::int32_t diffuse[3];    // kd Od_c Il_c, Q16
+  std::int32_t specular[3];   // ks 255 Il_c, Q16
 };
 
 struct directional_terms {
@@ -199,7 +200,8 @@ template <features F>
 constexpr bool directional_only = !F.point && !F.local_viewer;
 
 // The terms of `mat` under `lights`; false where there are more lights than
-// the terms hold (the caller takes illuminate).
+// the terms hold, or a weight beyond int32 (the caller takes illuminate; in a
+// scene that passes validate every weight is at most 255 x 64 in Q16, 2^30).
 template <features F>
 constexpr bool prepare_directional(directional_terms& d, const light* lights, std::uint32_t light_count,
                                    const material& mat) {
@@ -225,8 +227,11 @@ constexpr bool prepare_directional(directional_terms& d, const light* lights, st
       t.l = lt.direction;
       t.h = lt.half_vector;
       for (int c = 0; c < channels; ++c) {
-        t.diffuse[c] = shift_right_round(mul_i32_wide_call(mat.diffuse[c], lt.intensity[c]), 16);
-        t.specular[c] = shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16);
+        const std::int64_t kd = shift_right_round(mul_i32_wide_call(mat.diffuse[c], lt.intensity[c]), 16);
+        const std::int64_t ks = shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[c]), 16);
+        if (kd < INT32_MIN || kd > INT32_MAX || ks < INT32_MIN || ks > INT32_MAX) return false;
+        t.diffuse[c] = static_cast<std::int32_t>(kd);
+        t.specular[c] = static_cast<std::int32_t>(ks);
       }
     }
   }
@@ -264,9 +269,11 @@ constexpr rgb_q16 illuminate_directional(const directional_terms& d, const vec3_
       }
     }
     for (int c = 0; c < channels; ++c) {
-      std::int64_t term = shift_right_round(mul_i64_i32(t.diffuse[c], nl), 30);
-      // the factor is in [0, 2^30]: a 64 x 32 product (wide.hpp: no 64-bit multiply call on ARMv6-M)
-      if constexpr (F.specular) term += shift_right_round(mul_i64_i32(t.specular[c], static_cast<std::int32_t>(spec_q30)), 30);
+      // int32 weights, nl and the factor (in [0, 2^30]) inside int32: 32 x 32 products (wide.hpp: no
+      // 64-bit multiply call on ARMv6-M), illuminate's integers
+      std::int64_t term = shift_right_round(mul_i32_wide_call(t.diffuse[c], nl), 30);
+      if constexpr (F.specular)
+        term += shift_right_round(mul_i32_wide_call(t.specular[c], static_cast<std::int32_t>(spec_q30)), 30);
       acc[c] = saturating_add_intensity(acc[c], term);
     }
   }
