@@ -176,7 +176,7 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
 // L.V = l.z, H the light's own): what does not depend on the normal, taken
 // once for a polygon's material. Per pixel only the dot products with the
 // normal, the specular table and one product per channel and term remain:
-// the same integers as illuminate, in about half its instructions.
+// the same integers as illuminate.
 // (on the stack of every Phong span: 48 bytes a light)
 inline constexpr std::uint32_t directional_max_lights = 4;  // more: illuminate
 

@@ -193,7 +193,7 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
       const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
-      rgb_q16 c;
+      rgb_q16 c{};
       if (prepared) {
         if constexpr (directional) c = illuminate_directional<F>(dt, u);
       } else {
