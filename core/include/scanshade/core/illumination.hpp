@@ -238,12 +238,28 @@ constexpr bool prepare_directional(directional_terms& d, const light* lights, st
   return true;
 }
 
-// prepare_directional where the set allows it; false elsewhere.
+// The terms last prepared, kept while a band is drawn (render_band): the
+// spans of a polygon, and of the next polygons of its material, take them
+// again instead of preparing them per span. The scene does not change
+// during a band, so a material and a light array name their terms.
+struct directional_cache {
+  const material* mat = nullptr;
+  const light* lights = nullptr;
+  bool prepared = false;
+  directional_terms terms;
+};
+
+// The terms of `mat` under `lights` from the cache, prepared when they are
+// not the last ones; null where prepare_directional declines them.
 template <features F>
-constexpr bool prepare_directional_if(directional_terms& d, const light* lights, std::uint32_t light_count,
-                                      const material& mat) {
-  if constexpr (directional_only<F>) return prepare_directional<F>(d, lights, light_count, mat);
-  else return false;
+constexpr const directional_terms* cached_directional(directional_cache& c, const light* lights,
+                                                      std::uint32_t light_count, const material& mat) {
+  if (c.mat != &mat || c.lights != lights) {
+    c.mat = &mat;
+    c.lights = lights;
+    c.prepared = prepare_directional<F>(c.terms, lights, light_count, mat);
+  }
+  return c.prepared ? &c.terms : nullptr;
 }
 
 // I for a unit eye-space normal n under prepared terms: illuminate's integers.

@@ -34,6 +34,9 @@ struct raster_context {
   // The 8-lane loops' count of pixels written, kept over a whole band when
   // given (render_band adds it to stats once), else summed by each kernel
   lanes::counter* band_lanes = nullptr;
+  // Exact Phong's light terms under directional lights and a viewer at
+  // infinity, kept over the band (illumination.hpp); null: each pixel takes illuminate
+  directional_cache* directional = nullptr;
 };
 
 namespace detail {
@@ -178,10 +181,12 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
   const int sign = pr.back_face ? -1 : 1;
   const bool poly = pr.object >= sc.object_count;
   const light* lights = poly ? sc.polygon_lights : sc.lights;
-  // directional lights, viewer at infinity: the material's terms once a span
+  // directional lights, viewer at infinity: the material's terms, prepared once while the band is drawn
   constexpr bool directional = !pos && directional_only<F>;
-  directional_terms dt;
-  const bool prepared = directional && prepare_directional_if<F>(dt, lights, sc.light_count, mat);
+  const directional_terms* dt = nullptr;
+  if constexpr (directional) {
+    if (ctx.directional != nullptr) dt = cached_directional<F>(*ctx.directional, lights, sc.light_count, mat);
+  }
   for (int x = xa; x <= xb; ++x, z += dz) {
     if (depth_pass<F>(zrow, x, z)) {
       // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
@@ -194,8 +199,8 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
                        static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
       rgb_q16 c{};
-      if (prepared) {
-        if constexpr (directional) c = illuminate_directional<F>(dt, u);
+      if (dt != nullptr) {
+        if constexpr (directional) c = illuminate_directional<F>(*dt, u);
       } else {
         std::int64_t pq[3];
         for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "scanshade/core/features.hpp"
 #include "scanshade/core/frame.hpp"
@@ -710,7 +711,14 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   if (band >= geo.band_count || geo.polygon_count == 0) return;
   // the 8-lane loops count the band's pixels in one counter, summed once
   lanes::counter band_lanes;
-  const raster_context ctx{&sc, target, &stats, F.span_lanes > 1 ? &band_lanes : nullptr};
+  // exact Phong's light terms, kept over the band (a Phong set under directional lights, viewer
+  // at infinity; no stack elsewhere)
+  constexpr bool phong_terms_kept = F.phong && directional_only<F>;
+  struct no_cache {};
+  [[maybe_unused]] std::conditional_t<phong_terms_kept, directional_cache, no_cache> phong_terms;
+  directional_cache* kept_terms = nullptr;
+  if constexpr (phong_terms_kept) kept_terms = &phong_terms;
+  const raster_context ctx{&sc, target, &stats, F.span_lanes > 1 ? &band_lanes : nullptr, kept_terms};
   struct add_lanes {  // at every return below
     lanes::counter& c;
     frame_stats& st;
