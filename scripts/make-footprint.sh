@@ -159,7 +159,7 @@ with open(out + ".tmp", "w") as f:
     held = {"vertices": "transformed vertices, one per mesh vertex (`transformed_vertex_of<F>`)",
             "screen_vertices": "corners of polygons with corners of their own (clipped, Gouraud back faces, screen polygons)",
             "polygons": "records of those polygons",
-            "refs": "every polygon emitted, 8 bytes (`narrow_ref`: `F.wide_indices` false) or 12 (`polygon_ref`)",
+            "refs": "every polygon emitted, 4 bytes (`narrow_ref`: `F.wide_indices` false) its rows derived from its corners (`ref_rows`), or 12 (`polygon_ref`)",
             "objects": "per object: its pose and first vertex",
             "setups": "the pool: the set-ups kept from band to band (polygons crossing into a later band) and the scratch slot (`polygon_setup_of<F>`)",
             "active": "the active list: polygon, slot and last band of each polygon crossing the band",

@@ -132,7 +132,7 @@ TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
   EXPECT_EQ(checked, 12);
 }
 
-// Narrow refs (frame.hpp, narrow_ref: 8 bytes against 12), which a set
+// Narrow refs (frame.hpp, narrow_ref: 4 bytes against 12, its rows derived), which a set
 // without wide indices keeps (features::wide_indices: at most 2^16 polygons
 // and 256 objects): on every scene, banded and whole, the frames are the
 // facade's (12-byte refs), and so is every polygon's record.
@@ -149,7 +149,7 @@ constinit core::frame_work<big_frame, f_narrow.format, 1, sizeof(core::polygon_s
     work_narrow_frame;
 
 TEST(FrameDriver, NarrowRefsDrawTheSameFramesAndRecords) {
-  static_assert(sizeof(work_narrow.refs) * 3 == sizeof(work_be2.refs) * 2);
+  static_assert(sizeof(work_narrow.refs) * 3 == sizeof(work_be2.refs));
   static_assert(std::is_same_v<core::frame_work_of<big, f_narrow>, decltype(work_narrow)>);
   std::uint32_t compared = 0;
   for (const std::string& file : scene_files()) {

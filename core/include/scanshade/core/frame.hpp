@@ -138,15 +138,17 @@ struct polygon_ref {
 static_assert(sizeof(polygon_ref) == 12, "a polygon in three words");
 
 // A polygon_ref of a set without wide indices (a scene of at most 2^16
-// polygons and 256 objects, features::wide_indices): 8 bytes, the same
-// members narrower.
+// polygons and 256 objects, features::wide_indices, the sets a
+// microcontroller draws): 4 bytes, the same members narrower and no rows.
+// Its rows are derived from its corners each time binning or the active
+// list needs them (ref_rows, render.hpp): a third of polygon_ref's bytes, for
+// a few loads a polygon twice a frame.
 struct narrow_ref {
   std::uint16_t index;
   std::uint8_t object;
   std::uint8_t flags;             // polygon_ref's
-  std::int16_t row_min, row_max;
 };
-static_assert(sizeof(narrow_ref) == 8, "a polygon in two words");
+static_assert(sizeof(narrow_ref) == 4, "a polygon in one word");
 template <features F>
 using polygon_ref_of = std::conditional_t<F.wide_indices, polygon_ref, narrow_ref>;
 

@@ -82,7 +82,7 @@ constexpr std::uint32_t band_lines_for(std::uint32_t band_lines, std::uint32_t h
 // needs clipping is only emitted where max_polygon_vertices more still fit
 // (with no face that may clip, only two-sided objects' faces and the screen
 // polygons have corners of their own, and a record; every other polygon is
-// 12 bytes, a polygon_ref, or 8, a narrow_ref); each
+// 12 bytes, a polygon_ref, or 4, a narrow_ref); each
 // polygon is binned once, under the band of its first row; the active list
 // holds active_polygons (every polygon when 0), the pool kept_setups of them
 // (all when 0) and the scratch slot.

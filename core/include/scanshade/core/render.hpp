@@ -27,14 +27,44 @@ inline polygon_setup_of<F>& setup_slot(const frame_memory& mem, std::uint32_t i)
   return static_cast<polygon_setup_of<F>*>(mem.setups)[i];
 }
 
-namespace detail {
+// The band of a row without a division: floor(r / b) = (r m) >> k for a row
+// 0 <= r <= 2^12 (max_image_px) and b = band_lines in [1, 2^12], with
+// 2^c >= b > 2^(c-1), k = 12 + c and m = ceil(2^k / b). Writing
+// m = (2^k + t) / b, 0 <= t < b: r m / 2^k = r / b + r t / (b 2^k), and
+// r t < 2^12 b <= 2^k keeps the added part below 1 / b, which is the least
+// gap from r / b to the next integer. m <= 2^13, so r m <= 2^25: one 32-bit
+// product per row, one 32-bit division per frame (band_reciprocal).
+static_assert(max_image_px <= (1 << 12), "band_of_row's rows fit 12 bits");
+constexpr void band_reciprocal(std::uint32_t band_lines, std::uint32_t& m, std::uint32_t& shift) {
+  std::uint32_t c = 0;
+  while ((1u << c) < band_lines) ++c;
+  shift = 12 + c;
+  m = ((1u << shift) - 1) / band_lines + 1;
+}
+constexpr std::uint32_t band_of_row(std::uint32_t row, std::uint32_t m, std::uint32_t shift) { return (row * m) >> shift; }
 
-constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
+namespace detail {
 
 // rows clamped to [-1, height]: the same bands, in 16 bits
 constexpr std::int16_t clamp_row(std::int32_t row, std::int32_t height) {
   return static_cast<std::int16_t>(row < -1 ? -1 : row > height ? height : row);
 }
+
+// The bands that rows [row_min, row_max] (clamped, clamp_row) touch, [b0, b1]
+// (b1 < b0: none), clamped to the frame's.
+constexpr void bands_of_rows(std::int32_t row_min, std::int32_t row_max, const frame_geometry& geo, std::int32_t height,
+                             std::int64_t& b0, std::int64_t& b1) {
+  auto band_of = [&geo](std::int64_t row) {
+    return static_cast<std::int64_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
+  };
+  const std::int64_t lo = row_min < 0 ? 0 : row_min;
+  const std::int64_t hi = row_max >= height ? height - 1 : row_max;
+  b0 = band_of(lo);
+  b1 = hi < lo ? b0 - 1 : band_of(hi);
+  if (b1 >= geo.band_count) b1 = static_cast<std::int64_t>(geo.band_count) - 1;
+}
+
+constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
 
 template <features F>
 struct emitter {
@@ -66,9 +96,16 @@ struct emitter {
     r.index = static_cast<decltype(ref::index)>(index);  // (narrow: fewer than 2^16 polygons, 256 objects)
     r.object = static_cast<decltype(ref::object)>(object);
     r.flags = flags;
-    if constexpr (F.wide_indices) r.unused = 0;
-    r.row_min = clamp_row(row_min, height);
-    r.row_max = clamp_row(row_max, height);
+    const std::int16_t lo = clamp_row(row_min, height), hi = clamp_row(row_max, height);
+    if constexpr (F.wide_indices) {
+      r.unused = 0;
+      r.row_min = lo;
+      r.row_max = hi;
+    }  // (a narrow ref keeps no rows: ref_rows derives them again)
+    // counted under the band of its first row (the bins' counting sort, build_frame)
+    std::int64_t b0, b1;
+    bands_of_rows(lo, hi, *geo, height, b0, b1);
+    if (b0 <= b1) ++mem->bin_starts[b0 + 1];
     if (flags & polygon_ref::back_face) ++geo->back_faces;
     ++stats->polygons_emitted;
   }
@@ -114,12 +151,47 @@ inline rgb_q16 face_flat(const scene& sc, const object& ob, const object_pose& p
 
 }  // namespace detail
 
+// The rows emitted polygon k may cover, clamped to [-1, height] (clamp_row),
+// the rows the emitter counted it under: a wide ref's own; for a narrow ref
+// (which keeps none) its record's, or those of its mesh corners, the
+// object's transformed vertices.
+template <features F>
+SCANSHADE_HOT inline void ref_rows(const scene& sc, const frame_memory& mem, std::uint32_t k, std::int32_t& row_min,
+                                   std::int32_t& row_max) {
+  const polygon_ref_of<F>& ref = refs_of<F>(mem)[k];
+  if constexpr (F.wide_indices) {
+    row_min = ref.row_min;
+    row_max = ref.row_max;
+    return;
+  }
+  std::int32_t lo, hi;
+  if (ref.flags & polygon_ref::own) {
+    const polygon_record& r = mem.polygons[ref.index];
+    lo = r.row_min;
+    hi = r.row_max;
+  } else {
+    const mesh& me = sc.meshes[sc.objects[ref.object].mesh];
+    const mesh_face& face = me.faces[ref.index];
+    struct indexed {
+      const transformed_vertex_of<F>* tv;
+      const std::uint32_t* index;
+      const transformed_vertex_of<F>& operator[](std::uint32_t j) const { return tv[index[j]]; }
+    };
+    const std::uint32_t n = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+    polygon_rows(indexed{vertices_of<F>(mem) + mem.objects[ref.object].first_vertex, me.indices + face.first_index}, n, lo,
+                 hi);
+  }
+  row_min = detail::clamp_row(lo, sc.out.height);
+  row_max = detail::clamp_row(hi, sc.out.height);
+}
+
 // The record of emitted polygon `ref`: its own, or one derived from its
 // object's mesh and frame (corners named by the mesh's indices, a flat
 // face's intensity lit now, the same integers the vertex stage would have
-// stored).
+// stored). Without `rows` (the raster stage, whose set-ups and kernels read
+// none) a mesh face's rows are not derived, and left empty (0, -1).
 template <features F>
-inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::uint32_t k) {
+inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::uint32_t k, bool rows = true) {
   const polygon_ref_of<F>& ref = refs_of<F>(mem)[k];
   if (ref.flags & polygon_ref::own) {
     polygon_record r = mem.polygons[ref.index];
@@ -135,8 +207,8 @@ inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::u
   r.count = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
   r.corners = me.indices + face.first_index;
   r.material = ob.material;
-  r.row_min = ref.row_min;
-  r.row_max = ref.row_max;
+  if (rows) ref_rows<F>(sc, mem, k, r.row_min, r.row_max);
+  else r.row_max = -1;
   r.object = ref.object;
   r.face = face.source_face;
   r.mode = ob.mode;
@@ -460,37 +532,15 @@ inline polygon_corners corners_for(const polygon_record& pr, const frame_memory&
   }
 }
 
-// The band of a row without a division: floor(r / b) = (r m) >> k for a row
-// 0 <= r <= 2^12 (max_image_px) and b = band_lines in [1, 2^12], with
-// 2^c >= b > 2^(c-1), k = 12 + c and m = ceil(2^k / b). Writing
-// m = (2^k + t) / b, 0 <= t < b: r m / 2^k = r / b + r t / (b 2^k), and
-// r t < 2^12 b <= 2^k keeps the added part below 1 / b, which is the least
-// gap from r / b to the next integer. m <= 2^13, so r m <= 2^25: one 32-bit
-// product per row, one 32-bit division per frame (band_reciprocal).
-static_assert(max_image_px <= (1 << 12), "band_of_row's rows fit 12 bits");
-constexpr void band_reciprocal(std::uint32_t band_lines, std::uint32_t& m, std::uint32_t& shift) {
-  std::uint32_t c = 0;
-  while ((1u << c) < band_lines) ++c;
-  shift = 12 + c;
-  m = ((1u << shift) - 1) / band_lines + 1;
-}
-constexpr std::uint32_t band_of_row(std::uint32_t row, std::uint32_t m, std::uint32_t shift) { return (row * m) >> shift; }
-
 namespace detail {
 
 // The bands polygon k touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
 template <features F>
-inline void band_range(const frame_memory& mem, std::uint32_t k, const frame_geometry& geo, std::int32_t height,
-                       std::int64_t& b0, std::int64_t& b1) {
-  const polygon_ref_of<F>& r = refs_of<F>(mem)[k];
-  auto band_of = [&geo](std::int64_t row) {
-    return static_cast<std::int64_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
-  };
-  const std::int64_t lo = r.row_min < 0 ? 0 : r.row_min;
-  const std::int64_t hi = r.row_max >= height ? height - 1 : r.row_max;
-  b0 = band_of(lo);
-  b1 = hi < lo ? b0 - 1 : band_of(hi);
-  if (b1 >= geo.band_count) b1 = static_cast<std::int64_t>(geo.band_count) - 1;
+SCANSHADE_HOT inline void band_range(const scene& sc, const frame_memory& mem, std::uint32_t k, const frame_geometry& geo,
+                                     std::int64_t& b0, std::int64_t& b1) {
+  std::int32_t row_min, row_max;
+  ref_rows<F>(sc, mem, k, row_min, row_max);
+  bands_of_rows(row_min, row_max, geo, sc.out.height, b0, b1);
 }
 
 // Draw order, the tie rule of the depth test: front faces before back faces,
@@ -528,6 +578,10 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   geo.band_lines = band_lines == 0 || band_lines > height ? height : band_lines;
   geo.band_count = (height + geo.band_lines - 1) / geo.band_lines;
   band_reciprocal(geo.band_lines, geo.band_m, geo.band_shift);
+  if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
+  // the bins' counting sort: the emitter counts each polygon under its first band
+  std::uint32_t* starts = mem.bin_starts;
+  for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
   detail::emitter<F> em{&mem, &geo, &stats, sc.out.height};
   const std::uint32_t vertex_slot = mem.vertex_bytes != 0 ? mem.vertex_bytes : static_cast<std::uint32_t>(sizeof(transformed_vertex));
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
@@ -541,9 +595,6 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   }
   if constexpr (F.screen_polygons) detail::emit_screen_polygons<F>(sc, em);
 
-  if (geo.band_count > mem.band_capacity) geo.band_count = mem.band_capacity;
-  std::uint32_t* starts = mem.bin_starts;
-  for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
   const std::uint32_t slot_bytes = mem.setup_bytes != 0 ? mem.setup_bytes : static_cast<std::uint32_t>(sizeof(polygon_setup));
   if (geo.polygon_count > mem.bin_entry_capacity || mem.setup_capacity == 0 || mem.active_capacity == 0 ||
       slot_bytes < setup_bytes<F> ||
@@ -551,34 +602,19 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
     // cannot bin or set up: keep nothing rather than write past the caller's memory
     stats.dropped += geo.polygon_count;
     geo.polygon_count = 0;
+    for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
     return geo;
   }
-  const auto h = static_cast<std::int32_t>(height);
   // an empty active list for band 0, every pool slot free
   geo.next_band = 0;
   geo.active_count = 0;
   geo.free_count = 0;
   geo.fresh_slots = 0;
-  if (geo.band_count == 1) {
-    // one band: the polygons that reach the frame's rows, in order
-    std::uint32_t k = 0;
-    detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
-      const polygon_ref_of<F>& r = refs_of<F>(mem)[i];
-      if (r.row_max >= 0 && r.row_min < h && r.row_min <= r.row_max) set_bin_entry(mem, k++, i);
-    });
-    starts[1] = k;
-    return geo;
-  }
-  // counting sort of the polygons that reach the frame's rows by their first band
-  for (std::uint32_t i = 0; i < geo.polygon_count; ++i) {
-    std::int64_t b0, b1;
-    detail::band_range<F>(mem, i, geo, h, b0, b1);
-    if (b0 <= b1) ++starts[b0 + 1];
-  }
+  // the polygons that reach the frame's rows, placed by their first band, in draw order
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
     std::int64_t b0, b1;
-    detail::band_range<F>(mem, i, geo, h, b0, b1);
+    detail::band_range<F>(sc, mem, i, geo, b0, b1);
     if (b0 <= b1) set_bin_entry(mem, starts[b0]++, i);
   });
   for (std::uint32_t b = geo.band_count; b > 0; --b) starts[b] = starts[b - 1];
@@ -619,14 +655,14 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geom
       if (kept) pr = &mem.slot_records[slot];
     }
     if (fresh) {  // set up now, from this band's first row
-      *pr = record_of<F>(sc, mem, a.polygon);
+      *pr = record_of<F>(sc, mem, a.polygon, false);
       setup_polygon<F>(ps, *pr, sc, corners_for<F>(*pr, mem, buf));
     }
     // the triangle kernels step what set-up stored; the polygon walkers read corners
     const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
     if constexpr (!keeps_records(F)) {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (!fresh && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon);
+      if (!fresh && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon, false);
     }
     polygon_corners corners{};
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
@@ -662,7 +698,7 @@ template <features F>
   geo.fresh_slots = 0;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
     std::int64_t b0, b1;
-    band_range<F>(mem, i, geo, sc.out.height, b0, b1);
+    band_range<F>(sc, mem, i, geo, b0, b1);
     if (b0 > band || b1 < band) return;
     if (n == room) {  // the list is full: draw this pass, start the next
       draw_active<F>(ctx, mem, geo, mem.active, n, band, stats, buf);
@@ -753,7 +789,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
       continue;
     }
     std::int64_t b0, b1;
-    detail::band_range<F>(mem, p, geo, sc.out.height, b0, b1);
+    detail::band_range<F>(sc, mem, p, geo, b0, b1);
     active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
     a.polygon = p;
     a.slot = active_polygon::unkept;  // (set up when drawn: draw_active)
