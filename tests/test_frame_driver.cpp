@@ -133,7 +133,7 @@ TEST(FrameDriver, StaticWorkFramesEqualTheFacade) {
 }
 
 // Narrow refs (frame.hpp, narrow_ref: 4 bytes against 12, its rows derived), which a set
-// without wide indices keeps (features::wide_indices: at most 2^16 polygons
+// without wide indices keeps (features::wide_indices: fewer than 65,535 polygons
 // and 256 objects): on every scene, banded and whole, the frames are the
 // facade's (12-byte refs), and so is every polygon's record.
 constexpr core::features f_narrow = [] {
@@ -212,6 +212,20 @@ TEST(FrameDriver, NarrowRefsNeedTheirMemory) {
 // dropped; a list of one polygon takes a pass per polygon. Fewer kept set-ups
 // than polygons crossing into a later band (those without one are set up
 // again at each band they cross) draw the same frames too.
+template <core::features F>
+core::frame_geometry render_host(const core::scene& sc, std::uint64_t frame, sim::host_frame_memory& work,
+                                 std::vector<std::uint16_t>& px, core::frame_stats& st) {
+  return core::render_frame<F>(sc, frame, work.memory(), work.bands(), [&](const core::band_view& b) {
+    for (int y = 0; y < b.lines; ++y) {
+      const auto* row = static_cast<const std::uint16_t*>(b.pixels) + static_cast<std::ptrdiff_t>(y) * b.stride;
+      std::copy(row, row + b.width, px.begin() + static_cast<std::ptrdiff_t>(b.y0 + y) * b.width);
+    }
+    return true;
+  }, st);
+}
+
+// (with wide refs and active entries, and with narrow ones: 16-bit slots and
+// bands, rows derived)
 TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
   std::vector<std::string> files = scene_files();
   files.push_back(std::string(SCANSHADE_SOURCE_DIR) + "/tests/data/scene-load/full.toml");       // two-sided, screen polygons
@@ -227,6 +241,7 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
       // a pool of every polygon first: it never splits a band, and says how
       // many cross the busiest one, the smallest pool that splits none
       std::uint32_t most = 0;
+      bool narrow = false;
       auto draw = [&](std::uint32_t pool, std::uint32_t kept = 0) {
         core::scene_limits l = core::limits_of(sc, lines);
         l.active_polygons = pool;
@@ -237,36 +252,34 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
         EXPECT_EQ(work.capacity().setups, (kept == 0 ? list : std::min(kept, list)) + 1);
         core::frame_stats st{};
         std::vector<std::uint16_t> px(want.size());
-        const core::frame_geometry geo = core::render_frame<f_host>(sc, 3, work.memory(), work.bands(), [&](const core::band_view& b) {
-          for (int y = 0; y < b.lines; ++y) {
-            const auto* row = static_cast<const std::uint16_t*>(b.pixels) + static_cast<std::ptrdiff_t>(y) * b.stride;
-            std::copy(row, row + b.width, px.begin() + static_cast<std::ptrdiff_t>(b.y0 + y) * b.width);
-          }
-          return true;
-        }, st);
+        const core::frame_geometry geo =
+            narrow ? render_host<f_narrow>(sc, 3, work, px, st) : render_host<f_host>(sc, 3, work, px, st);
         EXPECT_EQ(st.dropped, 0u);
-        EXPECT_EQ(px, want) << "bands of " << lines << ", list " << pool << ", kept " << kept;
+        EXPECT_EQ(px, want) << "bands of " << lines << ", list " << pool << ", kept " << kept << (narrow ? ", narrow" : "");
         if (kept > 0) {
           EXPECT_LE(geo.most_kept, kept);
         }
         split += geo.passes;
         return geo;
       };
-      const core::frame_geometry all = draw(0);
-      EXPECT_EQ(all.passes, 0u);
-      most = all.most_active;
-      ASSERT_GE(most, 2u) << "some band is crossed by two polygons";
-      EXPECT_EQ(draw(most).passes, 0u);
-      EXPECT_GT(draw(most - 1).passes, 0u);
-      EXPECT_GT(draw(1).passes, 0u);
-      draw(2);
-      EXPECT_EQ(draw(most, 1).passes, 0u);
-      const std::uint32_t kept_all = all.most_kept;
-      if (kept_all > 1) {
-        EXPECT_EQ(draw(most, kept_all / 2).passes, 0u);
-        EXPECT_EQ(draw(most, kept_all).most_kept, kept_all);
+      for (const bool n : {false, true}) {
+        narrow = n;
+        const core::frame_geometry all = draw(0);
+        EXPECT_EQ(all.passes, 0u);
+        most = all.most_active;
+        ASSERT_GE(most, 2u) << "some band is crossed by two polygons";
+        EXPECT_EQ(draw(most).passes, 0u);
+        EXPECT_GT(draw(most - 1).passes, 0u);
+        EXPECT_GT(draw(1).passes, 0u);
+        draw(2);
+        EXPECT_EQ(draw(most, 1).passes, 0u);
+        const std::uint32_t kept_all = all.most_kept;
+        if (kept_all > 1) {
+          EXPECT_EQ(draw(most, kept_all / 2).passes, 0u);
+          EXPECT_EQ(draw(most, kept_all).most_kept, kept_all);
+        }
+        draw(most - 1, 1);
       }
-      draw(most - 1, 1);
     }
   }
   EXPECT_GT(split, 0u);

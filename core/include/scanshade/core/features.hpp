@@ -59,7 +59,7 @@ struct features {
   bool clipping = true;       // a polygon may cross a clip plane in some frame (false: no clipper)
   int polygon_vertices = 64;  // the most vertices of any polygon, after clipping (3: triangles only)
   bool fast_phong = true;     // the scene may set a Phong tolerance (span_phong_fast.hpp)
-  bool wide_indices = true;   // more than 2^16 polygons or 256 objects (false: a polygon's ref in 4 bytes, no rows, frame.hpp)
+  bool wide_indices = true;   // 65,535 polygons or more, or more than 256 objects (false: a polygon's ref in 4 bytes, no rows, and 16-bit active entries, frame.hpp)
   pixel_format format = pixel_format::rgb565;
   // Numeric configuration (the error-against-run-time report varies these).
   int span_bits = 16;         // fraction bits of intensities stepped along spans (8..20)

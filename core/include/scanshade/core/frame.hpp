@@ -137,7 +137,7 @@ struct polygon_ref {
 };
 static_assert(sizeof(polygon_ref) == 12, "a polygon in three words");
 
-// A polygon_ref of a set without wide indices (a scene of at most 2^16
+// A polygon_ref of a set without wide indices (a scene of fewer than 65,535
 // polygons and 256 objects, features::wide_indices, the sets a
 // microcontroller draws): 4 bytes, the same members narrower and no rows.
 // Its rows are derived from its corners each time binning or the active
@@ -158,13 +158,22 @@ struct object_frame;  // per object, per frame: its pose and its vertices (verte
 // kept in pool slot `slot` of frame_memory::setups (and, where its set keeps
 // records, its record in frame_memory::slot_records[slot]), or `unkept`:
 // set up as it is drawn, at each band (a polygon within one band, or one
-// that found no free slot).
-struct active_polygon {
-  static constexpr std::uint32_t unkept = 0xffffffffu;
-  std::uint32_t polygon;    // index into frame_memory::refs
-  std::uint32_t slot;       // index into frame_memory::setups, or unkept
-  std::uint32_t last_band;  // the band of its last row: retired before the band below
+// that found no free slot). Index: 32 bits, or 16 in a set without wide
+// indices (narrow_active: fewer than 0xffff polygons, so every slot index
+// is below unkept; bands are at most max_image_px).
+template <class Index>
+struct active_entry {
+  using index = Index;
+  static constexpr Index unkept = static_cast<Index>(~Index{0});
+  Index polygon;    // index into frame_memory::refs
+  Index slot;       // index into frame_memory::setups, or unkept
+  Index last_band;  // the band of its last row: retired before the band below
 };
+using active_polygon = active_entry<std::uint32_t>;
+using narrow_active = active_entry<std::uint16_t>;
+static_assert(sizeof(active_polygon) == 12 && sizeof(narrow_active) == 6);
+template <features F>
+using active_polygon_of = std::conditional_t<F.wide_indices, active_polygon, narrow_active>;
 
 // Whether set f keeps each active polygon's record beside its set-up, for
 // kernels that read it at every band (a flat face's intensity, lit when the
@@ -191,10 +200,11 @@ struct frame_memory {
                                        // slot where the others are set up as they are drawn;
                                        // polygon_setup_of<F> for the feature set F that draws (setup.hpp)
   std::uint32_t setup_capacity;        // pool slots (at least 1, the scratch slot); free_slots holds one fewer
-  active_polygon* active;              // the active list, in draw order (active_capacity entries)
+  void* active;                        // the active list, in draw order (active_capacity entries):
+                                       // active_polygon_of<F> for the set F that draws (active_of)
   polygon_record* slot_records;        // per pool slot, the record of the polygon set up there
                                        // (null: memory for sets that keep none, keeps_records)
-  std::uint32_t* free_slots;           // kept slots free again (a stack)
+  void* free_slots;                    // kept slots free again (a stack): active_polygon_of<F>::index (free_slots_of)
   std::uint32_t* bin_entries;          // polygon indices grouped by the band of their first row (the edge table),
                                        // or null and bin_entries16 below
   std::uint32_t bin_entry_capacity;    // at least the polygon count
@@ -223,6 +233,17 @@ template <features F>
 inline polygon_ref_of<F>* refs_of(const frame_memory& m) {
   if constexpr (F.wide_indices) return m.refs;
   else return m.narrow_refs;
+}
+
+// The active list and the free slots as set F keeps them (memory sized for
+// wide entries serves narrow ones too: they are smaller).
+template <features F>
+inline active_polygon_of<F>* active_of(const frame_memory& m) {
+  return static_cast<active_polygon_of<F>*>(m.active);
+}
+template <features F>
+inline typename active_polygon_of<F>::index* free_slots_of(const frame_memory& m) {
+  return static_cast<typename active_polygon_of<F>::index*>(m.free_slots);
 }
 
 // Entry k of the bins, in whichever width the memory keeps them.

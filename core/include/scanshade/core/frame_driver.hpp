@@ -108,7 +108,9 @@ constexpr frame_capacity capacity(const scene_limits& l) {
 
 // Whether memory of capacity c can keep narrow refs (a set without wide
 // indices): every polygon and object index fits a narrow_ref's.
-constexpr bool narrow_refs_fit(const frame_capacity& c) { return c.refs <= (std::uint32_t{1} << 16) && c.objects <= 256; }
+// (fewer than 0xffff: the active list's 16-bit slot indices, narrow_active,
+// stay below its unkept mark)
+constexpr bool narrow_refs_fit(const frame_capacity& c) { return c.refs < 0xffffu && c.objects <= 256; }
 
 // The limits of a scene as it is (a baked scene can take them at compile time).
 constexpr scene_limits limits_of(const scene& sc, std::uint32_t band_lines) {
@@ -164,13 +166,14 @@ struct frame_work {
   alignas(screen_vertex) unsigned char screen_vertices[sizeof(screen_vertex) * cap.screen_vertices];
   alignas(polygon_record) unsigned char polygons[sizeof(polygon_record) * cap.polygons];
   static_assert(WideRefs || narrow_refs_fit(cap),
-                "narrow refs (features::wide_indices false) hold at most 2^16 polygons and 256 objects");
+                "narrow refs (features::wide_indices false) hold fewer than 65,535 polygons and at most 256 objects");
   alignas(polygon_ref) unsigned char refs[(WideRefs ? sizeof(polygon_ref) : sizeof(narrow_ref)) * cap.refs];
   alignas(object_frame) unsigned char objects[sizeof(object_frame) * cap.objects];
   alignas(polygon_setup) unsigned char setups[SetupBytes * cap.setups];
-  alignas(active_polygon) unsigned char active[sizeof(active_polygon) * cap.active];
+  using active_entry_type = std::conditional_t<WideRefs, active_polygon, narrow_active>;
+  active_entry_type active[cap.active];
   alignas(polygon_record) unsigned char slot_records[sizeof(polygon_record) * (Records ? cap.setups : 1)];
-  std::uint32_t free_slots[cap.setups];
+  typename active_entry_type::index free_slots[cap.setups];
   // (16-bit bins where every polygon index fits: frame_memory::bin_entries16)
   static constexpr bool narrow_bins = cap.bin_entries <= (std::uint32_t{1} << 16);
   std::conditional_t<narrow_bins, std::uint16_t, std::uint32_t> bin_entries[cap.bin_entries];
@@ -186,7 +189,7 @@ struct frame_work {
             reinterpret_cast<polygon_record*>(polygons), cap.polygons,
             WideRefs ? reinterpret_cast<polygon_ref*>(refs) : nullptr, cap.refs,
             reinterpret_cast<object_frame*>(objects), cap.objects,
-            setups, cap.setups, reinterpret_cast<active_polygon*>(active),
+            setups, cap.setups, active,
             Records ? reinterpret_cast<polygon_record*>(slot_records) : nullptr, free_slots,
             bins32, cap.bin_entries, bin_starts, cap.bands, SetupBytes, VertexBytes};
     if constexpr (narrow_bins) m.bin_entries16 = bin_entries;

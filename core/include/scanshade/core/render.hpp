@@ -636,18 +636,21 @@ inline std::uint32_t scratch_slot(const frame_memory& mem) { return mem.setup_ca
 // can (a fresh set-up drawn from a later band covers the same pixels with
 // the same values as one stepped down from its first row).
 template <features F>
-inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geometry& geo, active_polygon* list,
+inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geometry& geo, active_polygon_of<F>* list,
                         std::uint32_t n, std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
   polygon_record derived;  // (the record of a polygon set up now, or walked from its corners: set before it is read)
   const scene& sc = *ctx.sc;
+  using entry = active_polygon_of<F>;
+  using index = typename entry::index;
+  index* const free_slots = free_slots_of<F>(mem);
   for (std::uint32_t e = 0; e < n; ++e) {
-    active_polygon& a = list[e];
-    const bool fresh = a.slot == active_polygon::unkept;
+    entry& a = list[e];
+    const bool fresh = a.slot == entry::unkept;
     if (fresh && a.last_band > band) {  // crosses into a later band: keep its set-up, where a slot is free
-      if (geo.free_count > 0) a.slot = mem.free_slots[--geo.free_count];
-      else if (geo.fresh_slots < scratch_slot(mem)) a.slot = geo.fresh_slots++;
+      if (geo.free_count > 0) a.slot = free_slots[--geo.free_count];
+      else if (geo.fresh_slots < scratch_slot(mem)) a.slot = static_cast<index>(geo.fresh_slots++);
     }
-    const bool kept = a.slot != active_polygon::unkept;
+    const bool kept = a.slot != entry::unkept;
     const std::uint32_t slot = kept ? a.slot : scratch_slot(mem);
     polygon_setup_of<F>& ps = setup_slot<F>(mem, slot);
     polygon_record* pr = &derived;
@@ -673,8 +676,8 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geom
       ++stats.polygons_drawn;
     }
     if (kept && a.last_band <= band) {  // its last band: the slot is free again
-      mem.free_slots[geo.free_count++] = a.slot;
-      a.slot = active_polygon::unkept;
+      free_slots[geo.free_count++] = a.slot;
+      a.slot = entry::unkept;
     }
   }
   // (a freed slot is taken again before a new one: the slots taken since the
@@ -701,19 +704,21 @@ template <features F>
     band_range<F>(sc, mem, i, geo, b0, b1);
     if (b0 > band || b1 < band) return;
     if (n == room) {  // the list is full: draw this pass, start the next
-      draw_active<F>(ctx, mem, geo, mem.active, n, band, stats, buf);
+      draw_active<F>(ctx, mem, geo, active_of<F>(mem), n, band, stats, buf);
       ++geo.passes;
       split = true;
       n = 0;
     }
-    active_polygon& a = mem.active[n];
-    a.polygon = i;
-    a.slot = active_polygon::unkept;
-    a.last_band = static_cast<std::uint32_t>(b1);
+    using entry = active_polygon_of<F>;
+    using index = typename entry::index;
+    entry& a = active_of<F>(mem)[n];
+    a.polygon = static_cast<index>(i);
+    a.slot = entry::unkept;
+    a.last_band = static_cast<index>(b1);
     ++n;
     ++total;
   });
-  draw_active<F>(ctx, mem, geo, mem.active, n, band, stats, buf);
+  draw_active<F>(ctx, mem, geo, active_of<F>(mem), n, band, stats, buf);
   if (total > geo.most_active) geo.most_active = total;
   if (split) {
     geo.next_band = geo.band_count;  // no list to continue
@@ -769,7 +774,9 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   }
   // retire the polygons whose last row lies above this band (their slots
   // were freed as their last band was drawn)
-  active_polygon* list = mem.active;
+  using entry = active_polygon_of<F>;
+  using index = typename entry::index;
+  entry* list = active_of<F>(mem);
   std::uint32_t kept = 0;
   for (std::uint32_t e = 0; e < geo.active_count; ++e)
     if (list[e].last_band >= band) list[kept++] = list[e];
@@ -790,10 +797,10 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
     }
     std::int64_t b0, b1;
     detail::band_range<F>(sc, mem, p, geo, b0, b1);
-    active_polygon& a = list[--w];  // free: the entries not yet moved lie below w
-    a.polygon = p;
-    a.slot = active_polygon::unkept;  // (set up when drawn: draw_active)
-    a.last_band = static_cast<std::uint32_t>(b1);
+    entry& a = list[--w];  // free: the entries not yet moved lie below w
+    a.polygon = static_cast<index>(p);
+    a.slot = entry::unkept;  // (set up when drawn: draw_active)
+    a.last_band = static_cast<index>(b1);
     --j;
   }
   geo.active_count = kept + fresh;

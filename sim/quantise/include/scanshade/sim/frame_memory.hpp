@@ -61,7 +61,7 @@ class host_frame_memory {
   std::vector<core::polygon_setup> setups_;
   std::vector<core::active_polygon> active_;
   std::vector<core::polygon_record> slot_records_;
-  std::vector<std::uint32_t> free_slots_, bin_entries_, bin_starts_;
+  std::vector<std::uint32_t> free_slots_, bin_entries_, bin_starts_;  // (wide entries: narrow ones fit in them)
   std::vector<std::uint16_t> depth_, color_[2];
   core::frame_memory mem_{};
   core::band_buffer buffer_{};
