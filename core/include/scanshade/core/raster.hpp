@@ -167,7 +167,7 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, i
 template <features F, int K>
 SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polygon_record& pr, int row, int xa, int xb,
                                           std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
-                                          const std::int64_t* da) {
+                                          const std::int64_t* da1) {
   const band_target& t = ctx.target;
   std::uint16_t* zrow = depth_row<F>(t, row);
   const bool dither = ctx.sc->out.dither;
@@ -216,18 +216,20 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
       else store_pixel<F>(t, x, row, clamp_u8(r), clamp_u8(g), clamp_u8(b), dither);
       ++written;
     }
-    n[0] += da[1]; n[1] += da[2]; n[2] += da[3];
-    if (pos) { p[0] += da[4]; p[1] += da[5]; p[2] += da[6]; }
+    n[0] += da1[0]; n[1] += da1[1]; n[2] += da1[2];
+    if (pos) { p[0] += da1[3]; p[1] += da1[4]; p[2] += da1[5]; }
   }
   return written;
 }
 
 // The general span of a polygon with K attributes: flat (K = 1: a flat
 // polygon, attributes_for), intensities (K = 4, rgb) or normals (K = 4 or
-// 7); each loop only where F has its mode.
+// 7); each loop only where F has its mode. a_first: the attributes at the
+// first pixel; da1: the gradients of attributes 1.. (Phong's normals and
+// positions).
 template <features F, int K>
 inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
-                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da,
+                       std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da1,
                        const span_steps& steps) {
   const band_target& t = ctx.target;
   const bool dither = ctx.sc->out.dither;
@@ -240,7 +242,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
   } else if (s.rgb) {
     if constexpr (F.gouraud) written = gouraud_span<F>(t, dither, row, xa, xb, z, dz, a_first, steps);
   } else {
-    if constexpr (F.phong) written = phong_span<F, K>(ctx, pr, row, xa, xb, z, dz, a_first, da);
+    if constexpr (F.phong) written = phong_span<F, K>(ctx, pr, row, xa, xb, z, dz, a_first, da1);
   }
   ctx.stats->pixels_shaded += written;
 }
@@ -319,12 +321,12 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   struct plane {
     std::int64_t c, gx, gy;
   };
-  const plane pz{ts.c[0], ts.gx[0], ts.gy[0]};
+  const plane pz{ts.c_of(0), ts.gx_of(0), ts.gy_of(0)};  // (0 without the depth test)
   plane pr_{}, pg{}, pb{};
   if constexpr (Gouraud) {
-    pr_ = {ts.c[1], ts.gx[1], ts.gy[1]};
-    pg = {ts.c[2], ts.gx[2], ts.gy[2]};
-    pb = {ts.c[3], ts.gx[3], ts.gy[3]};
+    pr_ = {ts.c_of(1), ts.gx_of(1), ts.gy_of(1)};
+    pg = {ts.c_of(2), ts.gx_of(2), ts.gy_of(2)};
+    pb = {ts.c_of(3), ts.gx_of(3), ts.gy_of(3)};
   }
 
   constexpr int zdown = edge_extra_bits + 16 - depth_span_bits;
@@ -539,7 +541,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   edge_cover& le = ts.long_left ? lng : sht;
   edge_cover& re = ts.long_left ? sht : lng;
   std::int64_t rowv[K];
-  for (int k = 0; k < K; ++k) rowv[k] = ts.c[k] + ts.gy[k] * row0;
+  for (int k = 0; k < K; ++k) rowv[k] = ts.c_of(k) + ts.gy_of(k) * row0;
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   for (std::int64_t row = row0; row <= row1; ++row) {
@@ -550,20 +552,20 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
     if (x0 <= x1) {
       // shade_span reads the slots its attribute set names, up to max_attributes
       std::int64_t first[max_attributes] = {};
-      for (int k = 0; k < K; ++k) first[k] = rowv[k] + ts.gx[k] * x0;
+      for (int k = 0; k < K; ++k) first[k] = rowv[k] + ts.gx_of(k) * x0;
       if (fast != nullptr) {
         if constexpr (F.fast_phong && K == 4) {
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);
           ctx.stats->pixels_shaded += detail::phong_fast_span<F, depth_span_bits>(
               t, *fast, ctx.sc->out.dither, static_cast<int>(row - t.y0), static_cast<int>(x0), static_cast<int>(x1), z,
-              ts.steps.dz, first + 1, ts.gx + 1);
+              ts.steps.dz, first + 1, ts.gx_from_1());
         }
       } else {
-        detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx, ts.steps);
+        detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx_from_1(), ts.steps);
       }
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
-    for (int k = 0; k < K; ++k) rowv[k] += ts.gy[k];
+    for (int k = 0; k < K; ++k) rowv[k] += ts.gy_of(k);
     // step both edges; the carries are data (they alternate along a slanted
     // edge), so no branches here
     cover_step(le);
@@ -744,7 +746,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
       // exact however narrow the span (its gradient is huge when it covers a single pixel)
       if (!detail::span_between_wide<K>(left.e, right.e, x0, span_grad, a_first))
         detail::span_between<K, (polygon_order_of(F) > 3)>(left.e, right.e, x0, span_grad, a_first);
-      const span_steps steps = inner_steps<F, K>(span_grad, s.rgb);
+      const span_steps steps = inner_steps<F, K>(span_grad[0], span_grad + 1, s.rgb);
       const int r = static_cast<int>(row - t.y0);
       bool fast = false;
       if constexpr (Lean565) {
@@ -788,7 +790,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
           }
         }
       }
-      if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad, steps);
+      if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad + 1, steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     edge_step<K>(left.e);
@@ -881,8 +883,9 @@ inline std::uint64_t draw_polygon(const raster_context& ctx, const polygon_recor
   constexpr bool four = F.phong || (F.gouraud && !always_lean);
   constexpr bool flat_triangle = F.flat && !always_lean;
   // the convex walk's state: the slot's, or (a set of triangles only) a walk
-  // set up again now, the same as the one the slot would have held
-  auto walked = [&](auto&& draw) -> std::uint64_t {
+  // set up again now, the same as the one the slot would have held (out of
+  // line: the rare walk's stack frame is not added to every triangle's)
+  auto walked = [&](auto&& draw) __attribute__((noinline)) -> std::uint64_t {
     if constexpr (stores_walk<polygon_setup_of<F>>) {
       return draw(ps.poly);
     } else {

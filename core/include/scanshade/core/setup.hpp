@@ -41,7 +41,7 @@ static_assert(fast_plane_extra_bits == edge_extra_bits);
 
 // Which attributes a polygon interpolates.
 struct attribute_set {
-  int count;          // 1 + ...
+  std::uint8_t count;  // 1 + ...
   bool rgb;           // [1..3] intensities (Q16)
   bool position;      // [4..6] eye position (Q24)
 };
@@ -186,14 +186,15 @@ struct span_steps {
   std::int32_t dc[3];  // intensities, Q(span_bits)
 };
 
+// gz: the depth gradient; g1: the gradients of attributes 1.. (intensities)
 template <features F, int K>
-constexpr span_steps inner_steps(const std::int64_t* g, bool rgb) {
+constexpr span_steps inner_steps(std::int64_t gz, const std::int64_t* g1, bool rgb) {
   span_steps st{};
-  st.dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[0], edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
+  st.dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(gz, edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
   if (K >= 4 && rgb) {
     constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
     for (int k = 0; k < 3; ++k)
-      st.dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(g[1 + k], down), INT32_MIN / 2, INT32_MAX / 2));
+      st.dc[k] = static_cast<std::int32_t>(clamp_i64(shift_right_round(g1[k], down), INT32_MIN / 2, INT32_MAX / 2));
   }
   return st;
 }
@@ -323,15 +324,26 @@ enum class kernel : std::uint8_t {
 // have sample lines in [a.y, c.y), rows up to row_b are above b. The long edge
 // a-c and the short chain's edges a-b and b-c, each positioned at a row (set
 // up at the edge's first row; a band leaves them where the next band starts);
-// the planes of the attributes (N slots).
-template <int N>
+// the planes of the attributes First..N-1 (First 1: a set without the depth
+// test keeps no depth plane, 24 bytes less a slot; no kernel of it reads
+// depth), attribute k's in slot k - First (c_of, gx_of, gy_of).
+template <int N, int First = 0>
 struct triangle_setup_n {
+  static_assert(First == 0 || First == 1);
+  static constexpr int first = First;
   std::int32_t row_top, row_b, row_bottom;
   bool long_left;  // b is right of a-c: the long edge is the left one
   edge_cover lng, upper, lower;
   std::int32_t lng_row, upper_row, lower_row;
-  std::int64_t c[N], gx[N], gy[N];
+  static constexpr int slots = N - First > 0 ? N - First : 1;  // (a flat set without depth: one, unused)
+  std::int64_t c[slots], gx[slots], gy[slots];
   span_steps steps;
+  // attribute k's plane (0 for an attribute without one: depth where First is 1)
+  constexpr std::int64_t c_of(int k) const { return k < First ? 0 : c[k - First]; }
+  constexpr std::int64_t gx_of(int k) const { return k < First ? 0 : gx[k - First]; }
+  constexpr std::int64_t gy_of(int k) const { return k < First ? 0 : gy[k - First]; }
+  // the gradients of attributes 1.. (normals, intensities, positions), in slot order
+  constexpr const std::int64_t* gx_from_1() const { return gx + (1 - First); }
 };
 
 // A convex polygon: its vertices (deduplicated, as indices from the record's
@@ -358,24 +370,25 @@ struct convex_setup_n {
   std::uint8_t order[V];
 };
 
-template <int N, bool Fast>
+template <int N, bool Fast, int First>
 struct phong_fast_setup_n {
-  triangle_setup_n<N> tri;
+  triangle_setup_n<N, First> tri;
   fast_phong_terms terms;
 };
-template <int N>
-struct phong_fast_setup_n<N, false> {  // a set without fast Phong: no terms
-  triangle_setup_n<N> tri;
+template <int N, int First>
+struct phong_fast_setup_n<N, false, First> {  // a set without fast Phong: no terms
+  triangle_setup_n<N, First> tri;
 };
 
-template <int N, int V, bool Fast>
+// First: the first attribute with a plane (triangle_setup_n)
+template <int N, int V, bool Fast, int First = 0>
 struct polygon_setup_n {
   kernel k;
   attribute_set attributes;
   union {
-    triangle_setup_n<N> tri;
+    triangle_setup_n<N, First> tri;
     convex_setup_n<N, V> poly;
-    phong_fast_setup_n<N, Fast> fast;  // kernel::triangle_phong_fast
+    phong_fast_setup_n<N, Fast, First> fast;  // kernel::triangle_phong_fast
   };
 };
 // A set of triangles only keeps no walk state in the pool: a triangle outside
@@ -384,13 +397,13 @@ struct polygon_setup_n {
 // drawn in (draw_polygon), which covers the same pixels with the same values
 // as one stepped down from its first row. A slot is then the plane set-up's
 // size, not the walk's.
-template <int N, bool Fast>
-struct polygon_setup_n<N, 3, Fast> {
+template <int N, bool Fast, int First>
+struct polygon_setup_n<N, 3, Fast, First> {
   kernel k;
   attribute_set attributes;
   union {
-    triangle_setup_n<N> tri;
-    phong_fast_setup_n<N, Fast> fast;
+    triangle_setup_n<N, First> tri;
+    phong_fast_setup_n<N, Fast, First> fast;
   };
 };
 template <class PS>
@@ -413,8 +426,11 @@ constexpr int polygon_order_of(const features& f) {
   if (f.clipping || f.polygon_vertices >= most) return most;
   return f.polygon_vertices > 3 ? f.polygon_vertices : 3;
 }
+// the first attribute with a plane: 1 (no depth plane) in a set without the depth test
+constexpr int first_plane_of(const features& f) { return f.depth_test ? 0 : 1; }
 template <features F>
-using polygon_setup_of = polygon_setup_n<max_attributes_of(F), polygon_order_of(F), F.fast_phong && F.phong>;
+using polygon_setup_of =
+    polygon_setup_n<max_attributes_of(F), polygon_order_of(F), F.fast_phong && F.phong, first_plane_of(F)>;
 // Whether a polygon of set f may take the convex walk: one of more than
 // three corners, or a triangle outside its planes' bounds, which needs a
 // plane to be (a set that interpolates nothing, flat shading without the
@@ -422,7 +438,7 @@ using polygon_setup_of = polygon_setup_n<max_attributes_of(F), polygon_order_of(
 // kernels, and the walk is absent from its code).
 constexpr bool may_walk(const features& f) { return polygon_order_of(f) > 3 || f.depth_test || f.gouraud || f.phong; }
 template <features F>
-using triangle_setup_of = triangle_setup_n<max_attributes_of(F)>;
+using triangle_setup_of = triangle_setup_n<max_attributes_of(F), first_plane_of(F)>;
 template <features F>
 using convex_setup_of = convex_setup_n<max_attributes_of(F), polygon_order_of(F)>;
 // every set's: memory of these serves any feature set
@@ -508,15 +524,15 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   if (ts.row_top > ts.row_bottom) { ps.k = kernel::none; return; }
   detail::triangle_frame f{};
   const attribute_set& s = ps.attributes;
-  // a set without the depth test has no depth plane (attribute 0 stays 0:
-  // no kernel of the set reads it), so a flat triangle there has no plane
-  constexpr int first = F.depth_test ? 0 : 1;
+  // a set without the depth test has no depth plane (no kernel of the set
+  // reads depth), so a flat triangle there has no plane
+  constexpr int first = first_plane_of(F);
   bool ok = detail::frame_of(a, b, c, f, s.count > first) && f.cross != 0;
   // the planes past s.count are never read (and s.count is at most kmax)
   constexpr int kmax = max_attributes_of(F);
-  if constexpr (first > 0) ts.c[0] = ts.gx[0] = ts.gy[0] = 0;
   for (int k = first; k < s.count && k < kmax && ok; ++k)
-    ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k], ts.gx[k], ts.gy[k]);
+    ok = detail::plane_of(f, attribute(a, s, k), attribute(b, s, k), attribute(c, s, k), ts.c[k - first], ts.gx[k - first],
+                          ts.gy[k - first]);
   if (!ok) {
     if constexpr (!may_walk(F)) {  // (no plane: frame_of holds for every triangle with area)
       (void)area2;
@@ -529,7 +545,7 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
     }
     return;
   }
-  ts.steps = inner_steps<F, kmax>(ts.gx, s.rgb);
+  ts.steps = inner_steps<F, kmax>(ts.gx_of(0), ts.gx_from_1(), s.rgb);
   ts.long_left = f.cross > 0;
   ts.row_b = last_row(b.y);
   cover_start(ts.lng, a, c, sample_line(ts.row_top));
@@ -557,7 +573,9 @@ inline void phong_fast_hook(polygon_setup_of<F>& ps, const polygon_record& pr, c
       return;
     fast_phong_terms q{};
     const triangle_setup_of<F>& t = ps.tri;
-    if (!setup_phong_fast<F>(q, t.c, t.gx, t.gy, pr, sc, base[order[0]], base[order[1]], base[order[2]])) return;
+    // (the normals' planes: attributes 1..3)
+    constexpr int n1 = 1 - first_plane_of(F);
+    if (!setup_phong_fast<F>(q, t.c + n1, t.gx + n1, t.gy + n1, pr, sc, base[order[0]], base[order[1]], base[order[2]])) return;
     const triangle_setup_of<F> copy = t;
     ps.fast.tri = copy;
     ps.fast.terms = q;

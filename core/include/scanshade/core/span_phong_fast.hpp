@@ -171,8 +171,8 @@ constexpr std::int64_t longest_segment(std::int64_t step, std::int64_t t) {
 }  // namespace detail
 
 // Tries the fast path for a Phong triangle set up for the exact one: its
-// planes c, gx, gy (attributes 0 depth, 1..3 normal) and vertices (any
-// order). Fills `out` and returns true when the bound allows segments of 2
+// normal's planes c, gx, gy (attributes 1..3: pc[0..2], ...) and vertices
+// (any order). Fills `out` and returns true when the bound allows segments of 2
 // pixels or more.
 template <features F>
 inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, const std::int64_t* pgx, const std::int64_t* pgy,
@@ -196,7 +196,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const std::int64_t yc = div_floor(std::int64_t{va.y} + vb.y + vc.y, 3 * subpixel_one);
   std::int64_t n0[3];
   for (int k = 0; k < 3; ++k) {
-    n0[k] = sign * shift_right_round(pc[1 + k] + pgx[1 + k] * xc + pgy[1 + k] * yc, fast_plane_extra_bits);
+    n0[k] = sign * shift_right_round(pc[k] + pgx[k] * xc + pgy[k] * yc, fast_plane_extra_bits);
     if (abs64(n0[k]) > 2 * one) return false;
   }
   const std::int64_t l2 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];  // Q60
@@ -205,8 +205,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const vec3_q30 u0{static_cast<std::int32_t>(m30(n0[0], k0)), static_cast<std::int32_t>(m30(n0[1], k0)),
                     static_cast<std::int32_t>(m30(n0[2], k0))};
   // |a'|: the scaled normal's step per pixel along a row (Q46 gradient times k0 -> Q30)
-  const std::int64_t step = vlen_q30(mul_shift_round(pgx[1], k0, 46), mul_shift_round(pgx[2], k0, 46),
-                                     mul_shift_round(pgx[3], k0, 46)) + 1;
+  const std::int64_t step = vlen_q30(mul_shift_round(pgx[0], k0, 46), mul_shift_round(pgx[1], k0, 46),
+                                     mul_shift_round(pgx[2], k0, 46)) + 1;
 
   // ---- the geometry of the bound (Q30)
   std::int64_t r2 = 0;
