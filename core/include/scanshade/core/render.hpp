@@ -51,23 +51,53 @@ constexpr std::int16_t clamp_row(std::int32_t row, std::int32_t height) {
 }
 
 // The bands that rows [row_min, row_max] (clamped, clamp_row) touch, [b0, b1]
-// (b1 < b0: none), clamped to the frame's.
+// (b1 < b0: none), clamped to the frame's (rows and bands below max_image_px:
+// 32 bits).
 constexpr void bands_of_rows(std::int32_t row_min, std::int32_t row_max, const frame_geometry& geo, std::int32_t height,
-                             std::int64_t& b0, std::int64_t& b1) {
-  auto band_of = [&geo](std::int64_t row) {
-    return static_cast<std::int64_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
+                             std::int32_t& b0, std::int32_t& b1) {
+  auto band_of = [&geo](std::int32_t row) {
+    return static_cast<std::int32_t>(band_of_row(static_cast<std::uint32_t>(row), geo.band_m, geo.band_shift));
   };
-  const std::int64_t lo = row_min < 0 ? 0 : row_min;
-  const std::int64_t hi = row_max >= height ? height - 1 : row_max;
+  const std::int32_t lo = row_min < 0 ? 0 : row_min;
+  const std::int32_t hi = row_max >= height ? height - 1 : row_max;
   b0 = band_of(lo);
   b1 = hi < lo ? b0 - 1 : band_of(hi);
-  if (b1 >= geo.band_count) b1 = static_cast<std::int64_t>(geo.band_count) - 1;
+  if (b1 >= static_cast<std::int32_t>(geo.band_count)) b1 = static_cast<std::int32_t>(geo.band_count) - 1;
+}
+
+// The rows a polygon's corners may cover, clamped to [-1, height]
+// (clamp_row): its record's (ref.own), or those of its mesh corners, the
+// object's transformed vertices.
+template <features F, class Ref>
+SCANSHADE_HOT inline void corner_rows(const scene& sc, const frame_memory& mem, const Ref& ref, std::int32_t& row_min,
+                                      std::int32_t& row_max) {
+  std::int32_t lo, hi;
+  if (ref.flags & polygon_ref::own) {
+    const polygon_record& r = mem.polygons[ref.index];
+    lo = r.row_min;
+    hi = r.row_max;
+  } else {
+    const mesh& me = sc.meshes[sc.objects[ref.object].mesh];
+    const mesh_face& face = me.faces[ref.index];
+    struct indexed {
+      const transformed_vertex_of<F>* tv;
+      const std::uint32_t* index;
+      const transformed_vertex_of<F>& operator[](std::uint32_t j) const { return tv[index[j]]; }
+    };
+    // (a set of triangles only: three corners, the loop unrolled)
+    const std::uint32_t n = F.polygon_vertices == 3 ? 3u : face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
+    polygon_rows(indexed{vertices_of<F>(mem) + mem.objects[ref.object].first_vertex, me.indices + face.first_index}, n, lo,
+                 hi);
+  }
+  row_min = clamp_row(lo, sc.out.height);
+  row_max = clamp_row(hi, sc.out.height);
 }
 
 constexpr vec3_q30 negate(const vec3_q30& v) { return {-v.x, -v.y, -v.z}; }
 
 template <features F>
 struct emitter {
+  const scene* sc;
   frame_memory* mem;
   frame_geometry* geo;
   frame_stats* stats;
@@ -89,21 +119,22 @@ struct emitter {
   // has succeeded): a record built elsewhere and copied in costs more than
   // the rest of a small polygon's emission.
   polygon_record& slot() { return mem->polygons[geo->record_count]; }
-  SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags, std::int32_t row_min,
-                             std::int32_t row_max) {
+  // index: a face of object `object`'s mesh, or (own) a record
+  SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags) {
     auto& r = refs_of<F>(*mem)[geo->polygon_count++];
     using ref = std::remove_reference_t<decltype(r)>;
-    r.index = static_cast<decltype(ref::index)>(index);  // (narrow: fewer than 2^16 polygons, 256 objects)
+    r.index = static_cast<decltype(ref::index)>(index);  // (narrow: fewer than 65,535 polygons, 256 objects)
     r.object = static_cast<decltype(ref::object)>(object);
     r.flags = flags;
-    const std::int16_t lo = clamp_row(row_min, height), hi = clamp_row(row_max, height);
+    std::int32_t lo, hi;
+    corner_rows<F>(*sc, *mem, r, lo, hi);
     if constexpr (F.wide_indices) {
       r.unused = 0;
-      r.row_min = lo;
-      r.row_max = hi;
+      r.row_min = static_cast<std::int16_t>(lo);
+      r.row_max = static_cast<std::int16_t>(hi);
     }  // (a narrow ref keeps no rows: ref_rows derives them again)
     // counted under the band of its first row (the bins' counting sort, build_frame)
-    std::int64_t b0, b1;
+    std::int32_t b0, b1;
     bands_of_rows(lo, hi, *geo, height, b0, b1);
     if (b0 <= b1) ++mem->bin_starts[b0 + 1];
     if (flags & polygon_ref::back_face) ++geo->back_faces;
@@ -117,23 +148,13 @@ struct emitter {
     r.corners = nullptr;
     polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
     r.drawn = false;
-    add_ref(geo->record_count, 0, static_cast<std::uint8_t>(polygon_ref::own | (r.back_face ? polygon_ref::back_face : 0)),
-            r.row_min, r.row_max);
+    add_ref(geo->record_count, 0, static_cast<std::uint8_t>(polygon_ref::own | (r.back_face ? polygon_ref::back_face : 0)));
     ++geo->record_count;
     geo->screen_vertex_count += n;
   }
-  // face fi of object oi, whose n corners are the object's transformed vertices tv[index[k]]
-  template <class TV>
-  SCANSHADE_HOT void commit_shared(std::uint32_t n, const TV* tv, const std::uint32_t* index, std::uint32_t oi,
-                                   std::uint32_t fi, bool back) {
-    struct indexed {
-      const TV* tv;
-      const std::uint32_t* index;
-      const TV& operator[](std::uint32_t k) const { return tv[index[k]]; }
-    };
-    std::int32_t row_min, row_max;
-    polygon_rows(indexed{tv, index}, n, row_min, row_max);
-    add_ref(fi, oi, back ? polygon_ref::back_face : 0, row_min, row_max);
+  // face fi of object oi, whose corners are the object's transformed vertices
+  SCANSHADE_HOT void commit_shared(std::uint32_t oi, std::uint32_t fi, bool back) {
+    add_ref(fi, oi, back ? polygon_ref::back_face : 0);
   }
 };
 
@@ -152,9 +173,8 @@ inline rgb_q16 face_flat(const scene& sc, const object& ob, const object_pose& p
 }  // namespace detail
 
 // The rows emitted polygon k may cover, clamped to [-1, height] (clamp_row),
-// the rows the emitter counted it under: a wide ref's own; for a narrow ref
-// (which keeps none) its record's, or those of its mesh corners, the
-// object's transformed vertices.
+// the rows the emitter counted it under: a wide ref's own; a narrow ref's
+// (which keeps none) derived again from its corners (corner_rows).
 template <features F>
 SCANSHADE_HOT inline void ref_rows(const scene& sc, const frame_memory& mem, std::uint32_t k, std::int32_t& row_min,
                                    std::int32_t& row_max) {
@@ -162,27 +182,9 @@ SCANSHADE_HOT inline void ref_rows(const scene& sc, const frame_memory& mem, std
   if constexpr (F.wide_indices) {
     row_min = ref.row_min;
     row_max = ref.row_max;
-    return;
-  }
-  std::int32_t lo, hi;
-  if (ref.flags & polygon_ref::own) {
-    const polygon_record& r = mem.polygons[ref.index];
-    lo = r.row_min;
-    hi = r.row_max;
   } else {
-    const mesh& me = sc.meshes[sc.objects[ref.object].mesh];
-    const mesh_face& face = me.faces[ref.index];
-    struct indexed {
-      const transformed_vertex_of<F>* tv;
-      const std::uint32_t* index;
-      const transformed_vertex_of<F>& operator[](std::uint32_t j) const { return tv[index[j]]; }
-    };
-    const std::uint32_t n = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
-    polygon_rows(indexed{vertices_of<F>(mem) + mem.objects[ref.object].first_vertex, me.indices + face.first_index}, n, lo,
-                 hi);
+    detail::corner_rows<F>(sc, mem, ref, row_min, row_max);
   }
-  row_min = detail::clamp_row(lo, sc.out.height);
-  row_max = detail::clamp_row(hi, sc.out.height);
 }
 
 // The record of emitted polygon `ref`: its own, or one derived from its
@@ -342,7 +344,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
             light(v0);
             light(v1);
             light(v2);
-            em.commit_shared(3, tvs, idx, oi, fi, false);
+            em.commit_shared(oi, fi, false);
             continue;
           }
         }
@@ -441,7 +443,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
     if (out == nullptr) {  // the record is derived from the mesh when it is set up (record_of)
-      em.commit_shared(n, tvs, idx, oi, fi, back);
+      em.commit_shared(oi, fi, back);
       continue;
     }
     polygon_record& rec = em.slot();
@@ -537,7 +539,7 @@ namespace detail {
 // The bands polygon k touches, [b0, b1] (b1 < b0: none), clamped to the frame's.
 template <features F>
 SCANSHADE_HOT inline void band_range(const scene& sc, const frame_memory& mem, std::uint32_t k, const frame_geometry& geo,
-                                     std::int64_t& b0, std::int64_t& b1) {
+                                     std::int32_t& b0, std::int32_t& b1) {
   std::int32_t row_min, row_max;
   ref_rows<F>(sc, mem, k, row_min, row_max);
   bands_of_rows(row_min, row_max, geo, sc.out.height, b0, b1);
@@ -582,7 +584,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // the bins' counting sort: the emitter counts each polygon under its first band
   std::uint32_t* starts = mem.bin_starts;
   for (std::uint32_t b = 0; b <= geo.band_count; ++b) starts[b] = 0;
-  detail::emitter<F> em{&mem, &geo, &stats, sc.out.height};
+  detail::emitter<F> em{&sc, &mem, &geo, &stats, sc.out.height};
   const std::uint32_t vertex_slot = mem.vertex_bytes != 0 ? mem.vertex_bytes : static_cast<std::uint32_t>(sizeof(transformed_vertex));
   for (std::uint32_t oi = 0; oi < sc.object_count; ++oi) {
     if (vertex_slot >= vertex_bytes<F>) {
@@ -613,7 +615,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   // the polygons that reach the frame's rows, placed by their first band, in draw order
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
-    std::int64_t b0, b1;
+    std::int32_t b0, b1;
     detail::band_range<F>(sc, mem, i, geo, b0, b1);
     if (b0 <= b1) set_bin_entry(mem, starts[b0]++, i);
   });
@@ -700,9 +702,9 @@ template <features F>
   geo.free_count = 0;
   geo.fresh_slots = 0;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
-    std::int64_t b0, b1;
+    std::int32_t b0, b1;
     band_range<F>(sc, mem, i, geo, b0, b1);
-    if (b0 > band || b1 < band) return;
+    if (b0 > static_cast<std::int32_t>(band) || b1 < static_cast<std::int32_t>(band)) return;
     if (n == room) {  // the list is full: draw this pass, start the next
       draw_active<F>(ctx, mem, geo, active_of<F>(mem), n, band, stats, buf);
       ++geo.passes;
@@ -795,7 +797,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
       list[--w] = list[--i];
       continue;
     }
-    std::int64_t b0, b1;
+    std::int32_t b0, b1;
     detail::band_range<F>(sc, mem, p, geo, b0, b1);
     entry& a = list[--w];  // free: the entries not yet moved lie below w
     a.polygon = static_cast<index>(p);
