@@ -72,6 +72,38 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
 // per quotient: fast Phong's per-segment coefficients) against the division,
 // at the edges of the numerator and divisor ranges and on a sweep of every
 // magnitude, both signs.
+// cross_i32 (a b - c d): its 32-bit path below 2^15 and its wide one beyond,
+// against the host's 64-bit products, at the bounds of the narrow path.
+TEST(WidePieces, CrossProductMatchesThePlainProducts) {
+  const std::int32_t edges[] = {0, 1, -1, 0x7fff, -0x7fff, -0x8000, 0x8000, -0x8001, 3840, -3840, 0x7fffffff, INT32_MIN,
+                                65535, -65536, 1 << 23, -(1 << 23)};
+  std::uint64_t state = 0x2545f4914f6cdd1du;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    const auto r = static_cast<std::uint32_t>(state >> 32);
+    return static_cast<std::int32_t>(r) >> (r & 31);  // every magnitude up to 2^31
+  };
+  auto want = [](std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t d) {
+    return std::int64_t{a} * b - std::int64_t{c} * d;
+  };
+  std::uint64_t narrow = 0;
+  for (std::int32_t a : edges)
+    for (std::int32_t b : edges)
+      for (std::int32_t c : edges)
+        for (std::int32_t d : {std::int32_t{0x7fff}, std::int32_t{-0x8000}, std::int32_t{0x8000}, std::int32_t{-5}}) {
+          if ((a == INT32_MIN || c == INT32_MIN) && (b == INT32_MIN || d == INT32_MIN)) continue;  // beyond int64
+          ASSERT_EQ(w::cross_i32(a, b, c, d), want(a, b, c, d)) << a << " " << b << " " << c << " " << d;
+        }
+  for (int i = 0; i < 200000; ++i) {
+    const std::int32_t a = next(), b = next(), c = next(), d = next();
+    if ((a == INT32_MIN || c == INT32_MIN) && (b == INT32_MIN || d == INT32_MIN)) continue;
+    ASSERT_EQ(w::cross_i32(a, b, c, d), want(a, b, c, d)) << a << " " << b << " " << c << " " << d;
+    narrow += (a >= -0x8000 && a < 0x8000 && b >= -0x8000 && b < 0x8000 && c >= -0x8000 && c < 0x8000 && d >= -0x8000 &&
+               d < 0x8000);
+  }
+  EXPECT_GT(narrow, 1000u);  // both paths ran
+}
+
 TEST(WidePieces, DivByMatchesTheDivision) {
   const std::uint32_t divisors[] = {1u, 2u, 3u, 4u, 7u, 255u, 1023u * 1023u, 1024u * 1024u, 0xffffu, 0x10000u, 0x10001u,
                                     0x7fffffffu, 0x80000000u, 0xfffffffbu, 0xffffffffu};

@@ -216,11 +216,11 @@ inline std::uint32_t clip_polygon(const camera& cam, clip_vertex* a, std::uint32
 // Twice the signed area of triangle (a, b, c) of snapped vertices (any type
 // with x and y in 1/16 px), same sign convention as signed_area2.
 // (The differences fit 32 bits: snapped coordinates lie within
-// 2^screen_coordinate_bits; the products are 32 x 32, mul_i32_wide.)
+// 2^screen_coordinate_bits; cross_i32's products are 32 x 32.)
 template <class V>
 constexpr std::int64_t cross3(const V& a, const V& b, const V& c) {
   static_assert(screen_coordinate_bits + 1 < 31);
-  return mul_i32_wide_call(b.x - a.x, c.y - a.y) - mul_i32_wide_call(b.y - a.y, c.x - a.x);
+  return cross_i32(b.x - a.x, c.y - a.y, b.y - a.y, c.x - a.x);
 }
 
 // Twice the signed area of a snapped polygon in y-down screen coordinates:

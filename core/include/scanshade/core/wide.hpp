@@ -83,6 +83,21 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::i
 // more code (1.2 KiB of the Cortex-M0+ flat core) than the call costs time.
 SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i32_wide_call(std::int32_t a, std::int32_t b) { return mul_i32_wide(a, b); }
 
+// a b - c d, exact, for 32-bit operands (|a b - c d| < 2^63). Where
+// wide_mul16 and every operand is below 2^15 in magnitude (a triangle's
+// edges across a small panel's image: 240 px is 3840 in 1/16 px), each
+// product is at most 2^30 and their difference below 2^31: the same integer
+// in 32-bit words, without the two calls.
+constexpr std::int64_t cross_i32(std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t d) {
+  if constexpr (wide_mul16) {
+    constexpr std::uint32_t half = 1u << 15;  // |v| < 2^15 exactly when v + 2^15 < 2^16 as unsigned
+    const std::uint32_t any = (static_cast<std::uint32_t>(a) + half) | (static_cast<std::uint32_t>(b) + half) |
+                              (static_cast<std::uint32_t>(c) + half) | (static_cast<std::uint32_t>(d) + half);
+    if (any < (half << 1)) return a * b - c * d;
+  }
+  return mul_i32_wide_call(a, b) - mul_i32_wide_call(c, d);
+}
+
 // The unsigned 32 x 32 -> 64 product as one function of its own where
 // wide_mul16, for a routine that makes several (span_reciprocal: its eight
 // inlined took 0.5 KiB of a Cortex-M0+ core).
