@@ -301,6 +301,12 @@ SCANSHADE_HOT inline void triangle_edges_leave(TS& ts, std::int64_t row1, const 
   else { ts.lower = sht; ts.lower_row = next; }
 }
 
+// A value of the 8-lane loops, or an empty one in a set without lanes (no
+// bytes of stack: on a Cortex-M0+ the 32-byte vectors took 600).
+struct no_lane_value {};
+template <bool Lanes, class T>
+using lane_only = std::conditional_t<Lanes, T, no_lane_value>;
+
 constexpr std::uint16_t flat_pixel_of(const polygon_record& pr) {
   return pack_rgb565(clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[0], intensity_bits))),
                      clamp_u8(static_cast<int>(shift_right_round(pr.flat.c[1], intensity_bits))),
@@ -342,20 +348,18 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   // c + gy row + gx x0 (modulo 2^64, and the values used are in range).
   // A row whose crossing is left of pixel 0 starts at pixel 0, gx (0 - q)
   // further (rare: the loop keeps only the value at the crossing).
-  // (their state takes no bytes in a build without lanes: on a Cortex-M0+,
-  // 600 bytes of stack less)
-  struct lane_state {
-    lanes::steps ls;
-    lanes::counter own_count;
-    lanes::span_start lss{};
-    lanes::u64x4 lv_gy{}, lv_gx{}, lv_left{};
-    lanes::u64x4 lv_step[2] = {};  // without and with the carry: indexed, so kept in memory, not in registers
-  };
-  struct no_lanes {};
-  [[maybe_unused]] std::conditional_t<(F.span_lanes > 1), lane_state, no_lanes> lane;
+  // (each of their values empty in a build without lanes: detail::lane_only)
+  constexpr bool lanes_on = F.span_lanes > 1;
+  using u64x4 = detail::lane_only<lanes_on, lanes::u64x4>;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter> own_count;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter*> lane_count{};
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::span_start> lss{};
+  [[maybe_unused]] u64x4 lv_gy{}, lv_gx{}, lv_left{};
+  [[maybe_unused]] u64x4 lv_step[2] = {};  // without and with the carry: indexed, so kept in memory, not in registers
   auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
-  if constexpr (F.span_lanes > 1) {
-    auto& [ls, own_count, lss, lv_gy, lv_gx, lv_left, lv_step] = lane;
+  if constexpr (lanes_on) {
+    lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
     lanes::set_steps(ls, dz, dr, dg, db);
     lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)};
     lv_gx = lanes::u64x4{u(pz.gx), u(pr_.gx), u(pg.gx), u(pb.gx)};
@@ -367,9 +371,9 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   auto left_from = [&](const edge_cover& e, std::int64_t row) SCANSHADE_HOT_LAMBDA {
     if constexpr (F.span_lanes > 1) {
       const lanes::u64x4 at0 = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
-      lane.lv_left = at0 + lane.lv_gy * u(row) + lane.lv_gx * u(e.q);
-      lane.lv_step[0] = lane.lv_gy + lane.lv_gx * u(e.sq);
-      lane.lv_step[1] = lane.lv_step[0] + lane.lv_gx;
+      lv_left = at0 + lv_gy * u(row) + lv_gx * u(e.q);
+      lv_step[0] = lv_gy + lv_gx * u(e.sq);
+      lv_step[1] = lv_step[0] + lv_gx;
     }
   };
   [[maybe_unused]] constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
@@ -406,11 +410,10 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     if (x0 <= x1) {
       cov += static_cast<std::uint32_t>(x1 - x0 + 1);
       if constexpr (F.span_lanes > 1) {
-        lanes::u64x4 at_x0 = lane.lv_left;
-        if (lq < 0) at_x0 -= lane.lv_gx * u(lq);
-        lanes::counter& lane_count = ctx.band_lanes != nullptr ? *ctx.band_lanes : lane.own_count;
+        lanes::u64x4 at_x0 = lv_left;
+        if (lq < 0) at_x0 -= lv_gx * u(lq);
         lanes::span<sb, depth_span_bits, Gouraud, swap, F.depth_test>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
-                                                        at_x0, lane.lss, lane.ls, flat_pixel, width, lane_count);
+                                                        at_x0, lss, ls, flat_pixel, width, *lane_count);
       } else if constexpr (Gouraud) {
         const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
@@ -479,7 +482,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     const std::int64_t carry = cover_step(le);
     cover_step(re);
     if constexpr (F.span_lanes > 1) {
-      lane.lv_left += lane.lv_step[carry];
+      lv_left += lv_step[carry];
     } else {
       vz += pz.gy;
       if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
@@ -518,7 +521,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   }
   detail::triangle_edges_leave(ts, row1, lng, sht);
   if constexpr (F.span_lanes > 1) {
-    if (ctx.band_lanes == nullptr) written += static_cast<std::uint32_t>(lane.own_count.sum());
+    if (ctx.band_lanes == nullptr) written += static_cast<std::uint32_t>(own_count.sum());
   }
   ctx.stats->pixels_shaded += written;
   return cov;
@@ -722,14 +725,13 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   const std::int64_t x_max = t.width - 1;
   std::int64_t span_grad[max_attributes_of(F)] = {};
   std::int64_t a_first[max_attributes_of(F)] = {};
-  // the 8-lane loop's state (no bytes in a build without lanes)
-  struct lane_state {
-    lanes::counter own_count;
-    lanes::steps ls;
-    lanes::span_start lss{};
-  };
-  struct no_lanes {};
-  [[maybe_unused]] std::conditional_t<(F.span_lanes > 1), lane_state, no_lanes> lane;
+  // the 8-lane loop's state (empty in a build without lanes: detail::lane_only)
+  constexpr bool lanes_on = F.span_lanes > 1;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter> own_count;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter*> lane_count{};
+  if constexpr (lanes_on) lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
+  [[maybe_unused]] detail::lane_only<lanes_on, lanes::span_start> lss{};
   [[maybe_unused]] std::uint64_t written = 0;
   // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
   if (!detail::chain_to<K>(left, ldir, cs, base, s, row0) || !detail::chain_to<K>(right, -ldir, cs, base, s, row0)) return 0;
@@ -776,14 +778,13 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
         if (fast) {
           if constexpr (F.span_lanes > 1) {
             constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
-            lanes::set_steps(lane.ls, steps.dz, steps.dc[0], steps.dc[1], steps.dc[2]);
+            lanes::set_steps(ls, steps.dz, steps.dc[0], steps.dc[1], steps.dc[2]);
             auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
             const lanes::u64x4 at_x0{u(z + zhalf), u(c[0] + half), u(c[1] + half), u(c[2] + half)};
-            lanes::counter& lane_count = ctx.band_lanes != nullptr ? *ctx.band_lanes : lane.own_count;
             lanes::span<sb, depth_span_bits, true, swap, F.depth_test>(static_cast<std::uint16_t*>(t.color) + r * t.stride,
                                                          depth_row<F>(t, r), static_cast<int>(x0),
-                                                         static_cast<int>(x1 - x0 + 1), at_x0, lane.lss, lane.ls, 0, t.width,
-                                                         lane_count);
+                                                         static_cast<int>(x1 - x0 + 1), at_x0, lss, ls, 0, t.width,
+                                                         *lane_count);
           } else {
             written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z + zhalf,
                                                    c[0] + half, c[1] + half, c[2] + half, steps);
@@ -800,7 +801,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   }
   if constexpr (Lean565) {
     if constexpr (F.span_lanes > 1) {
-      if (ctx.band_lanes == nullptr) written += lane.own_count.sum();
+      if (ctx.band_lanes == nullptr) written += own_count.sum();
     }
     ctx.stats->pixels_shaded += written;
   }

@@ -119,15 +119,22 @@ struct emitter {
   // has succeeded): a record built elsewhere and copied in costs more than
   // the rest of a small polygon's emission.
   polygon_record& slot() { return mem->polygons[geo->record_count]; }
-  // index: a face of object `object`'s mesh, or (own) a record
-  SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags) {
+  // index: a face of object `object`'s mesh, or (own) a record; rows: its
+  // rows (polygon_rows), or null: derived from its corners (corner_rows, the
+  // one derivation a narrow set's code keeps)
+  SCANSHADE_HOT void add_ref(std::uint32_t index, std::uint32_t object, std::uint8_t flags, const std::int32_t* rows) {
     auto& r = refs_of<F>(*mem)[geo->polygon_count++];
     using ref = std::remove_reference_t<decltype(r)>;
     r.index = static_cast<decltype(ref::index)>(index);  // (narrow: fewer than 65,535 polygons, 256 objects)
     r.object = static_cast<decltype(ref::object)>(object);
     r.flags = flags;
     std::int32_t lo, hi;
-    corner_rows<F>(*sc, *mem, r, lo, hi);
+    if (rows != nullptr) {
+      lo = clamp_row(rows[0], height);
+      hi = clamp_row(rows[1], height);
+    } else {
+      corner_rows<F>(*sc, *mem, r, lo, hi);
+    }
     if constexpr (F.wide_indices) {
       r.unused = 0;
       r.row_min = static_cast<std::int16_t>(lo);
@@ -148,13 +155,32 @@ struct emitter {
     r.corners = nullptr;
     polygon_rows(mem->screen_vertices + r.first_vertex, n, r.row_min, r.row_max);
     r.drawn = false;
-    add_ref(geo->record_count, 0, static_cast<std::uint8_t>(polygon_ref::own | (r.back_face ? polygon_ref::back_face : 0)));
+    const std::int32_t rows[2] = {r.row_min, r.row_max};
+    add_ref(geo->record_count, 0, static_cast<std::uint8_t>(polygon_ref::own | (r.back_face ? polygon_ref::back_face : 0)),
+            rows);
     ++geo->record_count;
     geo->screen_vertex_count += n;
   }
-  // face fi of object oi, whose corners are the object's transformed vertices
-  SCANSHADE_HOT void commit_shared(std::uint32_t oi, std::uint32_t fi, bool back) {
-    add_ref(fi, oi, back ? polygon_ref::back_face : 0);
+  // face fi of object oi, whose n corners are the object's transformed
+  // vertices tv[index[k]] (a wide set takes its rows from them here; a narrow
+  // one's code derives them in one place, corner_rows)
+  template <class TV>
+  SCANSHADE_HOT void commit_shared(std::uint32_t n, const TV* tv, const std::uint32_t* index, std::uint32_t oi,
+                                   std::uint32_t fi, bool back) {
+    const std::uint8_t flags = back ? polygon_ref::back_face : 0;
+    if constexpr (F.wide_indices) {
+      struct indexed {
+        const TV* tv;
+        const std::uint32_t* index;
+        const TV& operator[](std::uint32_t k) const { return tv[index[k]]; }
+      };
+      std::int32_t rows[2];
+      polygon_rows(indexed{tv, index}, n, rows[0], rows[1]);
+      add_ref(fi, oi, flags, rows);
+    } else {
+      (void)n, (void)tv, (void)index;
+      add_ref(fi, oi, flags, nullptr);
+    }
   }
 };
 
@@ -344,7 +370,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
             light(v0);
             light(v1);
             light(v2);
-            em.commit_shared(oi, fi, false);
+            em.commit_shared(3, tvs, idx, oi, fi, false);
             continue;
           }
         }
@@ -443,7 +469,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (a2 == 0 || ((a2 > 0) != mirrored) != back) continue;
     }
     if (out == nullptr) {  // the record is derived from the mesh when it is set up (record_of)
-      em.commit_shared(oi, fi, back);
+      em.commit_shared(n, tvs, idx, oi, fi, back);
       continue;
     }
     polygon_record& rec = em.slot();
