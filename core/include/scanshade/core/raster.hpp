@@ -585,7 +585,7 @@ namespace detail {
 // edge. An edge starts at the first row whose sample line reaches it (as a
 // whole-frame walk starts it) and is jumped from there; false when the chain
 // ran out.
-template <int K, class CH, class CS>
+template <int K, int First, class CH, class CS>
 inline bool chain_to(CH& ch, int dir, const CS& cs, const polygon_corners& base, const attribute_set& s,
                      std::int64_t row) {
   const std::int32_t yc = sample_line(row);
@@ -606,9 +606,9 @@ inline bool chain_to(CH& ch, int dir, const CS& cs, const polygon_corners& base,
     const std::int32_t from = first_row(vert(ch.cur).y), start = start_row(cs.row_top);
     ch.row = from > start ? from : start;
     ch.y_end = vert(ch.next).y;
-    edge_start<K>(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
+    edge_start<K, decltype(ch.e)::slots, First>(ch.e, vert(ch.cur), vert(ch.next), sample_line(ch.row), s);
   }
-  edge_jump<K>(ch.e, row - ch.row);
+  edge_jump<K, decltype(ch.e)::slots, First>(ch.e, row - ch.row);
   ch.row = static_cast<std::int32_t>(row);
   return true;
 }
@@ -627,9 +627,11 @@ namespace detail {
 // integer either way). Reciprocal false: mul_div_round's on every target,
 // for a set whose polygons are triangles that the walk draws only where
 // the planes cannot (rare; span_reciprocal is 500 B of a Cortex-M0+ core).
-template <int K, bool Reciprocal, class EW>
+// (First: the first attribute interpolated, as edge_start's; the ones below it are 0.)
+template <int K, bool Reciprocal, int First = 0, class EW>
 inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t* grad,
                          std::int64_t* first) {
+  if constexpr (First > 0) grad[0] = first[0] = 0;
   const std::int64_t w = r.x - l.x;  // Q32 px, > 0 when a pixel is covered
   const std::int64_t d = ((x0 << 32) + (std::int64_t{1} << 31)) - l.x;  // Q32 px
   if (w > 0) {
@@ -643,13 +645,13 @@ inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t
                                  ? static_cast<std::int64_t>(span_reciprocal(static_cast<std::uint64_t>(w)))
                                  : mul_div_round(std::int64_t{1} << 62, std::int64_t{1} << (e - 1), w);  // 2^(61+e)/w
     const std::int64_t frac = mul_shift_round(d, inv, 61 + e - 30);  // d / w, Q30
-    for (int k = 0; k < K; ++k) {
+    for (int k = First; k < K; ++k) {
       const std::int64_t delta = r.a[k] - l.a[k];
       grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
       first[k] = l.a[k] + mul_shift_round(delta, frac, 30);
     }
   } else {
-    for (int k = 0; k < K; ++k) { grad[k] = 0; first[k] = l.a[k]; }
+    for (int k = First; k < K; ++k) { grad[k] = 0; first[k] = l.a[k]; }
   }
 }
 
@@ -662,7 +664,7 @@ inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t
 // - [p < 0], taken as floor(floor(q / 2^61) / 2^(s-61)) (floors compose), a
 // fixed 128-bit shift and a 64-bit one. False (nothing written) outside the
 // bounds, or where the host has no 128-bit integers.
-template <int K, class EW>
+template <int K, int First = 0, class EW>
 SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const EW& l, [[maybe_unused]] const EW& r,
                                             [[maybe_unused]] std::int64_t x0, [[maybe_unused]] std::int64_t* grad,
                                             [[maybe_unused]] std::int64_t* first) {
@@ -675,11 +677,11 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const EW& l, [[mayb
   if (w < w_lo || w >= w_hi) return false;
   const int e = bit_width_u64(static_cast<std::uint64_t>(w));  // 33..48
   const std::int64_t d_lim = std::int64_t{1} << (e + 1);
-  std::int64_t delta[K];
+  std::int64_t delta[K] = {};
   // -2^50 < delta <= 2^50 for all: every delta + (2^50 - 1) in [0, 2^51), no bit from 51 up in their or
   constexpr std::int64_t a_lim = std::int64_t{1} << 50;
   std::uint64_t high = 0;
-  for (int k = 0; k < K; ++k) {
+  for (int k = First; k < K; ++k) {
     delta[k] = r.a[k] - l.a[k];
     high |= static_cast<std::uint64_t>(delta[k]) + static_cast<std::uint64_t>(a_lim - 1);
   }
@@ -694,7 +696,8 @@ SCANSHADE_HOT inline bool span_between_wide([[maybe_unused]] const EW& l, [[mayb
     return t >> (s - 61);
   };
   const std::int64_t frac = round_shift(static_cast<i128>(d) * inv, 31 + e);
-  for (int k = 0; k < K; ++k) {
+  if constexpr (First > 0) grad[0] = first[0] = 0;
+  for (int k = First; k < K; ++k) {
     grad[k] = round_shift(static_cast<i128>(delta[k]) * inv, 29 + e);
     const i128 p = static_cast<i128>(delta[k]) * frac;  // |frac| < 2^32: below 2^82
     first[k] = l.a[k] + static_cast<std::int64_t>((p + (i128{1} << 29) + (p >> 127)) >> 30);
@@ -734,11 +737,14 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::span_start> lss{};
   [[maybe_unused]] std::uint64_t written = 0;
   // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
-  if (!detail::chain_to<K>(left, ldir, cs, base, s, row0) || !detail::chain_to<K>(right, -ldir, cs, base, s, row0)) return 0;
+  // (a set without the depth test walks no depth: first_plane_of)
+  constexpr int first = first_plane_of(F);
+  if (!detail::chain_to<K, first>(left, ldir, cs, base, s, row0) || !detail::chain_to<K, first>(right, -ldir, cs, base, s, row0))
+    return 0;
   for (std::int64_t row = row0; row <= row1; ++row) {
     const std::int32_t yc = sample_line(row);
-    if (yc >= left.y_end && !detail::chain_to<K>(left, ldir, cs, base, s, row)) break;
-    if (yc >= right.y_end && !detail::chain_to<K>(right, -ldir, cs, base, s, row)) break;
+    if (yc >= left.y_end && !detail::chain_to<K, first>(left, ldir, cs, base, s, row)) break;
+    if (yc >= right.y_end && !detail::chain_to<K, first>(right, -ldir, cs, base, s, row)) break;
     const std::int64_t il = left.e.c.q;
     const std::int64_t ir = right.e.c.q - 1;
     std::int64_t x0 = il < 0 ? 0 : il;
@@ -746,8 +752,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
     if (x0 <= x1) {
       // the first pixel's value is the convex combination A_l + (A_r - A_l) d / w,
       // exact however narrow the span (its gradient is huge when it covers a single pixel)
-      if (!detail::span_between_wide<K>(left.e, right.e, x0, span_grad, a_first))
-        detail::span_between<K, (polygon_order_of(F) > 3)>(left.e, right.e, x0, span_grad, a_first);
+      if (!detail::span_between_wide<K, first>(left.e, right.e, x0, span_grad, a_first))
+        detail::span_between<K, (polygon_order_of(F) > 3), first>(left.e, right.e, x0, span_grad, a_first);
       const span_steps steps = inner_steps<F, K>(span_grad[0], span_grad + 1, s.rgb);
       const int r = static_cast<int>(row - t.y0);
       bool fast = false;
@@ -794,8 +800,8 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
       if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad + 1, steps);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
-    edge_step<K>(left.e);
-    edge_step<K>(right.e);
+    edge_step<K, max_attributes_of(F), first>(left.e);
+    edge_step<K, max_attributes_of(F), first>(right.e);
     ++left.row;
     ++right.row;
   }

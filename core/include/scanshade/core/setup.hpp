@@ -139,6 +139,7 @@ SCANSHADE_HOT inline void cover_jump(edge_cover& e, std::int64_t k) {
 // attribute slots (max_attributes_of the feature set).
 template <int N>
 struct edge_walk_n {
+  static constexpr int slots = N;
   edge_cover c;
   std::int64_t x, dx;  // crossing in Q32 pixels (for interpolation only)
   std::int64_t a[N], da[N];
@@ -146,7 +147,9 @@ struct edge_walk_n {
 using edge_walk = edge_walk_n<max_attributes>;
 
 // K: the attribute count (s.count), so that the attributes' loop unrolls.
-template <int K, int N>
+// First: the first attribute walked (1: a set without the depth test walks
+// no depth, and attribute 0 stays 0; no kernel of it reads depth).
+template <int K, int N, int First = 0>
 inline void edge_start(edge_walk_n<N>& e, const screen_vertex& va, const screen_vertex& vb, std::int32_t yc,
                        const attribute_set& s) {
   cover_start(e.c, va, vb, yc);
@@ -155,7 +158,8 @@ inline void edge_start(edge_walk_n<N>& e, const screen_vertex& va, const screen_
   const std::int64_t ty = std::int64_t{yc} - va.y;
   e.x = (std::int64_t{va.x} << (32 - subpixel_bits)) + mul_div_round(dxs << (32 - subpixel_bits), ty, dy);
   e.dx = mul_div_round(dxs, std::int64_t{1} << 32, dy);
-  for (int k = 0; k < K; ++k) {
+  if constexpr (First > 0) e.a[0] = e.da[0] = 0;
+  for (int k = First; k < K; ++k) {
     const std::int64_t a0 = attribute(va, s, k) << edge_extra_bits;
     const std::int64_t d = (attribute(vb, s, k) << edge_extra_bits) - a0;
     e.a[k] = a0 + mul_div_round(d, ty, dy);
@@ -163,20 +167,20 @@ inline void edge_start(edge_walk_n<N>& e, const screen_vertex& va, const screen_
   }
 }
 
-template <int K, int N>
+template <int K, int N, int First = 0>
 SCANSHADE_HOT inline void edge_step(edge_walk_n<N>& e) {
   cover_step(e.c);
   e.x += e.dx;
-  for (int k = 0; k < K; ++k) e.a[k] += e.da[k];
+  for (int k = First; k < K; ++k) e.a[k] += e.da[k];
 }
 
 // k edge_steps at once (the attributes only add, so exactly).
-template <int K, int N>
+template <int K, int N, int First = 0>
 SCANSHADE_HOT inline void edge_jump(edge_walk_n<N>& e, std::int64_t k) {
   if (k == 0) return;
   cover_jump(e.c, k);
   e.x += k * e.dx;
-  for (int j = 0; j < K; ++j) e.a[j] += k * e.da[j];
+  for (int j = First; j < K; ++j) e.a[j] += k * e.da[j];
 }
 
 // Per-pixel steps in the inner loops' own formats, derived from the
