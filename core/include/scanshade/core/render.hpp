@@ -218,34 +218,45 @@ SCANSHADE_HOT inline void ref_rows(const scene& sc, const frame_memory& mem, std
 // face's intensity lit now, the same integers the vertex stage would have
 // stored). Without `rows` (the raster stage, whose set-ups and kernels read
 // none) a mesh face's rows are not derived, and left empty (0, -1).
+// record_into writes it in place, every member (the raster stage's records:
+// a record built and then copied costs a 48-byte copy a polygon).
 template <features F>
-inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::uint32_t k, bool rows = true) {
+inline void record_into(polygon_record& r, const scene& sc, const frame_memory& mem, std::uint32_t k, bool rows = true) {
   const polygon_ref_of<F>& ref = refs_of<F>(mem)[k];
   if (ref.flags & polygon_ref::own) {
-    polygon_record r = mem.polygons[ref.index];
+    r = mem.polygons[ref.index];
     r.drawn = (ref.flags & polygon_ref::drawn) != 0;
-    return r;
+    return;
   }
   const object& ob = sc.objects[ref.object];
   const mesh& me = sc.meshes[ob.mesh];
   const mesh_face& face = me.faces[ref.index];
   const object_frame& of = mem.objects[ref.object];
-  polygon_record r{};
   r.first_vertex = of.first_vertex;
   r.count = face.count < max_polygon_vertices ? face.count : max_polygon_vertices;
   r.corners = me.indices + face.first_index;
   r.material = ob.material;
-  if (rows) ref_rows<F>(sc, mem, k, r.row_min, r.row_max);
-  else r.row_max = -1;
+  if (rows) {
+    ref_rows<F>(sc, mem, k, r.row_min, r.row_max);
+  } else {
+    r.row_min = 0;
+    r.row_max = -1;
+  }
   r.object = ref.object;
   r.face = face.source_face;
   r.mode = ob.mode;
   r.lit = true;
   r.back_face = (ref.flags & polygon_ref::back_face) != 0;
   r.drawn = (ref.flags & polygon_ref::drawn) != 0;
+  r.flat = rgb_q16{};
   if constexpr (F.flat) {
     if (ob.mode == shading::flat) r.flat = detail::face_flat<F>(sc, ob, of.pose, face, r.back_face);
   }
+}
+template <features F>
+inline polygon_record record_of(const scene& sc, const frame_memory& mem, std::uint32_t k, bool rows = true) {
+  polygon_record r;
+  record_into<F>(r, sc, mem, k, rows);
   return r;
 }
 
@@ -686,14 +697,14 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geom
       if (kept) pr = &mem.slot_records[slot];
     }
     if (fresh) {  // set up now, from this band's first row
-      *pr = record_of<F>(sc, mem, a.polygon, false);
+      record_into<F>(*pr, sc, mem, a.polygon, false);
       setup_polygon<F>(ps, *pr, sc, corners_for<F>(*pr, mem, buf));
     }
     // the triangle kernels step what set-up stored; the polygon walkers read corners
     const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
     if constexpr (!keeps_records(F)) {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (!fresh && (walked || ps.k == kernel::triangle)) derived = record_of<F>(sc, mem, a.polygon, false);
+      if (!fresh && (walked || ps.k == kernel::triangle)) record_into<F>(derived, sc, mem, a.polygon, false);
     }
     polygon_corners corners{};
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
