@@ -169,6 +169,14 @@ struct active_entry {
   Index slot;       // index into frame_memory::setups, or unkept
   Index last_band;  // the band of its last row: retired before the band below
 };
+// d = s member by member (GCC -Os on a Cortex-M0+ copies a 6-byte entry,
+// 2-byte aligned, with a memcpy call)
+template <class Index>
+inline void copy_entry(active_entry<Index>& d, const active_entry<Index>& s) {
+  d.polygon = s.polygon;
+  d.slot = s.slot;
+  d.last_band = s.last_band;
+}
 using active_polygon = active_entry<std::uint32_t>;
 using narrow_active = active_entry<std::uint16_t>;
 static_assert(sizeof(active_polygon) == 12 && sizeof(narrow_active) == 6);

@@ -248,7 +248,7 @@ inline void record_into(polygon_record& r, const scene& sc, const frame_memory& 
   r.lit = true;
   r.back_face = (ref.flags & polygon_ref::back_face) != 0;
   r.drawn = (ref.flags & polygon_ref::drawn) != 0;
-  r.flat = rgb_q16{};
+  r.flat.c[0] = r.flat.c[1] = r.flat.c[2] = 0;  // (three stores, not a memset call)
   if constexpr (F.flat) {
     if (ob.mode == shading::flat) r.flat = detail::face_flat<F>(sc, ob, of.pose, face, r.back_face);
   }
@@ -706,7 +706,11 @@ inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geom
       // (no kernel of the set but these reads the record: keeps_records)
       if (!fresh && (walked || ps.k == kernel::triangle)) record_into<F>(derived, sc, mem, a.polygon, false);
     }
-    polygon_corners corners{};
+    // (each member stored: GCC -Os on a Cortex-M0+ clears a 12-byte value with a memset call)
+    polygon_corners corners;
+    corners.own = nullptr;
+    corners.shared = nullptr;
+    corners.index = nullptr;
     if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
     const std::uint64_t covered = draw_polygon<F>(ctx, *pr, ps, corners);
     auto& ref = refs_of<F>(mem)[a.polygon];
@@ -818,7 +822,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   entry* list = active_of<F>(mem);
   std::uint32_t kept = 0;
   for (std::uint32_t e = 0; e < geo.active_count; ++e)
-    if (list[e].last_band >= band) list[kept++] = list[e];
+    if (list[e].last_band >= band) copy_entry(list[kept++], list[e]);
   const std::uint32_t first = mem.bin_starts[band], fresh = mem.bin_starts[band + 1] - first;
   if (kept + fresh > mem.active_capacity) {  // more than the list holds cross this band
     geo.active_count = kept;
@@ -831,7 +835,7 @@ inline void render_band(const scene& sc, frame_memory& mem, frame_geometry& geo,
   while (j > 0) {
     const std::uint32_t p = bin_entry(mem, first + j - 1);
     if (i > 0 && detail::draw_key<F>(mem, geo, list[i - 1].polygon) > detail::draw_key<F>(mem, geo, p)) {
-      list[--w] = list[--i];
+      copy_entry(list[--w], list[--i]);
       continue;
     }
     std::int32_t b0, b1;

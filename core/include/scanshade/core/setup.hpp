@@ -193,7 +193,8 @@ struct span_steps {
 // gz: the depth gradient; g1: the gradients of attributes 1.. (intensities)
 template <features F, int K>
 constexpr span_steps inner_steps(std::int64_t gz, const std::int64_t* g1, bool rgb) {
-  span_steps st{};
+  span_steps st;  // (every member stored below, not cleared by a memset call)
+  st.dc[0] = st.dc[1] = st.dc[2] = 0;
   st.dz = static_cast<std::int32_t>(clamp_i64(shift_right_round(gz, edge_extra_bits + 16 - depth_span_bits), INT32_MIN / 2, INT32_MAX / 2));
   if (K >= 4 && rgb) {
     constexpr int down = edge_extra_bits + intensity_bits - F.span_bits;
@@ -554,9 +555,12 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   ts.row_b = last_row(b.y);
   cover_start(ts.lng, a, c, sample_line(ts.row_top));
   // an edge without rows (a-b or b-c horizontal, or between two sample lines) is never walked
-  ts.upper = ts.lower = edge_cover{};
+  // (cleared member by member: GCC -Os on a Cortex-M0+ makes edge_cover{} a memset call)
+  auto clear = [](edge_cover& e) { e.q = e.r = e.den = e.sq = e.sr = 0; };
   if (ts.row_top <= ts.row_b) cover_start(ts.upper, a, b, sample_line(ts.row_top));
+  else clear(ts.upper);
   if (ts.row_b < ts.row_bottom) cover_start(ts.lower, b, c, sample_line(ts.row_b + 1));
+  else clear(ts.lower);
   ts.lng_row = ts.upper_row = ts.row_top;
   ts.lower_row = ts.row_b + 1;
   if (F.gouraud && lean && s.rgb) ps.k = kernel::triangle_565;
