@@ -479,8 +479,10 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     }
     color += stride;
     if constexpr (F.depth_test) depth += stride;
-    const std::int64_t carry = cover_step(le);
-    cover_step(re);
+    // (inlined in the flat loop, whose few live values leave registers for it: on a
+    // Cortex-M0+ 1% of a flat frame; in the Gouraud loop a call spills less)
+    const std::int64_t carry = cover_step<!Gouraud>(le);
+    cover_step<!Gouraud>(re);
     if constexpr (F.span_lanes > 1) {
       lv_left += lv_step[carry];
     } else {

@@ -116,12 +116,21 @@ SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, co
 
 // one row down: the first pixel moves by sq or sq + 1; the carry is data
 // (it alternates along a slanted edge), so no branch
-SCANSHADE_HOT inline edge_word cover_step(edge_cover& e) {
+// (Inlined: in a row loop with few live values, the flat one; elsewhere,
+// in a build for size, called.)
+template <bool Inlined = false>
+SCANSHADE_HOT inline edge_word cover_step(edge_cover& e);
+template <>
+[[gnu::always_inline]] inline edge_word cover_step<true>(edge_cover& e) {
   e.r += e.sr;
   const edge_word c = e.r >= e.den ? 1 : 0;
   e.r -= e.den & -c;
   e.q += e.sq + c;
   return c;  // 1 when the first pixel moved by sq + 1
+}
+template <>
+SCANSHADE_HOT inline edge_word cover_step<false>(edge_cover& e) {
+  return cover_step<true>(e);
 }
 
 // k rows down (or up, k < 0) at once: the same integers as k cover_steps
