@@ -104,6 +104,51 @@ TEST(WidePieces, CrossProductMatchesThePlainProducts) {
   EXPECT_GT(narrow, 1000u);  // both paths ran
 }
 
+// div_2by1_u32 (Knuth's algorithm D in 16-bit digits) against the 64-bit
+// division, at the estimate's correction edges (d's low half all ones or
+// zero, n1 just below d) and at random; and reciprocal_62 (its 32-bit path
+// for w below 2^32, the division above) against floor(2^62 / w).
+TEST(WidePieces, TwoByOneDivisionAndReciprocal62MatchTheDivision) {
+  static_assert(w::wide_div_call, "the digit steps are the path under test");
+  std::uint64_t state = 0x853c49e6748fea9bu;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return static_cast<std::uint32_t>(state >> 32);
+  };
+  auto check = [](std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
+    const std::uint64_t n = (std::uint64_t{n1} << 32) | n0;
+    const w::quotient_u32 got = w::div_2by1_u32(n1, n0, d);
+    ASSERT_EQ(got.q, n / d) << n1 << " " << n0 << " / " << d;
+    ASSERT_EQ(got.r, n % d) << n1 << " " << n0 << " / " << d;
+  };
+  const std::uint32_t ds[] = {0x80000000u, 0x8000ffffu, 0x80010000u, 0xffffffffu, 0xffff0000u, 0xfffeffffu, 0x80008000u,
+                              0xc0000001u};
+  for (std::uint32_t d : ds)
+    for (std::uint32_t n1 : {0u, 1u, d - 1, d >> 1, d - 0x10000u})
+      for (std::uint32_t n0 : {0u, 1u, 0xffffu, 0x10000u, 0xffffffffu, 0x7fffffffu}) check(n1, n0, d);
+  for (int i = 0; i < 1000000; ++i) {
+    const std::uint32_t d = next() | 0x80000000u;
+    const std::uint32_t n1 = next() % d;
+    check(n1, next(), d);
+  }
+  std::uint64_t checked = 0;
+  auto check_w = [&](std::uint64_t v) {
+    if (v == 0 || v >= (std::uint64_t{1} << 40)) return;
+    const auto sw = static_cast<std::int64_t>(v);
+    ASSERT_EQ(w::reciprocal_62(sw), (std::int64_t{1} << 62) / sw) << v;
+    ++checked;
+  };
+  for (int e = 1; e <= 40; ++e) {
+    const std::uint64_t lo = std::uint64_t{1} << (e - 1), hi = (std::uint64_t{1} << e) - 1;
+    for (std::uint64_t k = 0; k < 3; ++k) { check_w(lo + k); check_w(hi - k); }
+  }
+  for (int i = 0; i < 1000000; ++i) {
+    const int e = 1 + static_cast<int>(next() % 40);
+    check_w((std::uint64_t{1} << (e - 1)) | (((std::uint64_t{next()} << 32) | next()) & ((std::uint64_t{1} << (e - 1)) - 1)));
+  }
+  EXPECT_GT(checked, 1000000u);
+}
+
 TEST(WidePieces, DivByMatchesTheDivision) {
   const std::uint32_t divisors[] = {1u, 2u, 3u, 4u, 7u, 255u, 1023u * 1023u, 1024u * 1024u, 0xffffu, 0x10000u, 0x10001u,
                                     0x7fffffffu, 0x80000000u, 0xfffffffbu, 0xffffffffu};

@@ -290,7 +290,8 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
   if (f.cross == 0) return true;
   f.sign = f.cross < 0 ? -1 : 1;
   f.cabs = f.cross < 0 ? -f.cross : f.cross;
-  if (planes) f.inv = div_nonneg(std::int64_t{1} << plane_reciprocal_bits, f.cabs);
+  static_assert(plane_reciprocal_bits == 62, "reciprocal_62's numerator");
+  if (planes) f.inv = reciprocal_62(f.cabs);
   return true;
 }
 

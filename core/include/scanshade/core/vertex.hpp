@@ -148,7 +148,7 @@ constexpr void project_snap(const camera& cam, const std::int64_t p[3], std::int
     // at least 29 significant bits), then scale x / w, y / w and k2 / w by it;
     // the quotients (below 2^19 and 2^33) are off by less than 2^-10 before
     // rounding
-    const std::int64_t inv = div_nonneg(std::int64_t{1} << 62, w);
+    const std::int64_t inv = reciprocal_62(w);
     dx = mul_shift_half_up(p[0] * cam.scale_q8, inv, 62 + subpixel_bits);  // = 16 * scale * x / w
     dy = mul_shift_half_up(p[1] * cam.scale_q8, inv, 62 + subpixel_bits);
     zz = cam.depth_k1 - mul_shift_half_up(cam.depth_k2, inv, 62);

@@ -335,6 +335,62 @@ struct divisor_u32 {
 };
 constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~std::uint64_t{0} / d : 0}; }
 
+// (n1 2^32 + n0) / d for d with bit 31 set and n1 < d (the quotient fits 32
+// bits): quotient and remainder by two steps of Knuth's algorithm D in
+// 16-bit digits, each digit estimated from d's top half by a 32-bit division
+// and corrected at most twice. (The estimate is at most 2^16 + 1, so its
+// product with d's low half stays below 2^32.) Four 32-bit divisions, where a
+// 64-bit one is a library call of several hundred instructions on a
+// Cortex-M0+.
+struct quotient_u32 {
+  std::uint32_t q, r;
+};
+constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
+  const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
+  auto digit = [d, d1, d0](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
+    q = top / d1;
+    std::uint32_t r = top - q * d1;
+    const std::uint32_t m = q * d0;
+    r = (r << 16) | next;
+    if (r < m) {
+      --q;
+      r += d;
+      if (r >= d && r < m) {  // (no carry out of r + d, and still short)
+        --q;
+        r += d;
+      }
+    }
+    return r - m;
+  };
+  std::uint32_t q1 = 0, q0 = 0;
+  const std::uint32_t r1 = digit(n1, n0 >> 16, q1);
+  const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
+  return {(q1 << 16) | q0, r0};
+}
+
+// floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, the power
+// 2^(62+s) divided in two 32-bit quotient words (div_2by1_u32).
+constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
+  const int s = __builtin_clz(w);
+  const std::uint32_t d = w << s;
+  const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
+  const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
+  const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
+  const quotient_u32 hi = div_2by1_u32(n2, n1, d);
+  const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d);
+  return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
+}
+
+// floor(2^62 / w) for w > 0 (a set-up's plane reciprocal, a vertex's 1/w):
+// the 32-bit digit steps where a 64-bit division is a library call and w
+// fits 32 bits, else the division. The same integer either way.
+constexpr std::int64_t reciprocal_62(std::int64_t w) {
+  if constexpr (wide_div_call) {
+    if (w < (std::int64_t{1} << 32)) return reciprocal_62_u32(static_cast<std::uint32_t>(w));
+  }
+  return static_cast<std::int64_t>((std::uint64_t{1} << 62) / static_cast<std::uint64_t>(w));
+}
+
 // floor(a b / 2^64), by four 32 x 32 products
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u64_high(std::uint64_t a, std::uint64_t b) {
   const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
