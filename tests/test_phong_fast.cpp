@@ -37,6 +37,7 @@ namespace {
 // Phong triangles and other polygons), from the core's own set-up records.
 struct path_counts {
   std::uint32_t fast = 0, other = 0;
+  std::uint32_t whole = 0;            // of the fast ones, those in one expansion for the whole triangle
   std::int32_t shortest_segment = 0;  // the shortest longest-segment of a fast triangle (0: none)
 };
 path_counts count_paths(const scene_desc& d, double tol) {
@@ -56,8 +57,13 @@ path_counts count_paths(const scene_desc& d, double tol) {
     core::setup_polygon<core::generic_rgb888>(setups[0], r, sc, core::corners_of(r, mem.screen_vertices, core::vertices_of<core::generic_rgb888>(mem)));
     if (setups[0].k == core::kernel::triangle_phong_fast) {
       ++c.fast;
-      const std::int32_t seg = setups[0].fast.terms.max_segment;
-      if (c.shortest_segment == 0 || seg < c.shortest_segment) c.shortest_segment = seg;
+      const core::fast_phong_terms& ft = setups[0].fast.terms;
+      if (ft.whole) {
+        ++c.whole;
+      } else {
+        const std::int32_t seg = ft.seg.max_segment;
+        if (c.shortest_segment == 0 || seg < c.shortest_segment) c.shortest_segment = seg;
+      }
     }
     else if (setups[0].k != core::kernel::none) ++c.other;
   }
@@ -93,10 +99,10 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
     if (d > 0) ++o.changed;
   }
   std::printf("[ measured ] %s tolerance %g: max_abs_err vs per-pixel Phong %.4f (exact path %.4f), vs exact path %d LSB, "
-              "%llu pixels changed, coverage_mismatch %llu; polygons fast %u, other %u; shortest segment %d px\n",
+              "%llu pixels changed, coverage_mismatch %llu; polygons fast %u (whole-triangle %u), other %u; shortest segment %d px\n",
               name.c_str(), tol, o.vs_reference, e.same_model.max_abs_err, o.vs_exact,
               static_cast<unsigned long long>(o.changed), static_cast<unsigned long long>(c.same_model.coverage_mismatch),
-              paths.fast, paths.other, paths.shortest_segment);
+              paths.fast, paths.whole, paths.other, paths.shortest_segment);
   EXPECT_LE(o.vs_reference, tol) << name;
   // Against the exact path: both are rounded, the fast value from within tol
   // of per-pixel Phong and the exact one from within its measured error, so

@@ -562,7 +562,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
         if constexpr (F.fast_phong && K == 4) {
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);
           ctx.stats->pixels_shaded += detail::phong_fast_span<F, depth_span_bits>(
-              t, *fast, ctx.sc->out.dither, static_cast<int>(row - t.y0), static_cast<int>(x0), static_cast<int>(x1), z,
+              t, *fast, ctx.sc->out.dither, static_cast<int>(row - t.y0), row, static_cast<int>(x0), static_cast<int>(x1), z,
               ts.steps.dz, first + 1, ts.gx_from_1());
         }
       } else {

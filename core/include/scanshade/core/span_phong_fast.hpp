@@ -1,4 +1,17 @@
-// Fast Phong: per span segment, a quadratic in screen x through the exact
+// Fast Phong, in one of two forms chosen per triangle at set-up.
+//
+// Whole triangle (fast_phong_quad, the first choice): Bishop and Weimer's
+// per-triangle expansion, here the second-order Taylor expansion of the
+// diffuse sum and of each light's S in screen x and y about the triangle's
+// centroid (quadratic_basis below says how and bounds it). Per row: each
+// lane's quadratic and its differences at the span's first pixel (a few
+// 64 x 32 products); per pixel: the same additions and look-up as the
+// per-span form. Its bound is E_q + d3 R^3 / 6 (R the normals' spread about
+// the centroid's normal); a triangle where that exceeds the tolerance (the
+// heart of a highlight) takes the per-span form, and one where that fails
+// too the exact path.
+//
+// Per span: per span segment, a quadratic in screen x through the exact
 // values of the diffuse sum and of each light's specular term S (N.H, or
 // R.V) at the segment's two ends and its middle, evaluated by forward
 // differences (after Bishop and Weimer, "Fast Phong Shading", SIGGRAPH 1986,
@@ -10,8 +23,8 @@
 // division, no per-pixel 1/sqrt.
 //
 // Error bound (set-up, per triangle, integers only). The normals interpolated
-// over the triangle, scaled by k0 = 1/|n0| (n0 the normal at the pixel
-// nearest the centroid), lie on one affine plane of normal space, inside the
+// over the triangle, scaled by k0 = 1/|n0| (n0 the normal at the centroid,
+// to 1/16 px), lie on one affine plane of normal space, inside the
 // ball of radius R = max_i |k0 N_i - n0'| about the unit n0'. phi(n) =
 // n.V/|n| along a unit-speed line in that plane has (r = |n|, c = n.u/r,
 // beta = |u.V| <= |V x k|)
@@ -77,18 +90,36 @@ struct fast_phong_light {
   std::int32_t diffuse[3];    // kd Od Il_c, Q16 LSB
 };
 
-struct fast_phong_terms {
+// The per-span form's terms (a triangle the whole-triangle expansion does not fit).
+struct fast_phong_segments {
   std::int64_t ambient[3];    // Q24 LSB
   std::uint8_t lights;        // lit lights (the first `specular` of them with a specular term)
-  std::uint8_t specular;
   bool blinn;
   std::int8_t sign;           // -1: a back face (normals flipped)
   std::int32_t view_l[fast_phong_max_specular];  // L.V, Q30 (R.V)
-  std::int32_t weight[fast_phong_max_specular][3];  // ks 255 Il_c, Q16 LSB
   std::int32_t max_segment;   // pixels: the longest segment the bound allows
   fast_phong_light light[fast_phong_max_lights];
+};
+
+// The whole-triangle form: per lane (0..2 the channels, Q40 LSB; 3 and 4
+// the specular lights' S, Q46) the quadratic
+//   a + bx dx + by dy + cxx dx^2 + cxy dx dy + cyy dy^2
+// in the pixel offsets dx, dy from pixel (xc, yc).
+struct fast_phong_quad {
+  std::int64_t a[5], bx[5], by[5], cxx[5], cxy[5], cyy[5];
+  std::int32_t xc, yc;
+};
+
+struct fast_phong_terms {
+  union {
+    fast_phong_segments seg;  // whole == false
+    fast_phong_quad quad;     // whole == true
+  };
+  bool whole;                 // one expansion for the whole triangle
+  std::uint8_t specular;      // specular lights
+  std::int32_t weight[fast_phong_max_specular][3];  // ks 255 Il_c, Q16 LSB
   const specular_table* table;
-  std::int64_t bound_q16;     // the bound at max_segment (for tests)
+  std::int64_t bound_q16;     // the bound (for tests): the whole-triangle one, or at max_segment
 };
 
 namespace detail {
@@ -168,6 +199,121 @@ constexpr std::int64_t longest_segment(std::int64_t step, std::int64_t t) {
   return lo;
 }
 
+
+// ---- The whole-triangle form (Bishop and Weimer's per-triangle expansion,
+// taken to second order by Taylor at one pixel). With the normals scaled by
+// k0, the triangle's normal is p(dx, dy) = u + a dx + b dy (u the unit normal
+// at pixel (xc, yc), a and b its steps per 2^m pixels, at most 1/2 a
+// component), and phi(p) = p.X / |p| (X = L, or H) has at u
+//   phi_x  = a.X - (u.X)(u.a)
+//   phi_xx = -2 (a.X)(u.a) - (u.X)(a.a) + 3 (u.X)(u.a)^2
+//   phi_xy = -(a.X)(u.b) - (b.X)(u.a) - (u.X)(a.b) + 3 (u.X)(u.a)(u.b)
+// (the Hessian of p.X/|p| at a unit p is -(X u^T + u X^T) - (u.X) I
+// + 3 (u.X) u u^T), and y alike. R.V = 2 (N.L)(N.V) - L.V by the product
+// rule. Error of the coefficients, each a sum of at most four rounded
+// products of at most three rounded Q30 factors of magnitude at most 1 (the
+// dot products exact in Q60, then rounded; a, b and u within 2 units of
+// their values, |u| within 2^-28 of 1): below 2^-23 of a unit for N.L and N.H,
+// below 2^-17.5 for R.V (products of two such expansions); 2^-22 and 2^-17
+// are taken. Over offsets of at most E_s = E / 2^m <= 4 units (checked) the
+// powers of the offsets multiply that by at most 1 + 2 E_s + 2 E_s^2. The
+// remainder of the expansion at a pixel x is at most sup |phi'''| |p(x) - u|^3
+// / 6 <= d3 R^3 / 6 (the segment from u to p(x) stays in the ball of radius
+// R about u that bounds_of's bounds hold on).
+struct quadratic_basis {
+  vec3_q30 u;
+  std::int64_t a[3], b[3];
+  std::int64_t ua, ub, aa, ab, bb;  // Q30
+};
+struct taylor2 {
+  std::int64_t v, x, y, xx, xy, yy;  // the value and the derivatives in scaled offsets, Q30
+};
+
+constexpr std::int64_t dot3_q30(const std::int64_t* p, const std::int64_t* q) {
+  return shift_right_round(mul32(p[0], q[0]) + mul32(p[1], q[1]) + mul32(p[2], q[2]), 30);
+}
+
+constexpr quadratic_basis basis_of(const vec3_q30& u, const std::int64_t* a, const std::int64_t* b) {
+  quadratic_basis q{};
+  q.u = u;
+  for (int k = 0; k < 3; ++k) {
+    q.a[k] = a[k];
+    q.b[k] = b[k];
+  }
+  const std::int64_t uu[3] = {u.x, u.y, u.z};
+  q.ua = dot3_q30(uu, a);
+  q.ub = dot3_q30(uu, b);
+  q.aa = dot3_q30(a, a);
+  q.ab = dot3_q30(a, b);
+  q.bb = dot3_q30(b, b);
+  return q;
+}
+
+constexpr taylor2 taylor_of(const quadratic_basis& q, const vec3_q30& x) {
+  const std::int64_t xx[3] = {x.x, x.y, x.z}, uu[3] = {q.u.x, q.u.y, q.u.z};
+  const std::int64_t ux = dot3_q30(uu, xx), ax = dot3_q30(q.a, xx), bx = dot3_q30(q.b, xx);
+  taylor2 t{};
+  t.v = ux;
+  t.x = ax - m30(ux, q.ua);
+  t.y = bx - m30(ux, q.ub);
+  t.xx = -2 * m30(ax, q.ua) - m30(ux, q.aa) + 3 * m30(ux, m30(q.ua, q.ua));
+  t.xy = -m30(ax, q.ub) - m30(bx, q.ua) - m30(ux, q.ab) + 3 * m30(ux, m30(q.ua, q.ub));
+  t.yy = -2 * m30(bx, q.ub) - m30(ux, q.bb) + 3 * m30(ux, m30(q.ub, q.ub));
+  return t;
+}
+
+// R.V = 2 (N.L)(N.V) - L.V from the expansions of N.L and N.V
+constexpr taylor2 taylor_rv(const taylor2& l, const taylor2& v, std::int64_t lv) {
+  taylor2 t{};
+  t.v = 2 * m30(l.v, v.v) - lv;
+  t.x = 2 * (m30(l.x, v.v) + m30(l.v, v.x));
+  t.y = 2 * (m30(l.y, v.v) + m30(l.v, v.y));
+  t.xx = 2 * (m30(l.xx, v.v) + 2 * m30(l.x, v.x) + m30(l.v, v.xx));
+  t.xy = 2 * (m30(l.xy, v.v) + m30(l.x, v.y) + m30(l.y, v.x) + m30(l.v, v.xy));
+  t.yy = 2 * (m30(l.yy, v.v) + 2 * m30(l.y, v.y) + m30(l.v, v.yy));
+  return t;
+}
+
+// The expansion t about c moved to about pixel (xc, yc), c - (xc, yc) = (fx, fy)
+// in scaled units: the same quadratic, its terms in the offsets from the pixel
+constexpr taylor2 recentred(const taylor2& t, std::int64_t fx, std::int64_t fy) {
+  taylor2 r = t;
+  r.x = t.x - m30(t.xx, fx) - m30(t.xy, fy);
+  r.y = t.y - m30(t.yy, fy) - m30(t.xy, fx);
+  r.v = t.v - m30(t.x, fx) - m30(t.y, fy) + m30(m30(t.xx, fx), fx) / 2 + m30(m30(t.xy, fx), fy) + m30(m30(t.yy, fy), fy) / 2;
+  return r;
+}
+
+// round(a b / 2^s) (a in int32: a weight), ties away from zero
+constexpr std::int64_t mul_round(std::int64_t a, std::int64_t b, int s) {
+  if constexpr (wide_mul16) {
+    if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), s);
+  }
+  return mul_shift_round(a, b, s);
+}
+
+// Channel c (Q40 LSB) gains weight w (Q16 LSB) times t: per pixel, the
+// first derivatives over 2^m, the second over 2^2m, a square's coefficient
+// half its derivative.
+constexpr void add_weighted(fast_phong_quad& p, int c, std::int64_t w, const taylor2& t, int m) {
+  constexpr int down = 30 + 16 - (fast_node_bits + fast_step_bits);  // Q16 LSB * Q30 -> Q40 LSB
+  p.a[c] += mul_round(w, t.v, down);
+  p.bx[c] += mul_round(w, t.x, down + m);
+  p.by[c] += mul_round(w, t.y, down + m);
+  p.cxx[c] += mul_round(w, t.xx, down + 1 + 2 * m);
+  p.cxy[c] += mul_round(w, t.xy, down + 2 * m);
+  p.cyy[c] += mul_round(w, t.yy, down + 1 + 2 * m);
+}
+
+// Lane k holds S (Q30 -> Q46), per pixel as add_weighted
+constexpr void add_s(fast_phong_quad& p, int k, const taylor2& t, int m) {
+  p.a[k] = t.v * (std::int64_t{1} << fast_step_bits);
+  p.bx[k] = scanshade::detail::shift_signed_round(t.x, m - fast_step_bits);
+  p.by[k] = scanshade::detail::shift_signed_round(t.y, m - fast_step_bits);
+  p.cxx[k] = scanshade::detail::shift_signed_round(t.xx, 1 + 2 * m - fast_step_bits);
+  p.cxy[k] = scanshade::detail::shift_signed_round(t.xy, 2 * m - fast_step_bits);
+  p.cyy[k] = scanshade::detail::shift_signed_round(t.yy, 1 + 2 * m - fast_step_bits);
+}
 }  // namespace detail
 
 // Tries the fast path for a Phong triangle set up for the exact one: its
@@ -191,12 +337,18 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const material& mat = sc.materials[pr.material];
   const std::int64_t sign = pr.back_face ? -1 : 1;
 
-  // the normal at the pixel whose centre is nearest the centroid (Q46 planes -> Q30), its length
-  const std::int64_t xc = div_floor(std::int64_t{va.x} + vb.x + vc.x, 3 * subpixel_one);
-  const std::int64_t yc = div_floor(std::int64_t{va.y} + vb.y + vc.y, 3 * subpixel_one);
+  // the normal at c, the centroid to 1/16 px: pixel (xc, yc) (the one whose
+  // square holds the centroid) plus (fx, fy) / 16 px, |fx|, |fy| <= 8 (Q46
+  // planes -> Q30), its length
+  const std::int64_t sx = std::int64_t{va.x} + vb.x + vc.x, sy = std::int64_t{va.y} + vb.y + vc.y;  // 3 x the centroid
+  const std::int64_t xc = div_floor(sx, 3 * subpixel_one), yc = div_floor(sy, 3 * subpixel_one);
+  // the offset from the sample point, (3 x the centroid - 3 (16 xc + 8)) / 3, rounded (below 2^5: 32-bit)
+  const auto third = [](std::int64_t v) { return static_cast<std::int64_t>(static_cast<std::int32_t>(v + 1 + 48) / 3 - 16); };
+  const std::int64_t fx = third(sx - 3 * (subpixel_one * xc + sample_offset)), fy = third(sy - 3 * (subpixel_one * yc + sample_offset));
   std::int64_t n0[3];
   for (int k = 0; k < 3; ++k) {
-    n0[k] = sign * shift_right_round(pc[k] + pgx[k] * xc + pgy[k] * yc, fast_plane_extra_bits);
+    n0[k] = sign * shift_right_round(pc[k] + pgx[k] * xc + pgy[k] * yc + shift_right_round(pgx[k] * fx + pgy[k] * fy, subpixel_bits),
+                                     fast_plane_extra_bits);
     if (abs64(n0[k]) > 2 * one) return false;
   }
   const std::int64_t l2 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];  // Q60
@@ -254,20 +406,61 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const vec3_q30 view{0, 0, q30_one};
   const dot_bounds bz = bounds_of(beta_of(view), c0, rr, ih);
 
+  // ---- the whole-triangle expansion's geometry: the scaled normal's steps
+  // per pixel (Q46), the per-triangle scale 2^m px that brings them to at
+  // most 1/2 in Q30 (basis_of), and the offsets' range E in pixels
+  std::int64_t a16[3], b16[3], g16 = 0;
+  for (int k = 0; k < 3; ++k) {
+    a16[k] = sign * mul_shift_round(pgx[k], k0, 30);
+    b16[k] = sign * mul_shift_round(pgy[k], k0, 30);
+    g16 = abs64(a16[k]) > g16 ? abs64(a16[k]) : g16;
+    g16 = abs64(b16[k]) > g16 ? abs64(b16[k]) : g16;
+  }
+  int m = 16;
+  while (m > 0 && (g16 >> (16 - m)) > (one >> 1)) --m;
+  std::int64_t ext = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::int64_t ex = abs64(div_floor(vs[i]->x, subpixel_one) - xc), ey = abs64(div_floor(vs[i]->y, subpixel_one) - yc);
+    ext = ex > ext ? ex : ext;
+    ext = ey > ext ? ey : ext;
+  }
+  ext += 1;
+  bool quad = (g16 >> 16) <= (one >> 1) && ext <= fast_phong_max_segment && ext <= (std::int64_t{4} << m);
+  // the offsets' powers over the triangle: 1 + |dx| + |dy| + dx^2 / 2 + |dx dy| + dy^2 / 2
+  // <= 1 + 2 E_s + 2 E_s^2, E_s = E / 2^m <= 4 (Q30)
+  const std::int64_t e_s = quad ? ext << (30 - m) : 0;
+  const std::int64_t powers = one + 2 * e_s + 2 * m30(e_s, e_s) + 1;
+  // the stored S coefficients' rounding over the triangle: 2^-47 (1 + 2E + 3E^2), Q30 (rounded up)
+  const std::int64_t s_round = ((1 + 2 * ext + 3 * ext * ext) >> 17) + 1;
+
   // ---- the terms and the bound's coefficients per channel (Q16 LSB)
   constexpr int channels = F.color ? 3 : 1;
   std::int64_t kc[3] = {0, 0, 0};      // sum of weight times third-derivative bound (Q16 LSB per unit^3)
+  std::int64_t kq[3] = {0, 0, 0};      // the same with the whole-triangle form's table slope
   std::int64_t e0[3] = {64, 64, 64};   // the node values' and coefficients' own error (2^-10 LSB of roundings)
+  std::int64_t eq[3] = {64, 64, 64};   // the whole-triangle coefficients' own error
+  std::int64_t wsum[3] = {0, 0, 0};    // the diffuse weights' sum
+  std::int64_t kq_s[3] = {0, 0, 0}, eq_s[3] = {0, 0, 0};  // kq's and eq's specular parts
+  fast_phong_segments sg{};
+  std::int64_t amb_q24[3];
   for (int c = 0; c < 3; ++c) {
     const std::int64_t amb = mat.ambient[c < channels ? c : 0] > intensity_max_raw ? intensity_max_raw : mat.ambient[c < channels ? c : 0];
-    out.ambient[c] = amb << (fast_node_bits - intensity_bits);
+    amb_q24[c] = amb << (fast_node_bits - intensity_bits);
+    sg.ambient[c] = amb_q24[c];
   }
   std::uint32_t nl = 0;
+  std::uint8_t lit_index[fast_phong_max_lights] = {};
+  std::int32_t diffuse_w[fast_phong_max_lights][3] = {};
   const bool spec = F.specular && mat.model != specular_model::none;
   bool any_specular = false;  // some light's S may pass the table's s_min somewhere on the triangle
   bool blinn = false;
   if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
   else blinn = F.blinn;
+  // the whole-triangle coefficients' error (basis_of): 2^-22 of a unit (N.L,
+  // N.H) or 2^-17 (R.V), times the offsets' powers, Q30
+  const std::int64_t d_phi = m30(std::int64_t{1} << 8, powers) + 1;
+  const std::int64_t d_s = m30(std::int64_t{1} << (blinn ? 8 : 13), powers) + 1;
+  const std::int64_t r3 = m30(m30(rr, rr), rr) + 1;  // R^3, Q30
   for (std::uint32_t li = 0; li < sc.light_count; ++li) {
     const light& lt = lights[li];
     // N.L has the sign of n.L, linear over the triangle: its extremes are at the vertices
@@ -279,7 +472,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     if (lit == -3) continue;     // dark on the whole triangle (as the exact path sees it)
     if (lit != 3) return false;  // the gate N.L > 0 changes inside (or nearly)
     if (nl == fast_phong_max_lights || (spec && nl == fast_phong_max_specular)) return false;
-    fast_phong_light& fl = out.light[nl];
+    lit_index[nl] = static_cast<std::uint8_t>(li);
+    fast_phong_light& fl = sg.light[nl];
     fl.l[0] = lt.direction.x; fl.l[1] = lt.direction.y; fl.l[2] = lt.direction.z;
     fl.h[0] = lt.half_vector.x; fl.h[1] = lt.half_vector.y; fl.h[2] = lt.half_vector.z;
     const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, ih);
@@ -287,8 +481,12 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       const int cc = c < channels ? c : 0;
       const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[cc]} * lt.intensity[cc], 16);  // Q16 LSB
       fl.diffuse[c] = static_cast<std::int32_t>(w);
+      diffuse_w[nl][c] = static_cast<std::int32_t>(w);
       kc[c] += m30(w, bx.d3) + 1;
+      kq[c] += m30(w, bx.d3) + 1;
       e0[c] += (w >> 25) + 1;
+      eq[c] += m30(w, d_phi) + 1;
+      wsum[c] += w;
     }
     if (spec) {
       std::int64_t s0 = 0, s1 = 0, s3 = 0;  // S at n0', bounds of |S'| and |S'''|
@@ -305,6 +503,11 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       const std::int64_t s_hi = s0 + m30(s1, rr) + (one >> 20);
       const std::int64_t slope = table_slope_q30(mat.table, s_hi);
       any_specular = any_specular || s_hi > mat.table.s_min;
+      // the whole-triangle form's S exceeds the true S by at most its error:
+      // its slope is the table's at s_hi + that error (the table is convex:
+      // the largest up to there)
+      const std::int64_t s_err = m30(div_nonneg(s3, 6) + 1, r3) + d_s + s_round;
+      const std::int64_t slope_q = table_slope_q30(mat.table, s_hi + (s_err < one ? s_err : one));
       for (int c = 0; c < 3; ++c) {
         const int cc = c < channels ? c : 0;
         const std::int64_t w = shift_right_round(std::int64_t{mat.specular} * lt.intensity[cc], 16);  // Q16 LSB
@@ -312,14 +515,62 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
         const std::int64_t ws = m30(w, slope) + 1;  // LSB per unit of S
         kc[c] += m30(ws, s3) + 1;
         e0[c] += (ws >> 25) + 1;
+        const std::int64_t wq = m30(w, slope_q) + 1;
+        kq_s[c] += m30(wq, s3) + 1;
+        eq_s[c] += m30(wq, d_s + s_round) + 1;
       }
-      out.view_l[nl] = lt.direction.z;
+      sg.view_l[nl] = lt.direction.z;
     }
     ++nl;
   }
-  // the longest segment: E0 + C L^3 within the budget in every channel, C = kc / (72 sqrt 3) (124.7; 124 taken)
-  std::int64_t l3 = std::int64_t{1} << 62;  // L^3, Q30
+  // no S above s_min anywhere: the factor is 0 at every pixel, as on the exact path
+  out.specular = static_cast<std::uint8_t>(spec && any_specular ? nl : 0);
+  out.table = &mat.table;
   const std::int64_t budget = sc.fast_phong_tolerance_q16 - fast_phong_margin_q16;
+
+  // ---- the whole triangle in one expansion where its bound E_q + C_q R^3,
+  // C_q = kq / 6 (Taylor's remainder: sup |f'''| |x - c|^3 / 6), holds (the
+  // specular terms only where some S passes s_min: else none is evaluated)
+  std::int64_t worst_q = 0;
+  for (int c = 0; c < 3 && quad; ++c) {
+    const std::int64_t ks = out.specular > 0 ? kq_s[c] : 0, es = out.specular > 0 ? eq_s[c] : 0;
+    const std::int64_t e = eq[c] + es + m30(div_nonneg(kq[c] + ks, 6) + 1, r3);
+    worst_q = e > worst_q ? e : worst_q;
+    quad = wsum[c] <= (std::int64_t{1} << 29) && e <= budget;
+  }
+  if (quad) {
+    out.whole = true;
+    fast_phong_quad& p = out.quad;
+    p = fast_phong_quad{};
+    p.xc = static_cast<std::int32_t>(xc);
+    p.yc = static_cast<std::int32_t>(yc);
+    std::int64_t a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = scanshade::detail::shift_signed_round(a16[k], 16 - m);
+      b[k] = scanshade::detail::shift_signed_round(b16[k], 16 - m);
+    }
+    const quadratic_basis qb = basis_of(u0, a, b);
+    // c is (fx, fy) / 16 px from pixel (xc, yc): in scaled units, Q30 (exact)
+    const std::int64_t fxs = fx * (std::int64_t{1} << (26 - m)), fys = fy * (std::int64_t{1} << (26 - m));
+    for (int c = 0; c < 3; ++c) p.a[c] = amb_q24[c] << fast_step_bits;
+    for (std::uint32_t i = 0; i < nl; ++i) {
+      const light& lt = lights[lit_index[i]];
+      const taylor2 nlq = recentred(taylor_of(qb, lt.direction), fxs, fys);
+      for (int c = 0; c < 3; ++c) add_weighted(p, c, diffuse_w[i][c], nlq, m);
+      if (i < out.specular) {
+        const taylor2 s = recentred(blinn ? taylor_of(qb, lt.half_vector)
+                                          : taylor_rv(taylor_of(qb, lt.direction), taylor_of(qb, vec3_q30{0, 0, q30_one}), lt.direction.z),
+                                    fxs, fys);
+        add_s(p, 3 + static_cast<int>(i), s, m);
+      }
+    }
+    out.bound_q16 = worst_q + fast_phong_margin_q16;
+    return true;
+  }
+
+  // ---- else per span: the longest segment, E0 + C L^3 within the budget in
+  // every channel, C = kc / (72 sqrt 3) (124.7; 124 taken)
+  std::int64_t l3 = std::int64_t{1} << 62;  // L^3, Q30
   for (int c = 0; c < 3; ++c) {
     const std::int64_t room = budget - e0[c];
     if (room <= 0) return false;
@@ -329,21 +580,20 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   }
   const std::int64_t seg = longest_segment(step, l3);
   if (seg < 2) return false;
-  out.max_segment = static_cast<std::int32_t>(seg);
+  sg.max_segment = static_cast<std::int32_t>(seg);
   std::int64_t worst = 0;
   {
-    const std::int64_t len3 = segment_cube_q30(step, out.max_segment);
+    const std::int64_t len3 = segment_cube_q30(step, sg.max_segment);
     for (int c = 0; c < 3; ++c) {
       const std::int64_t e = e0[c] + m30(div_nonneg(kc[c], 124) + 1, len3);
       worst = e > worst ? e : worst;
     }
   }
-  out.lights = static_cast<std::uint8_t>(nl);
-  // no S above s_min anywhere: the factor is 0 at every pixel, as on the exact path
-  out.specular = static_cast<std::uint8_t>(spec && any_specular ? nl : 0);
-  out.blinn = blinn;
-  out.sign = static_cast<std::int8_t>(sign);
-  out.table = &mat.table;
+  sg.lights = static_cast<std::uint8_t>(nl);
+  sg.blinn = blinn;
+  sg.sign = static_cast<std::int8_t>(sign);
+  out.whole = false;
+  out.seg = sg;
   out.bound_q16 = worst + fast_phong_margin_q16;
   return true;
 }
@@ -363,20 +613,20 @@ SCANSHADE_HOT inline void fast_node_with(fast_node& out, const fast_phong_terms&
                                          std::int64_t mz, std::int64_t inv, P prod) {
   const std::int64_t ux = prod(mx, inv) >> 30, uy = prod(my, inv) >> 30, uz = prod(mz, inv) >> 30;  // Q30 unit normal
   for (std::int64_t& v : out.s) v = 0;  // every field written (the span's nodes are not zero-filled)
-  out.c[0] = q.ambient[0];
-  out.c[1] = q.ambient[1];
-  out.c[2] = q.ambient[2];
+  out.c[0] = q.seg.ambient[0];
+  out.c[1] = q.seg.ambient[1];
+  out.c[2] = q.seg.ambient[2];
   constexpr int down = 30 + 16 - fast_node_bits;  // Q16 LSB * Q30 -> Q24 LSB
-  for (std::uint32_t i = 0; i < q.lights; ++i) {
-    const fast_phong_light& fl = q.light[i];
+  for (std::uint32_t i = 0; i < q.seg.lights; ++i) {
+    const fast_phong_light& fl = q.seg.light[i];
     const std::int64_t x = (prod(ux, fl.l[0]) + prod(uy, fl.l[1]) + prod(uz, fl.l[2])) >> 30;  // N.L, Q30
     out.c[0] += prod(fl.diffuse[0], x) >> down;
     out.c[1] += prod(fl.diffuse[1], x) >> down;
     out.c[2] += prod(fl.diffuse[2], x) >> down;
     if constexpr (F.specular) {
       if (i < q.specular) {
-        if (q.blinn) out.s[i] = (prod(ux, fl.h[0]) + prod(uy, fl.h[1]) + prod(uz, fl.h[2])) >> 30;
-        else out.s[i] = ((2 * prod(x, uz)) >> 30) - q.view_l[i];
+        if (q.seg.blinn) out.s[i] = (prod(ux, fl.h[0]) + prod(uy, fl.h[1]) + prod(uz, fl.h[2])) >> 30;
+        else out.s[i] = ((2 * prod(x, uz)) >> 30) - q.seg.view_l[i];
       }
     }
   }
@@ -394,7 +644,7 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
     // plain products.
     if (fits_i32(mx) && fits_i32(my) && fits_i32(mz)) {
       const std::int64_t l2 = mul32(mx, mx) + mul32(my, my) + mul32(mz, mz);  // Q60, below 2^61 (interpolated unit normals)
-      const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+      const std::int64_t inv = q.seg.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
       // |inv| < 2^31 - 2^30 (so |n| > 2/3): the unit normal's components then stay inside int32
       if (inv < (std::int64_t{3} << 29) && inv > -(std::int64_t{3} << 29)) {
         fast_node_with<F>(out, q, mx, my, mz, inv, [](std::int64_t a, std::int64_t b) SCANSHADE_HOT_LAMBDA { return mul32(a, b); });
@@ -405,7 +655,7 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
     }
   }
   const std::int64_t l2 = mx * mx + my * my + mz * mz;  // Q60, below 2^61 (interpolated unit normals)
-  const std::int64_t inv = q.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+  const std::int64_t inv = q.seg.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
   fast_node_with<F>(out, q, mx, my, mz, inv, plain);
 }
 
@@ -458,7 +708,7 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
 
 // One span of a fast Phong triangle, pixels xa..xb of a row: n_first the
 // normal plane's values at xa (Q46), n_step its step per pixel. The span is
-// cut into at most q.max_segment-pixel segments; each one's quadratics go
+// cut into at most q.seg.max_segment-pixel segments; each one's quadratics go
 // through the exact values at its ends and middle and are stepped by
 // forward differences (integers: no drift beyond the coefficients'
 // truncation, one unit of 2^-16 of a node unit per step and difference:
@@ -486,9 +736,9 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   const int n = xb - xa;
   // most spans are one segment: no division for them (the same segments)
   int segments = 1, base = n, extra = 0;
-  if (n > q.max_segment) {
+  if (n > q.seg.max_segment) {
     // positive operands, divided unsigned (div_floor says why)
-    const auto un = static_cast<unsigned>(n), um = static_cast<unsigned>(q.max_segment);
+    const auto un = static_cast<unsigned>(n), um = static_cast<unsigned>(q.seg.max_segment);
     segments = static_cast<int>((un + um - 1) / um);
     base = static_cast<int>(un / static_cast<unsigned>(segments));
     extra = static_cast<int>(un % static_cast<unsigned>(segments));
@@ -556,25 +806,60 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   return written;
 }
 
+// One span of a whole-triangle fast Phong triangle, pixels xa..xb of a row
+// dy rows below the expansion's pixel: each lane's quadratic and its first
+// and second differences at xa, exact integers (so the forward differences
+// along the span are the quadratic's values at every pixel, no drift).
+template <features F, int DepthBits, int NS, bool Clamp>
+inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int32_t dy,
+                                        int xa, int xb, std::int64_t z, std::int64_t dz) {
+  const fast_phong_quad& p = q.quad;
+  const std::int32_t dx = xa - p.xc, dx2 = dx * dx, dx21 = 2 * dx + 1, dy2 = dy * dy;
+  auto lane = [&](int k, std::int64_t& v, std::int64_t& d, std::int64_t& dd) SCANSHADE_HOT_LAMBDA {
+    const std::int64_t rb = p.bx[k] + mul_i64_i32(p.cxy[k], dy);
+    v = p.a[k] + mul_i64_i32(p.by[k], dy) + mul_i64_i32(p.cyy[k], dy2) + mul_i64_i32(rb, dx) + mul_i64_i32(p.cxx[k], dx2);
+    d = rb + mul_i64_i32(p.cxx[k], dx21);
+    dd = 2 * p.cxx[k];
+  };
+  std::int64_t v[4] = {}, d[4] = {}, dd[4] = {};
+  for (int k = 0; k < (NS > 0 ? 4 : 3); ++k) lane(k, v[k], d[k], dd[k]);
+  std::int64_t v1 = 0, d1 = 0, dd1 = 0;
+  if constexpr (NS > 1) lane(4, v1, d1, dd1);
+  return fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, fast_i64x4{v[0], v[1], v[2], v[3]},
+                                              fast_i64x4{d[0], d[1], d[2], d[3]}, fast_i64x4{dd[0], dd[1], dd[2], dd[3]}, v1,
+                                              d1, dd1);
+}
+
+template <features F, int DepthBits, int NS, bool Clamp>
+inline std::uint64_t phong_fast_span_ns(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
+                                        int xa, int xb, std::int64_t z, std::int64_t dz, const std::int64_t* n_first,
+                                        const std::int64_t* n_step) {
+  if (q.whole)
+    return phong_quad_span_of<F, DepthBits, NS, Clamp>(t, q, dither, row, static_cast<std::int32_t>(frame_row - q.quad.yc), xa, xb,
+                                                       z, dz);
+  return phong_fast_span_of<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+}
+
 template <features F, int DepthBits>
-inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
-                                     std::int64_t z, std::int64_t dz, const std::int64_t* n_first, const std::int64_t* n_step) {
+inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
+                                     int xa, int xb, std::int64_t z, std::int64_t dz, const std::int64_t* n_first,
+                                     const std::int64_t* n_step) {
   // depth inside 0..65535 at both ends: inside on the whole span (linear), no clamping
   const std::int64_t ze = z + std::int64_t{xb - xa} * dz;
   constexpr std::int64_t zhi = (std::int64_t{65535} << DepthBits) + (1 << (DepthBits - 1)) - 1;
   const bool clamp = !(z >= 0 && ze >= 0 && z <= zhi && ze <= zhi);
   const std::uint32_t ns = F.specular ? q.specular : 0;
   if (clamp) {
-    if (ns == 0) return phong_fast_span_of<F, DepthBits, 0, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
     if constexpr (F.specular) {
-      if (ns == 1) return phong_fast_span_of<F, DepthBits, 1, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
-      return phong_fast_span_of<F, DepthBits, 2, true>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+      return phong_fast_span_ns<F, DepthBits, 2, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
     }
   } else {
-    if (ns == 0) return phong_fast_span_of<F, DepthBits, 0, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
     if constexpr (F.specular) {
-      if (ns == 1) return phong_fast_span_of<F, DepthBits, 1, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
-      return phong_fast_span_of<F, DepthBits, 2, false>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
+      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+      return phong_fast_span_ns<F, DepthBits, 2, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
     }
   }
   return 0;
