@@ -557,7 +557,9 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
     if (x0 <= x1) {
       // shade_span reads the slots its attribute set names, up to max_attributes
       std::int64_t first[max_attributes] = {};
-      for (int k = 0; k < K; ++k) first[k] = rowv[k] + ts.gx_of(k) * x0;
+      int used = K;  // fast Phong's whole-triangle form reads the depth only
+      if constexpr (F.fast_phong && K == 4) used = fast != nullptr && fast->whole ? 1 : K;
+      for (int k = 0; k < used; ++k) first[k] = rowv[k] + ts.gx_of(k) * x0;
       if (fast != nullptr) {
         if constexpr (F.fast_phong && K == 4) {
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);

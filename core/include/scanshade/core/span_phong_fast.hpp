@@ -347,8 +347,11 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const std::int64_t fx = third(sx - 3 * (subpixel_one * xc + sample_offset)), fy = third(sy - 3 * (subpixel_one * yc + sample_offset));
   std::int64_t n0[3];
   for (int k = 0; k < 3; ++k) {
-    n0[k] = sign * shift_right_round(pc[k] + pgx[k] * xc + pgy[k] * yc + shift_right_round(pgx[k] * fx + pgy[k] * fy, subpixel_bits),
-                                     fast_plane_extra_bits);
+    // (the pixel coordinates and offsets fit 32 bits: 64 x 32 products)
+    const std::int64_t at = pc[k] + mul_i64_i32(pgx[k], static_cast<std::int32_t>(xc)) + mul_i64_i32(pgy[k], static_cast<std::int32_t>(yc)) +
+                            shift_right_round(mul_i64_i32(pgx[k], static_cast<std::int32_t>(fx)) + mul_i64_i32(pgy[k], static_cast<std::int32_t>(fy)),
+                                              subpixel_bits);
+    n0[k] = times_sign(shift_right_round(at, fast_plane_extra_bits), sign);
     if (abs64(n0[k]) > 2 * one) return false;
   }
   const std::int64_t l2 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];  // Q60
@@ -365,12 +368,12 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   std::int64_t nv[3][3];
   const screen_vertex* vs[3] = {&va, &vb, &vc};
   for (int i = 0; i < 3; ++i) {
-    nv[i][0] = sign * m30(vs[i]->n.x, k0);
-    nv[i][1] = sign * m30(vs[i]->n.y, k0);
-    nv[i][2] = sign * m30(vs[i]->n.z, k0);
+    nv[i][0] = times_sign(m30(vs[i]->n.x, k0), sign);
+    nv[i][1] = times_sign(m30(vs[i]->n.y, k0), sign);
+    nv[i][2] = times_sign(m30(vs[i]->n.z, k0), sign);
     const std::int64_t dx = nv[i][0] - u0.x, dy = nv[i][1] - u0.y, dz = nv[i][2] - u0.z;
     if (abs64(dx) >= one || abs64(dy) >= one || abs64(dz) >= one) return false;
-    const std::int64_t d2 = dx * dx + dy * dy + dz * dz;
+    const std::int64_t d2 = mul32(dx, dx) + mul32(dy, dy) + mul32(dz, dz);  // |dx|, |dy|, |dz| < 2^30
     r2 = d2 > r2 ? d2 : r2;
   }
   const std::int64_t rr = static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(r2))) + 2;  // R, Q30
@@ -411,8 +414,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   // most 1/2 in Q30 (basis_of), and the offsets' range E in pixels
   std::int64_t a16[3], b16[3], g16 = 0;
   for (int k = 0; k < 3; ++k) {
-    a16[k] = sign * mul_shift_round(pgx[k], k0, 30);
-    b16[k] = sign * mul_shift_round(pgy[k], k0, 30);
+    a16[k] = times_sign(mul_shift_round(pgx[k], k0, 30), sign);
+    b16[k] = times_sign(mul_shift_round(pgy[k], k0, 30), sign);
     g16 = abs64(a16[k]) > g16 ? abs64(a16[k]) : g16;
     g16 = abs64(b16[k]) > g16 ? abs64(b16[k]) : g16;
   }
@@ -466,7 +469,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     // N.L has the sign of n.L, linear over the triangle: its extremes are at the vertices
     int lit = 0;
     for (int i = 0; i < 3; ++i) {
-      const std::int64_t d = nv[i][0] * lt.direction.x + nv[i][1] * lt.direction.y + nv[i][2] * lt.direction.z;  // Q60
+      const std::int64_t d = mul_i64_i32(nv[i][0], lt.direction.x) + mul_i64_i32(nv[i][1], lt.direction.y) +
+                             mul_i64_i32(nv[i][2], lt.direction.z);  // Q60
       lit += d > (std::int64_t{1} << 40) ? 1 : (d < -(std::int64_t{1} << 40) ? -1 : 0);
     }
     if (lit == -3) continue;     // dark on the whole triangle (as the exact path sees it)
@@ -644,7 +648,7 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
     // plain products.
     if (fits_i32(mx) && fits_i32(my) && fits_i32(mz)) {
       const std::int64_t l2 = mul32(mx, mx) + mul32(my, my) + mul32(mz, mz);  // Q60, below 2^61 (interpolated unit normals)
-      const std::int64_t inv = q.seg.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+      const std::int64_t inv = times_sign(rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2)), q.seg.sign);
       // |inv| < 2^31 - 2^30 (so |n| > 2/3): the unit normal's components then stay inside int32
       if (inv < (std::int64_t{3} << 29) && inv > -(std::int64_t{3} << 29)) {
         fast_node_with<F>(out, q, mx, my, mz, inv, [](std::int64_t a, std::int64_t b) SCANSHADE_HOT_LAMBDA { return mul32(a, b); });
@@ -655,7 +659,7 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
     }
   }
   const std::int64_t l2 = mx * mx + my * my + mz * mz;  // Q60, below 2^61 (interpolated unit normals)
-  const std::int64_t inv = q.seg.sign * rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
+  const std::int64_t inv = times_sign(rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2)), q.seg.sign);
   fast_node_with<F>(out, q, mx, my, mz, inv, plain);
 }
 
@@ -845,7 +849,7 @@ inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_term
                                      int xa, int xb, std::int64_t z, std::int64_t dz, const std::int64_t* n_first,
                                      const std::int64_t* n_step) {
   // depth inside 0..65535 at both ends: inside on the whole span (linear), no clamping
-  const std::int64_t ze = z + std::int64_t{xb - xa} * dz;
+  const std::int64_t ze = z + mul_i64_i32(dz, xb - xa);
   constexpr std::int64_t zhi = (std::int64_t{65535} << DepthBits) + (1 << (DepthBits - 1)) - 1;
   const bool clamp = !(z >= 0 && ze >= 0 && z <= zhi && ze <= zhi);
   const std::uint32_t ns = F.specular ? q.specular : 0;

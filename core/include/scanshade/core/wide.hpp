@@ -127,6 +127,13 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i64_i32(std::int64_t a, std::int3
   }
 }
 
+// s v for a sign s of +1 or -1 (negative: s < 0), without a multiply (on
+// ARMv6-M a 64-bit product by a sign is an __aeabi_lmul call)
+constexpr std::int64_t times_sign(std::int64_t v, std::int64_t s) {
+  const std::int64_t m = s < 0 ? -1 : 0;
+  return (v ^ m) - m;
+}
+
 namespace detail {
 // The common case: the product fits 62 bits, so 64-bit arithmetic is exact.
 constexpr bool product_fits(std::int64_t a, std::int64_t b, std::int64_t& p) {
