@@ -27,6 +27,9 @@
 
 namespace scanshade::core {
 
+// a pixel column is below max_image_px: 16 bits (mul_i64_u16 takes it)
+static_assert(max_image_px <= (1 << 16), "a column fits 16 bits");
+
 struct raster_context {
   const scene* sc;
   band_target target;
@@ -415,13 +418,14 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         lanes::span<sb, depth_span_bits, Gouraud, swap, F.depth_test>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         at_x0, lss, ls, flat_pixel, width, *lane_count);
       } else if constexpr (Gouraud) {
-        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
+        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width (below 2^16: mul_i64_u16)
+        const auto x0_u = static_cast<std::uint32_t>(x0);
         // unsigned: the step after the last pixel may leave the range (it wraps, unread)
         std::uint32_t zu = 0;
-        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
-        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + mul_i64_i32(pr_.gx, x0_32), chalf));
-        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + mul_i64_i32(pg.gx, x0_32), chalf));
-        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + mul_i64_i32(pb.gx, x0_32), chalf));
+        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_u16(pz.gx, x0_u), zhalf));
+        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + mul_i64_u16(pr_.gx, x0_u), chalf));
+        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + mul_i64_u16(pg.gx, x0_u), chalf));
+        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + mul_i64_u16(pb.gx, x0_u), chalf));
         // The pixel loop on locals: the lambda's captures are references,
         // which -Os on a Cortex-M0+ reloaded through the closure at every
         // pixel (about 70 instructions a pixel); pointers stepped instead of
@@ -454,9 +458,10 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         }
         written += n;
       } else {
-        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width
+        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width (below 2^16: mul_i64_u16)
+        const auto x0_u = static_cast<std::uint32_t>(x0);
         std::uint32_t zu = 0;
-        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_i32(pz.gx, x0_32), zhalf));
+        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_u16(pz.gx, x0_u), zhalf));
         // on locals, as the Gouraud loop above
         const auto udz = static_cast<std::uint32_t>(dz);
         const std::uint16_t pixel = flat_pixel;
@@ -559,7 +564,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
       std::int64_t first[max_attributes] = {};
       int used = K;  // fast Phong's whole-triangle form reads the depth only
       if constexpr (F.fast_phong && K == 4) used = fast != nullptr && fast->whole ? 1 : K;
-      for (int k = 0; k < used; ++k) first[k] = rowv[k] + ts.gx_of(k) * x0;
+      // (a column: 0 <= x0 < width, below 2^16)
+      for (int k = 0; k < used; ++k) first[k] = rowv[k] + mul_i64_u16(ts.gx_of(k), static_cast<std::uint32_t>(x0));
       if (fast != nullptr) {
         if constexpr (F.fast_phong && K == 4) {
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);

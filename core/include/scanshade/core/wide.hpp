@@ -127,6 +127,22 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i64_i32(std::int64_t a, std::int3
   }
 }
 
+// a x for a 64-bit a and 0 <= x < 2^16 (a pixel column: images are at
+// most 4096 wide), modulo 2^64 as a plain product (callers whose bounds keep
+// it inside int64): where wide_mul16 three 32-bit multiplies inline, a = 2^32
+// ah + 2^16 am + al, a x = al x + 2^16 (am x) + 2^32 (ah x) (mul_i64_i32's
+// call takes about 70 instructions on a Cortex-M0+)
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i64_u16(std::int64_t a, std::uint32_t x) {
+  if constexpr (!wide_mul16) {
+    return a * static_cast<std::int64_t>(x);
+  } else {
+    const auto ua = static_cast<std::uint64_t>(a);
+    const auto lo = static_cast<std::uint32_t>(ua), hi = static_cast<std::uint32_t>(ua >> 32);
+    const std::uint32_t p0 = (lo & 0xffffu) * x, p1 = (lo >> 16) * x;  // each below 2^32
+    return static_cast<std::int64_t>(std::uint64_t{p0} + (std::uint64_t{p1} << 16) + (std::uint64_t{hi * x} << 32));
+  }
+}
+
 // s v for a sign s of +1 or -1 (negative: s < 0), without a multiply (on
 // ARMv6-M a 64-bit product by a sign is an __aeabi_lmul call)
 constexpr std::int64_t times_sign(std::int64_t v, std::int64_t s) {
