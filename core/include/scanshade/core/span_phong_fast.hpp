@@ -131,13 +131,21 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul32(std::int64_t a, std::int64_t 
   return mul_i32_wide(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
 }
 constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+// Products of operands inside int32 take the 32 x 32 product first where a
+// 64-bit multiply is a call (ARMv6-M) or where mul_shift_round has no native
+// 128-bit product (32-bit targets: its portable pieces cost far more)
+#if defined(__SIZEOF_INT128__)
+inline constexpr bool narrow_first = wide_mul16;
+#else
+inline constexpr bool narrow_first = true;
+#endif
 
-// round(a b / 2^30), ties away from zero (mul_shift_round); on ARMv6-M two
-// operands inside int32 take their exact 32 x 32 product and the rounding
+// round(a b / 2^30), ties away from zero (mul_shift_round); where
+// narrow_first, two operands inside int32 take their exact 32 x 32 product and the rounding
 // mul_shift_round applies to it (its 128-bit product and 64-bit shift calls
 // cost about 150 instructions): the same integer
 constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
-  if constexpr (wide_mul16) {
+  if constexpr (narrow_first) {
     if (fits_i32(a) && fits_i32(b)) {
       const std::int64_t p = mul32(a, b);
       return (p + (std::int64_t{1} << 29) + (p >> 63)) >> 30;
@@ -286,7 +294,7 @@ constexpr taylor2 recentred(const taylor2& t, std::int64_t fx, std::int64_t fy) 
 
 // round(a b / 2^s) (a in int32: a weight), ties away from zero
 constexpr std::int64_t mul_round(std::int64_t a, std::int64_t b, int s) {
-  if constexpr (wide_mul16) {
+  if constexpr (narrow_first) {
     if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), s);
   }
   return mul_shift_round(a, b, s);

@@ -64,16 +64,25 @@ SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u32_wide(std::uint32_t a, std:
   }
 }
 
-// a b, signed 32 x 32 -> 64 bits, exact (|a b| <= 2^62). With a = ua - 2^32 [a < 0]
-// (ua the bits of a as unsigned), a b = ua ub - 2^32 (ub [a < 0] + ua [b < 0])
-// modulo 2^64.
+// a b, signed 32 x 32 -> 64 bits, exact. With a = 2^16 ah + al (ah = a >> 16
+// signed, al = a & 0xffff), a b = 2^32 ah bh + 2^16 (ah bl + al bh) + al bl:
+// ah bh within 2^30, the cross terms each inside int32 (|ah| <= 2^15, bl <
+// 2^16), al bl below 2^32. Four multiplies and no carry tests.
 SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i32_wide(std::int32_t a, std::int32_t b) {
   if constexpr (!wide_mul16) {
     return std::int64_t{a} * b;
   } else {
-    const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
-    const std::uint32_t fix = (a < 0 ? ub : 0u) + (b < 0 ? ua : 0u);
-    return static_cast<std::int64_t>(mul_u32_wide(ua, ub) - (std::uint64_t{fix} << 32));
+    const std::int32_t ah = a >> 16, bh = b >> 16;  // arithmetic shifts (C++20)
+    const std::int32_t al = a & 0xffff, bl = b & 0xffff;
+    const std::int32_t x = ah * bl, y = al * bh;
+    const std::uint32_t ll = static_cast<std::uint32_t>(al) * static_cast<std::uint32_t>(bl);
+    // in 32-bit words (64-bit shifts are library calls at -Os on ARMv6-M):
+    // mid = x + y = 2^32 mh + ml, then 2^16 mid + ll + 2^32 ah bh
+    const std::uint32_t ml = static_cast<std::uint32_t>(x) + static_cast<std::uint32_t>(y);
+    const std::uint32_t mh = static_cast<std::uint32_t>((x >> 31) + (y >> 31)) + (ml < static_cast<std::uint32_t>(x) ? 1u : 0u);
+    const std::uint32_t lo = ll + (ml << 16);
+    const std::uint32_t hi = static_cast<std::uint32_t>(ah * bh) + (ml >> 16) + (mh << 16) + (lo < ll ? 1u : 0u);
+    return static_cast<std::int64_t>((std::uint64_t{hi} << 32) | lo);
   }
 }
 
@@ -139,7 +148,10 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_i64_u16(std::int64_t a, std::ui
     const auto ua = static_cast<std::uint64_t>(a);
     const auto lo = static_cast<std::uint32_t>(ua), hi = static_cast<std::uint32_t>(ua >> 32);
     const std::uint32_t p0 = (lo & 0xffffu) * x, p1 = (lo >> 16) * x;  // each below 2^32
-    return static_cast<std::int64_t>(std::uint64_t{p0} + (std::uint64_t{p1} << 16) + (std::uint64_t{hi * x} << 32));
+    // in 32-bit words (64-bit shifts are library calls at -Os on ARMv6-M)
+    const std::uint32_t rl = p0 + (p1 << 16);
+    const std::uint32_t rh = hi * x + (p1 >> 16) + (rl < p0 ? 1u : 0u);
+    return static_cast<std::int64_t>((std::uint64_t{rh} << 32) | rl);
   }
 }
 
