@@ -104,8 +104,27 @@ SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, co
   const edge_word dxs = edge_word{vb.x} - va.x;
   e.den = dy * subpixel_one;
   // ceil(n / den) = floor((n + den - 1) / den)
+  const std::int64_t ax = std::int64_t{va.x} - sample_offset, ay = std::int64_t{yc} - va.y;
+  if constexpr (wide_mul16) {
+    // every factor within 2^14 (an edge on a small panel's image: 240 px is
+    // 3840 in 1/16 px): n below 2^30 and q den = n - r too, the same
+    // integers in 32-bit words without the three 32 x 32 -> 64 calls
+    constexpr std::uint32_t half = 1u << 14;
+    const std::uint32_t any = (static_cast<std::uint32_t>(ax) + half) | (static_cast<std::uint32_t>(dy) + half) |
+                              (static_cast<std::uint32_t>(ay) + half) | (static_cast<std::uint32_t>(dxs) + half);
+    if (any < (half << 1)) {
+      const std::int32_t n = static_cast<std::int32_t>(ax) * dy + static_cast<std::int32_t>(ay) * dxs + e.den - 1;
+      const std::int32_t q = static_cast<std::int32_t>(div_floor(std::int64_t{n}, std::int64_t{e.den}));
+      e.q = q;
+      e.r = n - q * e.den;
+      const edge_word step = dxs * subpixel_one;
+      e.sq = static_cast<edge_word>(div_floor(step, e.den));
+      e.sr = step - e.sq * e.den;
+      return;
+    }
+  }
   // (every factor fits 32 bits, q is a pixel column: mul_narrow)
-  const std::int64_t n = mul_narrow(std::int64_t{va.x} - sample_offset, dy) + mul_narrow(std::int64_t{yc} - va.y, dxs) + e.den - 1;
+  const std::int64_t n = mul_narrow(ax, dy) + mul_narrow(ay, dxs) + e.den - 1;
   const std::int64_t q = div_floor(n, std::int64_t{e.den});
   e.q = static_cast<edge_word>(q);
   e.r = static_cast<edge_word>(n - mul_narrow(q, e.den));
