@@ -64,6 +64,10 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
       const auto want =
           static_cast<std::int64_t>(static_cast<std::uint64_t>(big) * static_cast<std::uint64_t>(std::int64_t{sb}));
       ASSERT_EQ(w::mul_i64_i32(big, sb), want) << big << " * " << sb;
+      // a column: below 2^16
+      const std::uint32_t col = b & 0xffffu;
+      ASSERT_EQ(w::mul_i64_u16(big, col), static_cast<std::int64_t>(static_cast<std::uint64_t>(big) * col)) << big << " * " << col;
+      ASSERT_EQ(w::times_sign(big, (a & 1u) != 0 ? -1 : 1), (a & 1u) != 0 ? static_cast<std::int64_t>(0u - static_cast<std::uint64_t>(big)) : big);
     }
   }
 }

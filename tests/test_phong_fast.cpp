@@ -75,6 +75,7 @@ struct outcome {
   int vs_exact = 0;           // largest channel difference against the exact path
   std::uint64_t changed = 0;  // pixels that differ from the exact path
   std::uint32_t fast = 0;     // polygons on the fast path
+  std::uint32_t whole = 0;    // of them, in the whole-triangle form
   std::int32_t shortest_segment = 0;
 };
 
@@ -89,6 +90,7 @@ outcome check(const scene_desc& s, double tol, const std::string& name) {
   outcome o;
   const path_counts paths = count_paths(s, tol);
   o.fast = paths.fast;
+  o.whole = paths.whole;
   o.shortest_segment = paths.shortest_segment;
   o.vs_reference = c.same_model.max_abs_err;
   EXPECT_EQ(c.core.rgb.size(), e.core.rgb.size());
@@ -173,18 +175,24 @@ void add_quad(scene_desc& s, double x0, double y0, double w, double h, double sp
 }  // namespace
 
 TEST(PhongFast, ProjectScenes) {
-  std::uint32_t fast_on_bench = 0;
+  std::uint32_t fast_on_bench = 0, whole_on_bench = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(SCANSHADE_SOURCE_DIR) / "scenes")) {
     if (entry.path().extension() != ".toml") continue;
     scene_desc s = load_scene(entry.path().string());
     override_shading(s, shading_mode::phong);
     for (double tol : {1.0, 2.0, 4.0}) {
       const outcome o = check(s, tol, entry.path().filename().string());
-      if (entry.path().filename() == "bench-sphere.toml" && tol == 1.0) fast_on_bench = o.fast;
+      if (entry.path().filename() == "bench-sphere.toml" && tol == 1.0) {
+        fast_on_bench = o.fast;
+        whole_on_bench = o.whole;
+      }
     }
   }
   // the fast path must have drawn something on the triangulated sphere (else nothing above was tested)
   EXPECT_GT(fast_on_bench, 0u);
+  // both forms: the whole-triangle expansion away from the highlight, the per-span one in it
+  EXPECT_GT(whole_on_bench, 0u);
+  EXPECT_LT(whole_on_bench, fast_on_bench);
 }
 
 TEST(PhongFast, Shininess1To10000) {
