@@ -351,7 +351,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const std::int64_t sx = std::int64_t{va.x} + vb.x + vc.x, sy = std::int64_t{va.y} + vb.y + vc.y;  // 3 x the centroid
   const std::int64_t xc = div_floor(sx, 3 * subpixel_one), yc = div_floor(sy, 3 * subpixel_one);
   // the offset from the sample point, (3 x the centroid - 3 (16 xc + 8)) / 3, rounded (below 2^5: 32-bit)
-  const auto third = [](std::int64_t v) { return static_cast<std::int64_t>(static_cast<std::int32_t>(v + 1 + 48) / 3 - 16); };
+  // (v + 49 > 0: an unsigned division, as div_floor's; the core links no signed division routine)
+  const auto third = [](std::int64_t v) { return static_cast<std::int64_t>(static_cast<std::uint32_t>(v + 1 + 48) / 3u) - 16; };
   const std::int64_t fx = third(sx - 3 * (subpixel_one * xc + sample_offset)), fy = third(sy - 3 * (subpixel_one * yc + sample_offset));
   std::int64_t n0[3];
   for (int k = 0; k < 3; ++k) {
