@@ -140,16 +140,21 @@ inline constexpr bool narrow_first = wide_mul16;
 inline constexpr bool narrow_first = true;
 #endif
 
-// round(a b / 2^30), ties away from zero (mul_shift_round); where
+// round(a b / 2^s), ties away from zero (mul_shift_round); where
 // narrow_first, two operands inside int32 take their exact 32 x 32 product and the rounding
 // mul_shift_round applies to it (its 128-bit product and 64-bit shift calls
-// cost about 150 instructions): the same integer
+// cost about 150 instructions): the same integer; m30 is s = 30
+constexpr std::int64_t mul_round(std::int64_t a, std::int64_t b, int s) {
+  if constexpr (narrow_first) {
+    if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), s);
+  }
+  return mul_shift_round(a, b, s);
+}
+// (m30 keeps its own body: a shift by a constant 30 is inline at -Os on
+// ARMv6-M, where mul_round's run-time shift was a call: +2.7% fast Phong)
 constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
   if constexpr (narrow_first) {
-    if (fits_i32(a) && fits_i32(b)) {
-      const std::int64_t p = mul32(a, b);
-      return (p + (std::int64_t{1} << 29) + (p >> 63)) >> 30;
-    }
+    if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), 30);
   }
   return mul_shift_round(a, b, 30);
 }
@@ -292,13 +297,6 @@ constexpr taylor2 recentred(const taylor2& t, std::int64_t fx, std::int64_t fy) 
   return r;
 }
 
-// round(a b / 2^s) (a in int32: a weight), ties away from zero
-constexpr std::int64_t mul_round(std::int64_t a, std::int64_t b, int s) {
-  if constexpr (narrow_first) {
-    if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), s);
-  }
-  return mul_shift_round(a, b, s);
-}
 
 // Channel c (Q40 LSB) gains weight w (Q16 LSB) times t: per pixel, the
 // first derivatives over 2^m, the second over 2^2m, a square's coefficient
@@ -495,8 +493,9 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[cc]} * lt.intensity[cc], 16);  // Q16 LSB
       fl.diffuse[c] = static_cast<std::int32_t>(w);
       diffuse_w[nl][c] = static_cast<std::int32_t>(w);
-      kc[c] += m30(w, bx.d3) + 1;
-      kq[c] += m30(w, bx.d3) + 1;
+      const std::int64_t kd = m30(w, bx.d3) + 1;  // the diffuse part, the same in both forms
+      kc[c] += kd;
+      kq[c] += kd;
       e0[c] += (w >> 25) + 1;
       eq[c] += m30(w, d_phi) + 1;
       wsum[c] += w;
