@@ -399,8 +399,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   // without a long multiply does the narrower product, about half of
   // __aeabi_lmul's work; the same integers)
   const auto row0_32 = static_cast<std::int32_t>(row0);
-  std::int64_t vz = pz.c + mul_i64_i32(pz.gy, row0_32), vr = pr_.c + mul_i64_i32(pr_.gy, row0_32),
-               vg = pg.c + mul_i64_i32(pg.gy, row0_32), vb = pb.c + mul_i64_i32(pb.gy, row0_32);
+  [[maybe_unused]] std::int64_t vz = pz.c + mul_i64_i32(pz.gy, row0_32);  // (the scalar flat loop's depth)
   // (a band's pixels at most: 32 bits, one word a row on a 32-bit target)
   std::uint32_t cov = 0, written = 0;
   auto* color = static_cast<std::uint16_t*>(t.color) + (row0 - t.y0) * stride;
@@ -417,46 +416,6 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         if (lq < 0) at_x0 -= lv_gx * u(lq);
         lanes::span<sb, depth_span_bits, Gouraud, swap, F.depth_test>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
                                                         at_x0, lss, ls, flat_pixel, width, *lane_count);
-      } else if constexpr (Gouraud) {
-        const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width (below 2^16: mul_i64_u16)
-        const auto x0_u = static_cast<std::uint32_t>(x0);
-        // unsigned: the step after the last pixel may leave the range (it wraps, unread)
-        std::uint32_t zu = 0;
-        if constexpr (F.depth_test) zu = static_cast<std::uint32_t>(detail::span_value<zdown>(vz + mul_i64_u16(pz.gx, x0_u), zhalf));
-        auto r = static_cast<std::uint32_t>(detail::span_value<cdown>(vr + mul_i64_u16(pr_.gx, x0_u), chalf));
-        auto g = static_cast<std::uint32_t>(detail::span_value<cdown>(vg + mul_i64_u16(pg.gx, x0_u), chalf));
-        auto bl = static_cast<std::uint32_t>(detail::span_value<cdown>(vb + mul_i64_u16(pb.gx, x0_u), chalf));
-        // The pixel loop on locals: the lambda's captures are references,
-        // which -Os on a Cortex-M0+ reloaded through the closure at every
-        // pixel (about 70 instructions a pixel); pointers stepped instead of
-        // an index, and a 32-bit count (at most width pixels a row).
-        const auto udz = static_cast<std::uint32_t>(dz), udr = static_cast<std::uint32_t>(dr),
-                   udg = static_cast<std::uint32_t>(dg), udb = static_cast<std::uint32_t>(db);
-        [[maybe_unused]] std::uint16_t* dp = F.depth_test ? depth + x0_32 : nullptr;
-        std::uint16_t* cp = color + x0_32;
-        std::uint32_t n = 0;
-        if constexpr (!F.depth_test) {
-          // every pixel is written: no count and no depth in the loop, the
-          // end pointer its only test (fewer live values: on a Cortex-M0+,
-          // fewer of them spilled at every pixel)
-          n = static_cast<std::uint32_t>(x1 - x0 + 1);
-          detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
-        } else {
-          for (auto k = static_cast<std::int32_t>(x1 - x0) + 1; k > 0; --k, ++cp, ++dp) {
-            const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
-            if (z16 < *dp) {
-              *dp = z16;
-              *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
-                                                static_cast<int>(bl >> sb)));
-              ++n;
-            }
-            zu += udz;
-            r += udr;
-            g += udg;
-            bl += udb;
-          }
-        }
-        written += n;
       } else {
         const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width (below 2^16: mul_i64_u16)
         const auto x0_u = static_cast<std::uint32_t>(x0);
@@ -491,8 +450,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     if constexpr (F.span_lanes > 1) {
       lv_left += lv_step[carry];
     } else {
-      vz += pz.gy;
-      if constexpr (Gouraud) { vr += pr_.gy; vg += pg.gy; vb += pb.gy; }
+      vz += pz.gy;  // (the flat loop: the scalar Gouraud rows are gouraud_rows below)
     }
   };
   if constexpr (F.span_lanes > 1) {
@@ -512,8 +470,106 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       }
     };
     if (ts.long_left) walk.template operator()<true>(); else walk.template operator()<false>();
+  } else if constexpr (Gouraud) {
+    // The scalar Gouraud rows (targets without SIMD: a Cortex-M0+), one loop
+    // on locals, no closure. Each plane's value at the left edge's crossing
+    // is stepped down that edge as the 8-lane walk steps it (gy + gx sq a
+    // row, plus gx on a carry: the same integers as c + gy row + gx x0,
+    // modulo 2^64), so a row takes no product; a row whose crossing is left
+    // of pixel 0 starts gx (0 - q) further (rare). The left edge changes at
+    // b only when the long edge is on the right; the values are taken there
+    // again. z is attribute 0 (absent without the depth test), r, g, b 1..3.
+    struct plane_walk {
+      std::uint64_t at, step[2];  // the value at the crossing; its step a row, without and with the carry
+    };
+    plane_walk wz{}, wr, wg, wb;  // (wz unused without the depth test)
+    edge_cover& le = ts.long_left ? lng : sht;
+    edge_cover& re = ts.long_left ? sht : lng;
+    auto left_at = [&](std::int32_t row) {  // once a band, and at b
+      const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
+      auto walk_of = [&](const plane& p, plane_walk& w) {
+        w.at = u(p.c) + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q));
+        w.step[0] = u(p.gy) + u(mul_i64_i32(p.gx, sq));
+        w.step[1] = w.step[0] + u(p.gx);
+      };
+      if constexpr (F.depth_test) walk_of(pz, wz);
+      walk_of(pr_, wr);
+      walk_of(pg, wg);
+      walk_of(pb, wb);
+    };
+    // a plane's value at x0 in a span format with `Down` fewer bits, rounded,
+    // plus the span loop's own rounding offset (detail::span_value: the low
+    // 32 bits of the shifted value, the same for either shift)
+    // (rows in 32 bits: below max_image_px)
+    const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
+    const std::int32_t lower_from = ts.row_b + 1;
+    const auto udz = static_cast<std::uint32_t>(dz), udr = static_cast<std::uint32_t>(dr),
+               udg = static_cast<std::uint32_t>(dg), udb = static_cast<std::uint32_t>(db);
+    left_at(first);
+    for (std::int32_t row = first; row <= last; ++row) {
+      if (row == lower_from && row != first) {
+        sht = detail::triangle_lower(ts);  // b-c from the row after b
+        if (!ts.long_left) left_at(row);
+      }
+      // (pixel columns: the edges' own word, 32 bits on a 32-bit target)
+      const edge_word lq = le.q, rq = re.q;
+      const edge_word x0 = lq < 0 ? 0 : lq;
+      const edge_word x1 = rq - 1 > x_max ? x_max : rq - 1;
+      if (x0 <= x1) {
+        const auto n = static_cast<std::uint32_t>(x1 - x0 + 1);
+        cov += n;
+        std::uint64_t vr = wr.at, vg = wg.at, vb = wb.at;
+        if (lq < 0) {
+          const auto back = static_cast<std::int32_t>(-lq);
+          vr += u(mul_i64_i32(pr_.gx, back));
+          vg += u(mul_i64_i32(pg.gx, back));
+          vb += u(mul_i64_i32(pb.gx, back));
+        }
+        constexpr std::uint64_t cbias = std::uint64_t{1} << (cdown - 1);
+        auto r = static_cast<std::uint32_t>((vr + cbias) >> cdown) + chalf;
+        auto g = static_cast<std::uint32_t>((vg + cbias) >> cdown) + chalf;
+        auto bl = static_cast<std::uint32_t>((vb + cbias) >> cdown) + chalf;
+        std::uint16_t* cp = color + x0;
+        if constexpr (!F.depth_test) {
+          // every pixel is written: no count and no depth in the loop, the
+          // end pointer its only test (fewer live values: on a Cortex-M0+,
+          // fewer of them spilled at every pixel)
+          (void)udz;
+          detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
+          written += n;
+        } else {
+          std::uint64_t v0 = wz.at;
+          if (lq < 0) v0 += u(mul_i64_i32(pz.gx, static_cast<std::int32_t>(-lq)));
+          auto zu = static_cast<std::uint32_t>((v0 + (std::uint64_t{1} << (zdown - 1))) >> zdown) + zhalf;
+          std::uint16_t* dp = depth + x0;
+          std::uint32_t m = 0;
+          for (std::uint32_t k = n; k > 0; --k, ++cp, ++dp) {
+            const auto z16 = static_cast<std::uint16_t>(zu >> depth_span_bits);
+            if (z16 < *dp) {
+              *dp = z16;
+              *cp = target_order<F>(pack_rgb565(static_cast<int>(r >> sb), static_cast<int>(g >> sb),
+                                                static_cast<int>(bl >> sb)));
+              ++m;
+            }
+            zu += udz;
+            r += udr;
+            g += udg;
+            bl += udb;
+          }
+          written += m;
+        }
+      }
+      color += stride;
+      if constexpr (F.depth_test) depth += stride;
+      const edge_word c = cover_step(le);
+      cover_step(re);
+      if constexpr (F.depth_test) wz.at += wz.step[c];
+      wr.at += wr.step[c];
+      wg.at += wg.step[c];
+      wb.at += wb.step[c];
+    }
   } else {
-    // The scalar form (targets without SIMD, where code size counts: a
+    // The scalar flat form (targets without SIMD, where code size counts: a
     // Cortex-M0+): one copy of the row loop, the edges by reference, the
     // same rows and values as the walk above.
     edge_cover& le = ts.long_left ? lng : sht;
