@@ -219,4 +219,46 @@ TEST(WidePieces, MulDivRoundOnBothSidesOf2To63) {
       for (const std::int64_t b : {a - 1, a, a + 1, 2 * a, 2 * a + 1})
         for (const std::int64_t sa : {a, -a}) ASSERT_EQ(w::mul_div_round(sa, b, c), test_ref::mul_div_exact(sa, b, c)) << sa << " * " << b << " / " << c;
 }
+
+// The constant-shift forms the core calls (plane gradients: 42; a vertex's
+// x / w and y / w: 66; its depth: 62), whose shifts by a constant are inline:
+// the exact rounding at the shift and at shifts beside it, on products whose
+// result fits 62 bits (the callers' bound), both signs, ties and zero.
+template <int S>
+void expect_half_up_by(std::uint64_t seed) {
+  std::uint64_t state = seed;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  };
+  // exact ties, (m / 2) 2^S for odd m, as the product (m 2^j) 2^(S - 1 - j)
+  constexpr int j = (S - 1) / 2;
+  for (const std::int64_t m : {0, 1, -1, 3, -3, 5, -5}) {
+    const std::int64_t a = m * (std::int64_t{1} << j), b = std::int64_t{1} << (S - 1 - j);
+    ASSERT_EQ(w::mul_shift_half_up<S>(a, b), test_ref::mul_shift_half_up_exact(a, b, S)) << a << " * " << b;
+    ASSERT_EQ(w::mul_shift_half_up<S>(a + 1, b), test_ref::mul_shift_half_up_exact(a + 1, b, S)) << a + 1 << " * " << b;
+    ASSERT_EQ(w::mul_shift_half_up<S>(a - 1, b), test_ref::mul_shift_half_up_exact(a - 1, b, S)) << a - 1 << " * " << b;
+  }
+  int tried = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t r = next();
+    const auto a = static_cast<std::int64_t>(next()) >> (r & 63);
+    const auto b = static_cast<std::int64_t>(next()) >> ((r >> 6) & 63);
+    const test_ref::i128 q = (static_cast<test_ref::i128>(a) * b) >> S;
+    if (q > (std::int64_t{1} << 62) || q < -(std::int64_t{1} << 62)) continue;
+    ++tried;
+    ASSERT_EQ(w::mul_shift_half_up<S>(a, b), test_ref::mul_shift_half_up_exact(a, b, S)) << a << " * " << b << " >> " << S;
+    ASSERT_EQ(w::mul_shift_half_up<S>(a, b), w::mul_shift_half_up(a, b, S));
+  }
+  EXPECT_GT(tried, 50000);
+}
+TEST(WidePieces, MulShiftHalfUpByAConstantIsTheExactRounding) {
+  expect_half_up_by<42>(1);
+  expect_half_up_by<62>(2);
+  expect_half_up_by<66>(3);
+  expect_half_up_by<1>(4);
+  expect_half_up_by<63>(5);
+  expect_half_up_by<64>(6);
+  expect_half_up_by<65>(7);
+}
 }  // namespace

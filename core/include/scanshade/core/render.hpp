@@ -311,7 +311,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         continue;
       }
       std::uint32_t z = 0;
-      project_snap(sc.cam, p, tv.x, tv.y, z);
+      project_snap<F.depth_test>(sc.cam, p, tv.x, tv.y, z);
       if constexpr (F.depth_test) tv.z = z;
       if constexpr (F.gouraud) {
         if (mode == shading::gouraud) {
@@ -330,7 +330,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         }
       }
       tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
-      if (tv.outside == 0) project_snap(sc.cam, tv.p, tv.x, tv.y, tv.z);
+      if (tv.outside == 0) project_snap<F.depth_test>(sc.cam, tv.p, tv.x, tv.y, tv.z);
       tv.source = i;
       tv.lit = 0;
     }
@@ -471,7 +471,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if (n < 3) continue;
       for (std::uint32_t k = 0; k < n; ++k) {
         screen_vertex& s = out[k];
-        project_snap(sc.cam, cv[k].p, s.x, s.y, s.z);
+        project_snap<F.depth_test>(sc.cam, cv[k].p, s.x, s.y, s.z);
         for (int j = 0; j < 3; ++j) { s.rgb[j] = cv[k].rgb[j]; s.p[j] = cv[k].p[j]; }
         s.n = cv[k].n;
         s.source = cv[k].source;

@@ -138,7 +138,10 @@ constexpr std::uint8_t outside_mask(const clip_distances& c) {
   return m;
 }
 
-// Perspective divide, viewport and snap of an eye-space point inside every plane.
+// Perspective divide, viewport and snap of an eye-space point inside every
+// plane. Without Depth (a set without the depth test: no kernel of it reads
+// z) z is 0 and its product is not taken.
+template <bool Depth = true>
 constexpr void project_snap(const camera& cam, const std::int64_t p[3], std::int32_t& x, std::int32_t& y,
                             std::uint32_t& z) {
   const std::int64_t w = -p[2];
@@ -149,17 +152,17 @@ constexpr void project_snap(const camera& cam, const std::int64_t p[3], std::int
     // the quotients (below 2^19 and 2^33) are off by less than 2^-10 before
     // rounding
     const std::int64_t inv = reciprocal_62(w);
-    dx = mul_shift_half_up(p[0] * cam.scale_q8, inv, 62 + subpixel_bits);  // = 16 * scale * x / w
-    dy = mul_shift_half_up(p[1] * cam.scale_q8, inv, 62 + subpixel_bits);
-    zz = cam.depth_k1 - mul_shift_half_up(cam.depth_k2, inv, 62);
+    dx = mul_shift_half_up<62 + subpixel_bits>(p[0] * cam.scale_q8, inv);  // = 16 * scale * x / w
+    dy = mul_shift_half_up<62 + subpixel_bits>(p[1] * cam.scale_q8, inv);
+    if constexpr (Depth) zz = cam.depth_k1 - mul_shift_half_up<62>(cam.depth_k2, inv);
   } else {
     dx = shift_right_round(p[0] * cam.scale_q8, position_bits + 8 - subpixel_bits);
     dy = shift_right_round(p[1] * cam.scale_q8, position_bits + 8 - subpixel_bits);
-    zz = mul_shift_round(w - cam.near_q24, cam.depth_ortho_q40, 40);
+    if constexpr (Depth) zz = mul_shift_round(w - cam.near_q24, cam.depth_ortho_q40, 40);
   }
   x = static_cast<std::int32_t>(cam.centre_x + dx);
   y = static_cast<std::int32_t>(cam.centre_y - dy);
-  z = static_cast<std::uint32_t>(clamp_i64(zz, 0, depth_far_raw));
+  z = Depth ? static_cast<std::uint32_t>(clamp_i64(zz, 0, depth_far_raw)) : 0u;
 }
 
 // One vertex of a polygon being clipped, with what it carries.

@@ -318,7 +318,7 @@ constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_
   p = detail::div_u64(detail::add_u64(p, half), static_cast<std::uint64_t>(c));
   return detail::signed_saturate(p, neg && (p.hi | p.lo) != 0);
 }
-constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) {
+SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) {
   // floor((P + h) / 2^s) for P >= 0; for P < 0, floor((h - |P|) / 2^s) = -((|P| + h - 1) >> s)
   const bool neg = (a < 0) != (b < 0);
   detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
@@ -331,6 +331,15 @@ constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b, int s) 
   return neg && nonzero ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
 }
 #endif
+
+// mul_shift_half_up by a constant shift (every caller's): where wide_mul16,
+// one function a shift, whose 64-bit shifts by the constant are inline
+// (by a variable count each is an __aeabi_llsl / llsr call); the same integer.
+template <int S>
+SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b) {
+  static_assert(S >= 1 && S < 127);
+  return mul_shift_half_up(a, b, S);
+}
 
 // ---- Square root without division ------------------------------------------
 // floor(sqrt(v)) digit by digit: 32 steps of a compare, a subtraction and
