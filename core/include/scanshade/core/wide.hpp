@@ -379,21 +379,49 @@ struct divisor_u32 {
 };
 constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~std::uint64_t{0} / d : 0}; }
 
+// A CPU without a 32-bit divide instruction (ARMv6-M: each division an
+// __aeabi_uidiv call, about 100 instructions in Unicorn). SCANSHADE_WIDE_MUL16
+// selects the same path on any CPU (the host tests).
+#if defined(__ARM_ARCH_6M__) || defined(SCANSHADE_WIDE_MUL16)
+inline constexpr bool div32_call = true;
+#else
+inline constexpr bool div32_call = false;
+#endif
+
 // (n1 2^32 + n0) / d for d with bit 31 set and n1 < d (the quotient fits 32
 // bits): quotient and remainder by two steps of Knuth's algorithm D in
-// 16-bit digits, each digit estimated from d's top half by a 32-bit division
-// and corrected at most twice. (The estimate is at most 2^16 + 1, so its
-// product with d's low half stays below 2^32.) Four 32-bit divisions, where a
-// 64-bit one is a library call of several hundred instructions on a
-// Cortex-M0+.
+// 16-bit digits, each digit estimated from d's top half d1 and corrected at
+// most twice. (The estimate is at most 2^16 + 1, so its product with d's low
+// half stays below 2^32.) Where a 64-bit division is a library call of
+// several hundred instructions on a Cortex-M0+.
+//
+// Each estimate is floor(top / d1): a 32-bit division, or where that too is
+// a call (div32_call) a product with v = floor((2^31 - 1) / d1), one
+// division for every digit by d (digit_reciprocal; d1 >= 2^15, so v < 2^16
+// and both 16 x 16 pieces below fit 32 bits): top v / 2^31 is below
+// top / d1 and above it less 2 (top < 2^32), the pieces' truncation loses
+// less than 2^-15 more, so the product is at most 3 short, and counting up
+// while the remainder reaches d1 gives the same quotient and remainder.
 struct quotient_u32 {
   std::uint32_t q, r;
 };
-constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
+constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? 0x7fffffffu / (d >> 16) : 0u; }
+// (v: digit_reciprocal(d))
+constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
   const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
-  auto digit = [d, d1, d0](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
-    q = top / d1;
-    std::uint32_t r = top - q * d1;
+  auto digit = [d, d1, d0, v](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
+    std::uint32_t r = 0;
+    if constexpr (div32_call) {
+      q = ((top >> 16) * v + (((top & 0xffffu) * v) >> 16)) >> 15;
+      r = top - q * d1;
+      while (r >= d1) {
+        ++q;
+        r -= d1;
+      }
+    } else {
+      q = top / d1;
+      r = top - q * d1;
+    }
     const std::uint32_t m = q * d0;
     r = (r << 16) | next;
     if (r < m) {
@@ -411,6 +439,9 @@ constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uin
   const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
   return {(q1 << 16) | q0, r0};
 }
+constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
+  return div_2by1_u32(n1, n0, d, digit_reciprocal(d));
+}
 
 // floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, the power
 // 2^(62+s) divided in two 32-bit quotient words (div_2by1_u32).
@@ -420,8 +451,9 @@ constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
   const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
   const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
   const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
-  const quotient_u32 hi = div_2by1_u32(n2, n1, d);
-  const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d);
+  const std::uint32_t v = digit_reciprocal(d);  // (one division for the four digits, where it is a call)
+  const quotient_u32 hi = div_2by1_u32(n2, n1, d, v);
+  const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d, v);
   return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
 }
 
