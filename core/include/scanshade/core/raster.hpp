@@ -274,23 +274,22 @@ constexpr bool band_rows(const band_target& t, std::int32_t top, std::int32_t bo
 template <class TS>
 SCANSHADE_HOT inline void triangle_edges_at(const TS& ts, std::int64_t row0, edge_cover& lng,
                                                      edge_cover& sht) {
-  lng = ts.lng;
+  copy_cover(lng, ts.lng);
   cover_jump(lng, row0 - ts.lng_row);
   if (row0 <= ts.row_b) {
-    sht = ts.upper;
+    copy_cover(sht, ts.upper);
     cover_jump(sht, row0 - ts.upper_row);
   } else {
-    sht = ts.lower;
+    copy_cover(sht, ts.lower);
     cover_jump(sht, row0 - ts.lower_row);
   }
 }
 
 // b-c at its first row, row_b + 1.
 template <class TS>
-SCANSHADE_HOT inline edge_cover triangle_lower(const TS& ts) {
-  edge_cover e = ts.lower;
+SCANSHADE_HOT inline void triangle_lower(const TS& ts, edge_cover& e) {
+  copy_cover(e, ts.lower);
   cover_jump(e, ts.row_b + 1 - ts.lower_row);
-  return e;
 }
 
 // Leaves the edges, stepped past the band's last row row1, for the next band.
@@ -298,10 +297,10 @@ template <class TS>
 SCANSHADE_HOT inline void triangle_edges_leave(TS& ts, std::int64_t row1, const edge_cover& lng,
                                                         const edge_cover& sht) {
   const auto next = static_cast<std::int32_t>(row1 + 1);
-  ts.lng = lng;
+  copy_cover(ts.lng, lng);
   ts.lng_row = next;
-  if (row1 <= ts.row_b) { ts.upper = sht; ts.upper_row = next; }
-  else { ts.lower = sht; ts.lower_row = next; }
+  if (row1 <= ts.row_b) { copy_cover(ts.upper, sht); ts.upper_row = next; }
+  else { copy_cover(ts.lower, sht); ts.lower_row = next; }
 }
 
 // A value of the 8-lane loops, or an empty one in a set without lanes (no
@@ -392,7 +391,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   const std::ptrdiff_t stride = t.stride;
   const edge_word x_max = width - 1;
   const std::int64_t row_b = ts.row_b;
-  edge_cover lng{}, sht{};
+  edge_cover lng, sht;  // (set by triangle_edges_at: no memset)
   detail::triangle_edges_at(ts, row0, lng, sht);
 
   // (mul_i64_i32, wide.hpp: a row or a column is a 32-bit value, so a CPU
@@ -462,7 +461,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       }
       if (row > row1) return;
       if (row != row0) {
-        sht = detail::triangle_lower(ts);  // at row_b + 1, this row
+        detail::triangle_lower(ts, sht);  // at row_b + 1, this row
         if constexpr (!LongLeft) left_from(sht, row);
       }
       for (; row <= row1; ++row) {
@@ -482,7 +481,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     struct plane_walk {
       std::uint64_t at, step[2];  // the value at the crossing; its step a row, without and with the carry
     };
-    plane_walk wz{}, wr, wg, wb;  // (wz unused without the depth test)
+    plane_walk wz, wr, wg, wb;  // (wz set and read only with the depth test)
     edge_cover& le = ts.long_left ? lng : sht;
     edge_cover& re = ts.long_left ? sht : lng;
     auto left_at = [&](std::int32_t row) {  // once a band, and at b
@@ -508,7 +507,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     left_at(first);
     for (std::int32_t row = first; row <= last; ++row) {
       if (row == lower_from && row != first) {
-        sht = detail::triangle_lower(ts);  // b-c from the row after b
+        detail::triangle_lower(ts, sht);  // b-c from the row after b
         if (!ts.long_left) left_at(row);
       }
       // (pixel columns: the edges' own word, 32 bits on a 32-bit target)
@@ -578,7 +577,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
     const std::int32_t lower_from = ts.row_b + 1;
     for (std::int32_t row = first; row <= last; ++row) {
-      if (row == lower_from && row != first) sht = detail::triangle_lower(ts);  // b-c from the row after b
+      if (row == lower_from && row != first) detail::triangle_lower(ts, sht);  // b-c from the row after b
       one_row(le, re);
     }
   }
@@ -601,7 +600,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   const band_target& t = ctx.target;
   std::int64_t row0 = 0, row1 = 0;
   if (!detail::band_rows(t, ts.row_top, ts.row_bottom, row0, row1)) return 0;
-  edge_cover lng{}, sht{};
+  edge_cover lng, sht;  // (set by triangle_edges_at: no memset)
   detail::triangle_edges_at(ts, row0, lng, sht);
   // left chain: a-c when the middle vertex is on the right, else a-b then b-c
   edge_cover& le = ts.long_left ? lng : sht;
@@ -611,7 +610,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   for (std::int64_t row = row0; row <= row1; ++row) {
-    if (row == ts.row_b + 1 && row != row0) sht = detail::triangle_lower(ts);
+    if (row == ts.row_b + 1 && row != row0) detail::triangle_lower(ts, sht);
     const std::int64_t il = le.q, ir = re.q - 1;
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;

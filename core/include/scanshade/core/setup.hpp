@@ -97,6 +97,15 @@ using edge_word = std::conditional_t<(sizeof(void*) < 8), std::int32_t, std::int
 struct edge_cover {
   edge_word q, r, den, sq, sr;
 };
+// d = s member by member (GCC -Os on a Cortex-M0+ copies the 20-byte value
+// with a memcpy call, and clears one, edge_cover{}, with a memset call)
+constexpr void copy_cover(edge_cover& d, const edge_cover& s) {
+  d.q = s.q;
+  d.r = s.r;
+  d.den = s.den;
+  d.sq = s.sq;
+  d.sr = s.sr;
+}
 
 SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
                                                std::int32_t yc) {
