@@ -23,7 +23,7 @@ add_subdirectory(${root}/core core)
 
 add_library(mcu_options INTERFACE)
 target_compile_options(mcu_options INTERFACE
-  -Os -g -ffunction-sections -fdata-sections -mthumb -mfloat-abi=soft
+  -Os -g -ffunction-sections -fdata-sections -mthumb -mfloat-abi=soft -fno-tree-loop-distribute-patterns
   $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit>
   -fno-unwind-tables -fno-asynchronous-unwind-tables
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
