@@ -261,4 +261,41 @@ TEST(WidePieces, MulShiftHalfUpByAConstantIsTheExactRounding) {
   expect_half_up_by<64>(6);
   expect_half_up_by<65>(7);
 }
+
+// div_u64_by / mod_u64_by (div_u64_u32 for a divisor below 2^32,
+// div_u64_wide above: no library division where a 64-bit one is a call)
+// against the host's 64-bit division: divisors and numerators at every
+// width and at the words' edges (d = 2^32, the normalisation shifts 0 and
+// 31, the estimate's corrections), and at random.
+TEST(WidePieces, DivU64ByMatchesTheDivision) {
+  static_assert(w::wide_div_call, "the digit steps are the path under test");
+  std::uint64_t state = 0x2545f4914f6cdd1du;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  };
+  auto check = [](std::uint64_t n, std::uint64_t d) {
+    ASSERT_EQ(w::div_u64_by(n, d), n / d) << n << " / " << d;
+    ASSERT_EQ(w::mod_u64_by(n, d), n % d) << n << " % " << d;
+  };
+  const std::uint64_t edges[] = {1u, 2u, 3u, 0xffffu, 0x10000u, 0x7fffffffu, 0x80000000u, 0xffffffffu,
+                                 std::uint64_t{1} << 32, (std::uint64_t{1} << 32) + 1, (std::uint64_t{1} << 33) - 1,
+                                 0x80000000ffffffffu, 0x8000000000000000u, 0xffffffff00000000u, 0xfffffffffffffffeu,
+                                 ~std::uint64_t{0}, 360000000u, 0x100000001u, 0x1ffffffffu, 0x7fffffffffffffffu};
+  for (const std::uint64_t d : edges)
+    for (const std::uint64_t n : edges) {
+      check(n, d);
+      check(n - 1, d);
+      check(n * 3, d);
+    }
+  int wide = 0;
+  for (int i = 0; i < 2000000; ++i) {
+    const std::uint64_t r = next();
+    const std::uint64_t d = (next() >> (r & 63)) | 1u;
+    const std::uint64_t n = next() >> ((r >> 6) & 63);
+    wide += (d >> 32) != 0 ? 1 : 0;
+    check(n, d);
+  }
+  EXPECT_GT(wide, 400000);  // both paths ran
+}
 }  // namespace

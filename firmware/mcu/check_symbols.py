@@ -17,7 +17,11 @@
 - no signed division routine (__aeabi_idiv, __aeabi_idivmod, __divsi3,
   __aeabi_ldivmod, __divdi3): the core divides unsigned only (div_floor in
   core/fixed.hpp), so that only the unsigned routines are linked (the signed
-  ones are another 1 KiB of a Cortex-M0+'s code).
+  ones are another 1 KiB of a Cortex-M0+'s code);
+- no 64-bit division routine (__aeabi_uldivmod, __udivmoddi4): the core's
+  64-bit divisions are div_u64_by / mod_u64_by and reciprocal_62
+  (core/wide.hpp), in 32-bit words (libgcc's routine is 470 bytes of a
+  Cortex-M0+'s code and about 580 instructions a call).
 
 Prints what it found; exit status 0 when every check holds, 1 when one does not.
 """
@@ -35,6 +39,7 @@ INTERPOLATING = re.compile(r"draw_triangle_565<[^>]*, true>|gouraud_span_565|"
                            r"(draw_triangle|draw_convex|inner_steps)<[^>]*, ([2-9]|\d\d)[,>]|chain_to<([2-9]|\d\d)>")
 # a function of fast Phong's own (its name, not a parameter type: draw_triangle takes a fast_phong_terms pointer in every build)
 SIGNED_DIVISION = re.compile(r"^(__aeabi_idiv|__aeabi_idivmod|__divsi3|__aeabi_ldivmod|__divdi3|__gnu_ldivmod_helper)$")
+WIDE_DIVISION = re.compile(r"^(__aeabi_uldivmod|__udivmoddi4|__udivdi3|__umoddi3)$")
 FAST_PHONG = re.compile(r"(^|[ :])(setup_phong_fast|phong_fast_span|phong_fast_span_of|fast_node_at|fast_pixels)<")
 
 
@@ -62,6 +67,11 @@ def main():
     if signed_division:
         print("signed division routines (the core divides unsigned: core/fixed.hpp div_floor): " + ", ".join(signed_division))
         ok = False
+    wide_division = sorted({n for n in names if WIDE_DIVISION.search(n)})
+    if wide_division:
+        print("64-bit division routines (the core divides 64-bit values in words: core/wide.hpp div_u64_by): " +
+              ", ".join(wide_division))
+        ok = False
     interpolating = sorted({m.group(0) for f in functions for m in [INTERPOLATING.search(f)] if m})
     flat_only = "flat" in args.elf.rsplit("/", 1)[-1]
     if flat_only and interpolating:
@@ -80,6 +90,7 @@ def main():
         print("ELF of a scene without a Phong tolerance with fast Phong code: " + ", ".join(fast))
         ok = False
     print(f"{args.elf}: {len(names)} symbols; float: {len(floats)}, heap: {len(heap)}, signed division: {len(signed_division)}, "
+          f"64-bit division: {len(wide_division)}, "
           f"interpolation instances: {len(interpolating)} ({'flat-only' if flat_only else 'shaded'}), "
           f"fast Phong functions: {len(fast)} ({'expected' if fast_scene else 'none expected'}): {'ok' if ok else 'FAILED'}")
     return 0 if ok else 1

@@ -43,7 +43,9 @@ template <class U>
 constexpr U div_floor_unsigned(std::int64_t n, std::int64_t d) {
   const auto m = static_cast<U>(static_cast<std::make_signed_t<U>>(n) >> (sizeof(U) * 8 - 1));  // 0 or all ones
   const U a = ((static_cast<U>(n) ^ m) - m) + (static_cast<U>(d - 1) & m);
-  const U q = a / static_cast<U>(d);
+  U q = 0;
+  if constexpr (sizeof(U) == 8) q = div_u64_by(a, static_cast<U>(d));  // (wide.hpp: no library call for a 32-bit d)
+  else q = a / static_cast<U>(d);
   return (q ^ m) - m;
 }
 }  // namespace detail
@@ -67,11 +69,11 @@ constexpr std::int64_t div_floor(std::int64_t n, std::int64_t d) {
 // n / d and n mod d for n >= 0 and d > 0 (truncation and floor agree),
 // divided unsigned where a division is a library call (see div_floor).
 constexpr std::int64_t div_nonneg(std::int64_t n, std::int64_t d) {
-  if constexpr (wide_div_call) return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) / static_cast<std::uint64_t>(d));
+  if constexpr (wide_div_call) return static_cast<std::int64_t>(div_u64_by(static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(d)));
   else return n / d;
 }
 constexpr std::int64_t mod_nonneg(std::int64_t n, std::int64_t d) {
-  if constexpr (wide_div_call) return static_cast<std::int64_t>(static_cast<std::uint64_t>(n) % static_cast<std::uint64_t>(d));
+  if constexpr (wide_div_call) return static_cast<std::int64_t>(mod_u64_by(static_cast<std::uint64_t>(n), static_cast<std::uint64_t>(d)));
   else return n % d;
 }
 constexpr std::int64_t div_ceil(std::int64_t n, std::int64_t d) {

@@ -218,7 +218,7 @@ constexpr std::int64_t reduce_angle(std::int64_t udeg) {
   // the remainder of |udeg|, unsigned (div_floor says why), then the floor's
   const bool negative = udeg < 0;
   const std::uint64_t u = negative ? 0 - static_cast<std::uint64_t>(udeg) : static_cast<std::uint64_t>(udeg);
-  const auto r = static_cast<std::int64_t>(u % static_cast<std::uint64_t>(micro_degrees_per_turn));
+  const auto r = static_cast<std::int64_t>(mod_u64_by(u, static_cast<std::uint64_t>(micro_degrees_per_turn)));
   return negative && r != 0 ? micro_degrees_per_turn - r : r;
 }
 
@@ -226,7 +226,7 @@ constexpr std::int64_t reduce_angle(std::int64_t udeg) {
 // frame number (rate is reduced first; products stay below 2^63).
 constexpr std::int64_t angle_at_frame(std::int64_t base_udeg, std::int64_t rate_udeg, std::uint64_t frame) {
   const std::int64_t rate = reduce_angle(rate_udeg);
-  const auto f = static_cast<std::int64_t>(frame % static_cast<std::uint64_t>(micro_degrees_per_turn));
+  const auto f = static_cast<std::int64_t>(mod_u64_by(frame, static_cast<std::uint64_t>(micro_degrees_per_turn)));
   // rate < 3.6e8 and f < 3.6e8: the product < 1.3e17
   return reduce_angle(reduce_angle(base_udeg) + mod_nonneg(rate * f, micro_degrees_per_turn));
 }

@@ -44,6 +44,7 @@ inline constexpr bool wide_div_call = true;
 inline constexpr bool wide_div_call = false;
 #endif
 
+
 // a b, 32 x 32 -> 64 bits, exact: four 16 x 16 -> 32 products (each below 2^32).
 SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u32_wide(std::uint32_t a, std::uint32_t b) {
   if constexpr (!wide_mul16) {
@@ -111,6 +112,134 @@ constexpr std::int64_t cross_i32(std::int32_t a, std::int32_t b, std::int32_t c,
 // wide_mul16, for a routine that makes several (span_reciprocal: its eight
 // inlined took 0.5 KiB of a Cortex-M0+ core).
 SCANSHADE_WIDE_CALL constexpr std::uint64_t mul_u32_wide_call(std::uint32_t a, std::uint32_t b) { return mul_u32_wide(a, b); }
+
+// A CPU without a 32-bit divide instruction (ARMv6-M: each division an
+// __aeabi_uidiv call, about 100 instructions in Unicorn). SCANSHADE_WIDE_MUL16
+// selects the same path on any CPU (the host tests).
+#if defined(__ARM_ARCH_6M__) || defined(SCANSHADE_WIDE_MUL16)
+inline constexpr bool div32_call = true;
+#else
+inline constexpr bool div32_call = false;
+#endif
+
+// (n1 2^32 + n0) / d for d with bit 31 set and n1 < d (the quotient fits 32
+// bits): quotient and remainder by two steps of Knuth's algorithm D in
+// 16-bit digits, each digit estimated from d's top half d1 and corrected at
+// most twice. (The estimate is at most 2^16 + 1, so its product with d's low
+// half stays below 2^32.) Where a 64-bit division is a library call of
+// several hundred instructions on a Cortex-M0+.
+//
+// Each estimate is floor(top / d1): a 32-bit division, or where that too is
+// a call (div32_call) a product with v = floor((2^31 - 1) / d1), one
+// division for every digit by d (digit_reciprocal; d1 >= 2^15, so v < 2^16
+// and both 16 x 16 pieces below fit 32 bits): top v / 2^31 is below
+// top / d1 and above it less 2 (top < 2^32), the pieces' truncation loses
+// less than 2^-15 more, so the product is at most 3 short, and counting up
+// while the remainder reaches d1 gives the same quotient and remainder.
+struct quotient_u32 {
+  std::uint32_t q, r;
+};
+constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? 0x7fffffffu / (d >> 16) : 0u; }
+// (v: digit_reciprocal(d))
+constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
+  const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
+  auto digit = [d, d1, d0, v](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
+    std::uint32_t r = 0;
+    if constexpr (div32_call) {
+      q = ((top >> 16) * v + (((top & 0xffffu) * v) >> 16)) >> 15;
+      r = top - q * d1;
+      while (r >= d1) {
+        ++q;
+        r -= d1;
+      }
+    } else {
+      q = top / d1;
+      r = top - q * d1;
+    }
+    const std::uint32_t m = q * d0;
+    r = (r << 16) | next;
+    if (r < m) {
+      --q;
+      r += d;
+      if (r >= d && r < m) {  // (no carry out of r + d, and still short)
+        --q;
+        r += d;
+      }
+    }
+    return r - m;
+  };
+  std::uint32_t q1 = 0, q0 = 0;
+  const std::uint32_t r1 = digit(n1, n0 >> 16, q1);
+  const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
+  return {(q1 << 16) | q0, r0};
+}
+constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
+  return div_2by1_u32(n1, n0, d, digit_reciprocal(d));
+}
+
+// n / d for a 64-bit n and 0 < d < 2^32: quotient and remainder by
+// div_2by1_u32 on d normalised (d 2^s has bit 31 set; n 2^s is three words,
+// the top one below 2^s <= d 2^s), two digit steps and one 32-bit division
+// where that is a call: the 64-bit division's integers, without its library
+// call (__aeabi_uldivmod, about 580 instructions in Unicorn on a Cortex-M0+).
+struct quotient_u64 {
+  std::uint64_t q;
+  std::uint32_t r;
+};
+constexpr quotient_u64 div_u64_u32(std::uint64_t n, std::uint32_t d) {
+  const int s = __builtin_clz(d);
+  const std::uint32_t dn = d << s;
+  const auto hi = static_cast<std::uint32_t>(n >> 32), lo = static_cast<std::uint32_t>(n);
+  // n 2^s = n2 2^64 + n1 2^32 + n0 (the shifts by 32 - s in two steps: none by 32)
+  const std::uint32_t n2 = (hi >> 1) >> (31 - s), n1 = (hi << s) | ((lo >> 1) >> (31 - s)), n0 = lo << s;
+  const std::uint32_t v = digit_reciprocal(dn);
+  const quotient_u32 a = div_2by1_u32(n2, n1, dn, v);
+  const quotient_u32 b = div_2by1_u32(a.r, n0, dn, v);
+  return {(std::uint64_t{a.q} << 32) | b.q, b.r >> s};
+}
+// n / d for 64-bit n and d >= 2^32 (the quotient below 2^32; no caller's
+// common case: a plane of a triangle with twice its area above 2^32 / 256
+// px^2, the 1/w of a vertex 256 units away): 32 steps of restoring division,
+// each a shift of the remainder in 64 bits, a comparison and a subtraction.
+// Before step i the remainder is n's top 32 + i bits less a multiple of d,
+// below 2^63, so its shift carries nothing out. The 64-bit division's
+// integers in a few words of code, the common cases' divisions being
+// div_u64_u32's.
+struct quotient_wide {
+  std::uint64_t q, r;
+};
+constexpr quotient_wide div_u64_wide(std::uint64_t n, std::uint64_t d) {
+  std::uint64_t r = n >> 32;  // below d: the quotient fits 32 bits
+  auto low = static_cast<std::uint32_t>(n);
+  std::uint32_t q = 0;
+  for (int i = 0; i < 32; ++i) {
+    r = (r << 1) | (low >> 31);
+    low <<= 1;
+    q <<= 1;
+    if (r >= d) {
+      r -= d;
+      q |= 1u;
+    }
+  }
+  return {q, r};
+}
+// n / d and n mod d for 64-bit n and d > 0 (div_u64_by, mod_u64_by): where
+// a 64-bit division is a call (wide_div_call), div_u64_u32 or div_u64_wide,
+// so that no library division is linked; elsewhere the division.
+constexpr std::uint64_t div_u64_by(std::uint64_t n, std::uint64_t d) {
+  if constexpr (wide_div_call) {
+    if ((d >> 32) == 0) return div_u64_u32(n, static_cast<std::uint32_t>(d)).q;
+    return div_u64_wide(n, d).q;
+  }
+  return n / d;
+}
+constexpr std::uint64_t mod_u64_by(std::uint64_t n, std::uint64_t d) {
+  if constexpr (wide_div_call) {
+    if ((d >> 32) == 0) return div_u64_u32(n, static_cast<std::uint32_t>(d)).r;
+    return div_u64_wide(n, d).r;
+  }
+  return n % d;
+}
 
 // a b for 64-bit operands whose values fit 32 bits (a caller's bounds): the
 // 32 x 32 product (mul_i32_wide_call) where wide_mul16, else the plain one
@@ -312,7 +441,7 @@ constexpr std::int64_t mul_div_round(std::int64_t a, std::int64_t b, std::int64_
   detail::u128 p = detail::mul_u64(detail::magnitude(a), detail::magnitude(b));
   const auto half = static_cast<std::uint64_t>(c / 2);
   if (p.hi == 0 && (p.lo >> 63) == 0) {
-    const std::uint64_t q = (p.lo + half) / static_cast<std::uint64_t>(c);
+    const std::uint64_t q = div_u64_by(p.lo + half, static_cast<std::uint64_t>(c));
     return neg && q != 0 ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
   }
   p = detail::div_u64(detail::add_u64(p, half), static_cast<std::uint64_t>(c));
@@ -377,71 +506,8 @@ struct divisor_u32 {
   std::uint32_t d;
   std::uint64_t inv;  // floor((2^64 - 1) / d) where wide_div_call (0 elsewhere)
 };
-constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? ~std::uint64_t{0} / d : 0}; }
+constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? div_u64_u32(~std::uint64_t{0}, d).q : 0}; }
 
-// A CPU without a 32-bit divide instruction (ARMv6-M: each division an
-// __aeabi_uidiv call, about 100 instructions in Unicorn). SCANSHADE_WIDE_MUL16
-// selects the same path on any CPU (the host tests).
-#if defined(__ARM_ARCH_6M__) || defined(SCANSHADE_WIDE_MUL16)
-inline constexpr bool div32_call = true;
-#else
-inline constexpr bool div32_call = false;
-#endif
-
-// (n1 2^32 + n0) / d for d with bit 31 set and n1 < d (the quotient fits 32
-// bits): quotient and remainder by two steps of Knuth's algorithm D in
-// 16-bit digits, each digit estimated from d's top half d1 and corrected at
-// most twice. (The estimate is at most 2^16 + 1, so its product with d's low
-// half stays below 2^32.) Where a 64-bit division is a library call of
-// several hundred instructions on a Cortex-M0+.
-//
-// Each estimate is floor(top / d1): a 32-bit division, or where that too is
-// a call (div32_call) a product with v = floor((2^31 - 1) / d1), one
-// division for every digit by d (digit_reciprocal; d1 >= 2^15, so v < 2^16
-// and both 16 x 16 pieces below fit 32 bits): top v / 2^31 is below
-// top / d1 and above it less 2 (top < 2^32), the pieces' truncation loses
-// less than 2^-15 more, so the product is at most 3 short, and counting up
-// while the remainder reaches d1 gives the same quotient and remainder.
-struct quotient_u32 {
-  std::uint32_t q, r;
-};
-constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? 0x7fffffffu / (d >> 16) : 0u; }
-// (v: digit_reciprocal(d))
-constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
-  const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
-  auto digit = [d, d1, d0, v](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
-    std::uint32_t r = 0;
-    if constexpr (div32_call) {
-      q = ((top >> 16) * v + (((top & 0xffffu) * v) >> 16)) >> 15;
-      r = top - q * d1;
-      while (r >= d1) {
-        ++q;
-        r -= d1;
-      }
-    } else {
-      q = top / d1;
-      r = top - q * d1;
-    }
-    const std::uint32_t m = q * d0;
-    r = (r << 16) | next;
-    if (r < m) {
-      --q;
-      r += d;
-      if (r >= d && r < m) {  // (no carry out of r + d, and still short)
-        --q;
-        r += d;
-      }
-    }
-    return r - m;
-  };
-  std::uint32_t q1 = 0, q0 = 0;
-  const std::uint32_t r1 = digit(n1, n0 >> 16, q1);
-  const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
-  return {(q1 << 16) | q0, r0};
-}
-constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
-  return div_2by1_u32(n1, n0, d, digit_reciprocal(d));
-}
 
 // floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, the power
 // 2^(62+s) divided in two 32-bit quotient words (div_2by1_u32).
@@ -464,7 +530,7 @@ constexpr std::int64_t reciprocal_62(std::int64_t w) {
   if constexpr (wide_div_call) {
     if (w < (std::int64_t{1} << 32)) return reciprocal_62_u32(static_cast<std::uint32_t>(w));
   }
-  return static_cast<std::int64_t>((std::uint64_t{1} << 62) / static_cast<std::uint64_t>(w));
+  return static_cast<std::int64_t>(div_u64_by(std::uint64_t{1} << 62, static_cast<std::uint64_t>(w)));
 }
 
 // floor(a b / 2^64), by four 32 x 32 products
