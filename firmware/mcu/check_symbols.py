@@ -18,10 +18,11 @@
   __aeabi_ldivmod, __divdi3): the core divides unsigned only (div_floor in
   core/fixed.hpp), so that only the unsigned routines are linked (the signed
   ones are another 1 KiB of a Cortex-M0+'s code);
-- no 64-bit division routine (__aeabi_uldivmod, __udivmoddi4): the core's
-  64-bit divisions are div_u64_by / mod_u64_by and reciprocal_62
-  (core/wide.hpp), in 32-bit words (libgcc's routine is 470 bytes of a
-  Cortex-M0+'s code and about 580 instructions a call).
+- a Cortex-M0+ ELF (its file name contains "m0plus") has no 64-bit division
+  routine (__aeabi_uldivmod, __udivmoddi4): the core's 64-bit divisions are
+  div_u64_by / mod_u64_by and reciprocal_62 (core/wide.hpp), in 32-bit words
+  there (libgcc's routine is 470 bytes of its code and about 580
+  instructions a call; a Cortex-M4 divides with it faster).
 
 Prints what it found; exit status 0 when every check holds, 1 when one does not.
 """
@@ -67,7 +68,8 @@ def main():
     if signed_division:
         print("signed division routines (the core divides unsigned: core/fixed.hpp div_floor): " + ", ".join(signed_division))
         ok = False
-    wide_division = sorted({n for n in names if WIDE_DIVISION.search(n)})
+    m0plus = "m0plus" in args.elf.rsplit("/", 1)[-1]
+    wide_division = sorted({n for n in names if m0plus and WIDE_DIVISION.search(n)})
     if wide_division:
         print("64-bit division routines (the core divides 64-bit values in words: core/wide.hpp div_u64_by): " +
               ", ".join(wide_division))

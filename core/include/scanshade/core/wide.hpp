@@ -224,17 +224,20 @@ constexpr quotient_wide div_u64_wide(std::uint64_t n, std::uint64_t d) {
   return {q, r};
 }
 // n / d and n mod d for 64-bit n and d > 0 (div_u64_by, mod_u64_by): where
-// a 64-bit division is a call (wide_div_call), div_u64_u32 or div_u64_wide,
-// so that no library division is linked; elsewhere the division.
+// no division is an instruction (div32_call: ARMv6-M), div_u64_u32 or
+// div_u64_wide, so that no library division is linked; elsewhere the
+// division (a CPU with a 32-bit divide instruction, a Cortex-M4 or ARMv7-A,
+// runs libgcc's 64-bit routine on it faster: the Cortex-M4 quad sphere took
+// 7% more instructions through the digit steps).
 constexpr std::uint64_t div_u64_by(std::uint64_t n, std::uint64_t d) {
-  if constexpr (wide_div_call) {
+  if constexpr (div32_call) {
     if ((d >> 32) == 0) return div_u64_u32(n, static_cast<std::uint32_t>(d)).q;
     return div_u64_wide(n, d).q;
   }
   return n / d;
 }
 constexpr std::uint64_t mod_u64_by(std::uint64_t n, std::uint64_t d) {
-  if constexpr (wide_div_call) {
+  if constexpr (div32_call) {
     if ((d >> 32) == 0) return div_u64_u32(n, static_cast<std::uint32_t>(d)).r;
     return div_u64_wide(n, d).r;
   }
