@@ -496,9 +496,6 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       walk_of(pg, wg);
       walk_of(pb, wb);
     };
-    // a plane's value at x0 in a span format with `Down` fewer bits, rounded,
-    // plus the span loop's own rounding offset (detail::span_value: the low
-    // 32 bits of the shifted value, the same for either shift)
     // (rows in 32 bits: below max_image_px)
     const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
     const std::int32_t lower_from = ts.row_b + 1;
@@ -524,6 +521,9 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           vg += u(mul_i64_i32(pg.gx, back));
           vb += u(mul_i64_i32(pb.gx, back));
         }
+        // each plane's value in the span format, cdown fewer bits, rounded, plus
+        // the span loop's rounding offset (detail::span_value: its low 32 bits
+        // are the same for the unsigned shift)
         constexpr std::uint64_t cbias = std::uint64_t{1} << (cdown - 1);
         auto r = static_cast<std::uint32_t>((vr + cbias) >> cdown) + chalf;
         auto g = static_cast<std::uint32_t>((vg + cbias) >> cdown) + chalf;

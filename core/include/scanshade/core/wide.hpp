@@ -143,7 +143,7 @@ constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? 
 // (v: digit_reciprocal(d))
 constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
   const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
-  auto digit = [d, d1, d0, v](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
+  auto digit = [=](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {  // (v read only where div32_call)
     std::uint32_t r = 0;
     if constexpr (div32_call) {
       q = ((top >> 16) * v + (((top & 0xffffu) * v) >> 16)) >> 15;
