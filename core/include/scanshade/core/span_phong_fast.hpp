@@ -681,6 +681,8 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
                                                std::int64_t& z, std::int64_t dz, fast_i64x4 v, fast_i64x4 d, const fast_i64x4 dd,
                                                std::int64_t v1, std::int64_t d1, const std::int64_t dd1) {
   [[maybe_unused]] std::uint16_t* zrow = depth_row<F>(t, row);
+  [[maybe_unused]] std::uint16_t* const crow =
+      is_rgb565(F.format) ? static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride : nullptr;
   [[maybe_unused]] const specular_table& table = *q.table;
   constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
   constexpr int sdown = fast_step_bits;                        // -> Q30
@@ -711,8 +713,15 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
     const auto ri = static_cast<int>((r + (1 << 15)) >> 16), gi = static_cast<int>((g + (1 << 15)) >> 16),
                bi = static_cast<int>((b + (1 << 15)) >> 16);
     // one test for the common case: all three inside 0..255 (no clamping)
-    if (((ri | gi | bi) & ~0xff) == 0) store_pixel<F>(t, x, row, ri, gi, bi, dither);
-    else store_pixel<F>(t, x, row, clamp_u8(ri), clamp_u8(gi), clamp_u8(bi), dither);
+    if constexpr (is_rgb565(F.format) && !F.dither) {
+      // (store_pixel's RGB565 pixel without dither, into the row taken once:
+      // on a Cortex-M0+ the call and its row product were a tenth of a pixel)
+      if (((ri | gi | bi) & ~0xff) == 0) crow[x] = target_order<F>(pack_rgb565(ri, gi, bi));
+      else crow[x] = target_order<F>(pack_rgb565(clamp_u8(ri), clamp_u8(gi), clamp_u8(bi)));
+    } else {
+      if (((ri | gi | bi) & ~0xff) == 0) store_pixel<F>(t, x, row, ri, gi, bi, dither);
+      else store_pixel<F>(t, x, row, clamp_u8(ri), clamp_u8(gi), clamp_u8(bi), dither);
+    }
     ++written;
   }
   return written;
@@ -833,8 +842,12 @@ inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_t
     d = rb + mul_i64_i32(p.cxx[k], dx21);
     dd = 2 * p.cxx[k];
   };
-  std::int64_t v[4] = {}, d[4] = {}, dd[4] = {};
-  for (int k = 0; k < (NS > 0 ? 4 : 3); ++k) lane(k, v[k], d[k], dd[k]);
+  // (each lane set, the specular one 0 without specular lights: three
+  // zero-filled arrays were a memset call each a row on a Cortex-M0+)
+  std::int64_t v[4], d[4], dd[4];
+  for (int k = 0; k < 3; ++k) lane(k, v[k], d[k], dd[k]);
+  if constexpr (NS > 0) lane(3, v[3], d[3], dd[3]);
+  else v[3] = d[3] = dd[3] = 0;
   std::int64_t v1 = 0, d1 = 0, dd1 = 0;
   if constexpr (NS > 1) lane(4, v1, d1, dd1);
   return fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, fast_i64x4{v[0], v[1], v[2], v[3]},
