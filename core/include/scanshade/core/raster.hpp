@@ -615,14 +615,15 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
     const std::int64_t x0 = il < 0 ? 0 : il;
     const std::int64_t x1 = ir > x_max ? x_max : ir;
     if (x0 <= x1) {
-      // shade_span reads the slots its attribute set names, up to max_attributes
+      // shade_span reads the slots its attribute set names, K of them
       std::int64_t first[max_attributes];
       int used = K;  // fast Phong's whole-triangle form reads the depth only
       if constexpr (F.fast_phong && K == 4) used = fast != nullptr && fast->whole ? 1 : K;
       // (a column: 0 <= x0 < width, below 2^16)
       for (int k = 0; k < used; ++k) first[k] = rowv[k] + mul_i64_u16(ts.gx_of(k), static_cast<std::uint32_t>(x0));
-      // the rest 0, by a loop (a Cortex-M0+ build keeps it one: first[] = {} was a memset call a row)
-      for (int k = used; k < max_attributes; ++k) first[k] = 0;
+      // the attributes not computed 0 (slots from K on are read by no kernel: first[] = {} was a
+      // memset call a row on a Cortex-M0+, and a loop to max_attributes cost the host 1% of a Phong frame)
+      for (int k = used; k < K; ++k) first[k] = 0;
       if (fast != nullptr) {
         if constexpr (F.fast_phong && K == 4) {
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);

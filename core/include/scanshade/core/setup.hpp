@@ -97,14 +97,20 @@ using edge_word = std::conditional_t<(sizeof(void*) < 8), std::int32_t, std::int
 struct edge_cover {
   edge_word q, r, den, sq, sr;
 };
-// d = s member by member (GCC -Os on a Cortex-M0+ copies the 20-byte value
-// with a memcpy call, and clears one, edge_cover{}, with a memset call)
+// d = s, member by member in a build for size (GCC -Os on a Cortex-M0+
+// copies the 20-byte value with a memcpy call, and clears one, edge_cover{},
+// with a memset call); elsewhere the plain copy (on x86-64 two vector moves:
+// member by member cost the host 0.4% of a Gouraud frame)
 constexpr void copy_cover(edge_cover& d, const edge_cover& s) {
+#if defined(__OPTIMIZE_SIZE__)
   d.q = s.q;
   d.r = s.r;
   d.den = s.den;
   d.sq = s.sq;
   d.sr = s.sr;
+#else
+  d = s;
+#endif
 }
 
 SCANSHADE_HOT inline void cover_start(edge_cover& e, const screen_vertex& va, const screen_vertex& vb,
