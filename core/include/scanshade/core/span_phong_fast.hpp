@@ -134,11 +134,7 @@ constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MA
 // Products of operands inside int32 take the 32 x 32 product first where a
 // 64-bit multiply is a call (ARMv6-M) or where mul_shift_round has no native
 // 128-bit product (32-bit targets: its portable pieces cost far more)
-#if defined(__SIZEOF_INT128__)
-inline constexpr bool narrow_first = wide_mul16;
-#else
 inline constexpr bool narrow_first = true;
-#endif
 
 // round(a b / 2^s), ties away from zero (mul_shift_round); where
 // narrow_first, two operands inside int32 take their exact 32 x 32 product and the rounding
