@@ -127,6 +127,7 @@ add_dependencies(test_extreme scanshade-sim)
 scanshade_add_test(test_pixel test_pixel.cpp LIBS scanshade_render)
 # The RGB565 fast path (eight lanes and scalar) against the general path.
 scanshade_add_test(test_span565 test_span565.cpp LIBS scanshade_render scanshade_scene)
+scanshade_add_test(test_span_phong_lanes test_span_phong_lanes.cpp LIBS scanshade_render scanshade_scene)
 # scanshade-bake: a baked scene (scanshade_bake at build time) against the host path; bad scenes.
 include(${PROJECT_SOURCE_DIR}/cmake/scanshade_bake.cmake)
 scanshade_add_test(test_bake test_bake.cpp LIBS scanshade_render scanshade_scene)

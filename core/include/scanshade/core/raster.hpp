@@ -14,6 +14,7 @@
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/scene.hpp"
 #include "scanshade/core/setup.hpp"
+#include "scanshade/core/span_phong_lanes.hpp"
 #include "scanshade/core/span_lanes.hpp"
 #include "scanshade/core/vertex.hpp"
 #include "scanshade/core/wide.hpp"
@@ -167,6 +168,21 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, i
   return written;
 }
 
+// The unit normal of a Phong pixel (flipped for a back face, sign -1) from
+// the interpolated one n (Q46): renormalised by a 1/sqrt by table and Newton,
+// no division
+template <features F>
+SCANSHADE_HOT inline vec3_q30 phong_unit_normal(const std::int64_t* n, int sign) {
+  const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
+                   static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
+                   static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
+  const std::int64_t l2 = dot_q60(m, m);
+  const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
+  return {static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
+          static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
+          static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
+}
+
 template <features F, int K>
 SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polygon_record& pr, int row, int xa, int xb,
                                           std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
@@ -190,17 +206,36 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
   if constexpr (directional) {
     if (ctx.directional != nullptr) dt = cached_directional<F>(*ctx.directional, lights, sc.light_count, mat);
   }
-  for (int x = xa; x <= xb; ++x, z += dz) {
+  int x = xa;
+#if defined(__AVX2__)
+  if constexpr (lanes::phong_blocks<F, K>) {
+    // eight pixels at a time (span_phong_lanes.hpp: the same integers) where
+    // its assumptions hold on the span: depth inside 0..65535 at both ends
+    // (linear: inside between, no clamp), a depth step inside int32
+    constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
+    const std::int64_t ze = z + (xb - xa) * dz;
+    bool blocks = dt != nullptr && dz < (std::int64_t{1} << 27) && dz > -(std::int64_t{1} << 27);
+    if constexpr (F.depth_test) blocks = blocks && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
+    if (blocks) {
+      lanes::phong_steps st;
+      lanes::set_phong_steps(st, da1, static_cast<std::int32_t>(dz));
+      auto* crow = static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride;
+      while (x <= xb && x + lanes::width <= t.width) {
+        const int count = xb - x + 1 < lanes::width ? xb - x + 1 : lanes::width;
+        const auto z32 = static_cast<std::int32_t>(z + (1 << (depth_span_bits - 1)));
+        const int w = lanes::phong_block<F>(crow, zrow, x, count, n, z32, sign, st, *dt);
+        if (w < 0) break;
+        written += static_cast<std::uint64_t>(w);
+        x += count;
+        z += count * dz;
+        for (int k = 0; k < 3; ++k) n[k] += count * da1[k];
+      }
+    }
+  }
+#endif
+  for (; x <= xb; ++x, z += dz) {
     if (depth_pass<F>(zrow, x, z)) {
-      // renormalise the interpolated normal: 1/sqrt by table and Newton, no division
-      const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
-                       static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
-                       static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
-      const std::int64_t l2 = dot_q60(m, m);
-      const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
-      const vec3_q30 u{static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
-                       static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
-                       static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
+      const vec3_q30 u = phong_unit_normal<F>(n, sign);
       rgb_q16 c{};
       if (dt != nullptr) {
         if constexpr (directional) c = illuminate_directional<F>(*dt, u);

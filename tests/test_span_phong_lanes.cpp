@@ -1,0 +1,240 @@
+// Exact Phong eight pixels at a time (span_phong_lanes.hpp, on x86-64 with
+// AVX2) against the scalar loop (span_lanes 1, what every other target
+// runs): the blocks compute the scalar pixel's integers, so the bound is 0
+// differing pixels and depth values. Example scenes that fit the blocks'
+// set (directional lights, a viewer at infinity, no dither) in Phong mode,
+// and fields of random lit triangles: normals spread far (squared lengths
+// the blocks leave to the scalar loop), back faces, shininess 1 to 10,000
+// under both specular models, grazing and dark lights, one to five lights
+// (more than the directional terms hold), depth ties, spans clipped at both
+// screen edges, and 0, 1 and 2 Newton steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "scanshade/core/render.hpp"
+#include "scanshade/core/span_phong_lanes.hpp"
+#include "scanshade/sim/frame_memory.hpp"
+#include "scanshade/sim/quantise.hpp"
+#include "scanshade/sim/scene_desc.hpp"
+
+namespace core = scanshade::core;
+namespace sim = scanshade::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct frame_out {
+  std::vector<std::uint16_t> color, depth;
+  std::uint64_t pixels_shaded = 0;
+};
+
+template <core::features F>
+frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
+  const core::scene& sc = q.scene();
+  const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
+  sim::host_frame_memory work(core::limits_of(sc, 0), F.format);
+  core::frame_memory& mem = work.memory();
+  core::frame_stats st{};
+  core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
+  frame_out out;
+  out.color.resize(n);
+  out.depth.resize(n);
+  const core::band_target t{out.color.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
+  core::render_band<F>(sc, mem, geo, 0, t, st);
+  out.pixels_shaded = st.pixels_shaded;
+  return out;
+}
+
+template <int Lanes, int Newton>
+constexpr core::features set_of() {
+  core::features f;
+  f.format = core::pixel_format::rgb565;
+  f.point = false;
+  f.local_viewer = false;
+  f.dither = false;
+  f.span_lanes = Lanes;
+  f.renormalise_newton = Newton;
+  return f;
+}
+
+#if defined(__AVX2__)
+static_assert(core::lanes::phong_blocks<set_of<8, 2>(), 4>, "the eight-lane set takes the blocks");
+#endif
+static_assert(!core::lanes::phong_blocks<set_of<1, 2>(), 4>, "the scalar set does not");
+
+std::size_t differing(const std::vector<std::uint16_t>& a, const std::vector<std::uint16_t>& b) {
+  std::size_t d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i] ? 1 : 0;
+  return d;
+}
+
+template <int Newton>
+void check(const sim::quantised_scene& q, std::uint64_t frame, const std::string& name) {
+  const frame_out v8 = render<set_of<8, Newton>()>(q, frame), v1 = render<set_of<1, Newton>()>(q, frame);
+  ASSERT_GT(v1.pixels_shaded, 0u) << name;
+  EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
+  EXPECT_EQ(differing(v8.depth, v1.depth), 0u) << name << ": depth";
+  EXPECT_EQ(v8.pixels_shaded, v1.pixels_shaded) << name;
+}
+
+// The scene's needs inside set_of's set (no point light, no local viewer, no dither)
+bool fits(const sim::quantised_scene& q) {
+  const core::features need = q.needed_features(core::pixel_format::rgb565);
+  return !need.point && !need.local_viewer && !need.dither;
+}
+
+}  // namespace
+
+TEST(SpanPhongLanes, ExampleScenesInPhongMatchTheScalarLoop) {
+  std::vector<fs::path> files;
+  for (const char* dir : {"scenes", "scenes/mcu", "tests/data/extreme"})
+    for (const auto& e : fs::directory_iterator(fs::path(SCANSHADE_SOURCE_DIR) / dir))
+      if (e.path().extension() == ".toml") files.push_back(e.path());
+  files.push_back(fs::path(SCANSHADE_SOURCE_DIR) / "tests" / "data" / "bench-sphere-quads.toml");
+  int compared = 0;
+  for (const fs::path& file : files) {
+    sim::scene_desc d = sim::load_scene(file.string());
+    sim::override_shading(d, sim::shading_mode::phong);
+    d.render.phong_tolerance = 0.0;
+    const sim::quantised_scene q(d);
+    if (!fits(q)) continue;
+    ++compared;
+    for (const std::uint64_t frame : {0ull, 45ull, 1000ull}) check<2>(q, frame, file.stem().string() + " frame " + std::to_string(frame));
+  }
+  std::printf("[ measured ] %d of %zu scenes fit the blocks' set and were compared\n", compared, files.size());
+  EXPECT_GE(compared, 6);
+}
+
+namespace {
+
+sim::scene_desc random_field(std::mt19937& rng, int field) {
+  std::uniform_real_distribution<double> xs(-30.0, 90.0), ys(-6.0, 40.0), zs(0.0, 1.0), u(-1.0, 1.0);
+  sim::scene_desc d;
+  d.path = "random";
+  d.output.width = 57 + field % 9;  // rows that end mid-block and on a block
+  d.output.height = 34;
+  d.ambient = glm::dvec3(0.05 * (field % 5));
+  const double shininess[] = {1.0, 4.0, 32.0, 200.0, 1000.0, 10000.0};
+  for (int m = 0; m < 6; ++m) {
+    sim::material_desc md;
+    md.name = "m" + std::to_string(m);
+    md.color = {255.0 * (0.3 + 0.7 * (m % 2)), 180.0, 255.0 * (m % 3) / 2.0};
+    md.ka = 0.3;
+    md.kd = m == 5 ? 1.0 : 0.6;
+    md.ks = m == 0 ? 0.0 : (m == 5 ? 1.0 : 0.5);
+    md.shininess = shininess[(m + field) % 6];
+    md.specular = (m + field) % 2 == 0 ? sim::specular_model::phong : sim::specular_model::blinn;
+    d.materials.push_back(md);
+  }
+  const int lights = 1 + field % 5;  // five: more than the directional terms hold
+  for (int l = 0; l < lights; ++l) {
+    sim::light_desc ld;
+    ld.kind = sim::light_kind::directional;
+    // some grazing (z near 0), some from behind the surfaces
+    ld.direction = glm::normalize(glm::dvec3(u(rng), u(rng), l % 3 == 2 ? 0.05 * u(rng) : -std::abs(u(rng)) - 0.2));
+    ld.intensity = glm::dvec3(0.9 / lights + 0.3);
+    d.lights.push_back(ld);
+  }
+  for (int i = 0; i < 50; ++i) {
+    sim::screen_polygon_desc p;
+    p.shading = sim::shading_mode::phong;
+    p.lit = true;
+    p.material = i % 6;
+    p.source = "random " + std::to_string(i);
+    const double z = i % 7 == 0 ? 0.5 : zs(rng);  // some equal depths: ties keep the first drawn
+    // normals near one direction, or spread far (nearly opposite: short interpolated normals)
+    const glm::dvec3 base = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng) + 0.5));
+    const double spread = i % 4 == 0 ? 1.8 : 0.4;
+    glm::dvec3 sum(0.0);
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 n = glm::normalize(base + spread * glm::dvec3(u(rng), u(rng), u(rng)));
+      p.vertices.push_back({xs(rng), ys(rng), i % 7 == 0 ? z : zs(rng), glm::dvec3(0.0), n});
+      sum += n;
+    }
+    p.flat_normal = glm::length(sum) > 1e-9 ? glm::normalize(sum) : p.vertices[0].normal;
+    d.polygons.push_back(p);
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(SpanPhongLanes, RandomLitTrianglesMatchTheScalarLoop) {
+  std::mt19937 rng(8);
+  for (int field = 0; field < 45; ++field) {
+    const sim::quantised_scene q(random_field(rng, field));
+    ASSERT_TRUE(fits(q));
+    const std::string name = "random field " + std::to_string(field);
+    switch (field % 3) {
+      case 0: check<2>(q, 0, name); break;
+      case 1: check<1>(q, 0, name + " (1 Newton step)"); break;
+      default: check<0>(q, 0, name + " (no Newton step)"); break;
+    }
+  }
+}
+
+// The blocks' intensities themselves (Q16, before the rounding to 8 bits,
+// which would hide a difference of a few units) against the scalar pixel's
+// (phong_unit_normal, then illuminate_directional), lane by lane, for every
+// material of random fields and random normals' planes: near unit normals,
+// normals spread far (short and long interpolated normals: some blocks left
+// to the scalar loop), back faces.
+TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
+#if defined(__AVX2__)
+  constexpr core::features F = set_of<8, 2>();
+  std::mt19937 rng(30);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uint64_t lanes_compared = 0, blocks_left = 0, lit_lanes = 0;
+  for (int field = 0; field < 12; ++field) {
+    const sim::quantised_scene q(random_field(rng, field));
+    const core::scene& sc = q.scene();
+    for (std::uint32_t mi = 0; mi < sc.material_count; ++mi) {
+      core::directional_terms dt{};
+      if (!core::prepare_directional<F>(dt, sc.polygon_lights, sc.light_count, sc.materials[mi])) continue;  // five lights
+      core::lanes::phong_steps st;
+      for (int trial = 0; trial < 400; ++trial) {
+        // a unit normal (Q46), a step per pixel up to a tenth of a unit (or, now and then, half a unit)
+        const glm::dvec3 n0 = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+        const double reach = trial % 10 == 0 ? 0.5 : 0.1;
+        const double q46 = std::ldexp(1.0, 46);
+        std::int64_t n[3], dn[3];
+        for (int k = 0; k < 3; ++k) {
+          n[k] = static_cast<std::int64_t>(std::llround(n0[k] * q46));
+          dn[k] = static_cast<std::int64_t>(std::llround(reach * u(rng) * q46));
+        }
+        const int sign = trial % 3 == 0 ? -1 : 1;
+        core::lanes::set_phong_steps(st, dn, 0);
+        core::lanes::i32x8 acc[3];
+        if (!core::lanes::shade_lanes<F>(acc, n, sign, st, dt)) {
+          ++blocks_left;
+          continue;
+        }
+        for (int i = 0; i < core::lanes::width; ++i) {
+          const std::int64_t ni[3] = {n[0] + i * dn[0], n[1] + i * dn[1], n[2] + i * dn[2]};
+          const core::rgb_q16 c = core::illuminate_directional<F>(dt, core::detail::phong_unit_normal<F>(ni, sign));
+          for (int ch = 0; ch < 3; ++ch) ASSERT_EQ(acc[ch][i], c.c[ch]) << "field " << field << " material " << mi << " trial " << trial << " lane " << i << " channel " << ch;
+          lit_lanes += c.c[0] != dt.ambient[0] ? 1 : 0;
+          ++lanes_compared;
+        }
+      }
+    }
+  }
+  std::printf("[ measured ] %llu lanes equal (%llu lit), %llu blocks left to the scalar loop\n",
+              static_cast<unsigned long long>(lanes_compared), static_cast<unsigned long long>(lit_lanes),
+              static_cast<unsigned long long>(blocks_left));
+  EXPECT_GT(lanes_compared, 100000u);
+  EXPECT_GT(lit_lanes, lanes_compared / 4);
+  EXPECT_GT(blocks_left, 0u);
+#else
+  GTEST_SKIP() << "no AVX2: the scalar loop draws every Phong pixel";
+#endif
+}
