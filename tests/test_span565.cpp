@@ -19,9 +19,10 @@
 
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/render.hpp"
-#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+
+#include "render_frame.hpp"
 
 namespace core = scanshade::core;
 namespace sim = scanshade::sim;
@@ -29,36 +30,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct frame_out {
-  std::vector<std::uint16_t> color;  // RGB565 (packed from RGB888 for that path)
-  std::vector<std::uint16_t> depth;
-  std::uint64_t pixels_shaded = 0;
-};
-
-template <core::features F>
-frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
-  const core::scene& sc = q.scene();
-  const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
-  sim::host_frame_memory work(core::limits_of(sc, 0), F.format);
-  core::frame_memory& mem = work.memory();
-  core::frame_stats st{};
-  core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
-  frame_out out;
-  out.depth.resize(n);
-  if constexpr (core::is_rgb565(F.format)) {
-    out.color.resize(n);
-    const core::band_target t{out.color.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
-    core::render_band<F>(sc, mem, geo, 0, t, st);
-  } else {
-    std::vector<std::uint8_t> rgb(3 * n);
-    const core::band_target t{rgb.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
-    core::render_band<F>(sc, mem, geo, 0, t, st);
-    out.color.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out.color[i] = core::pack_rgb565(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
-  }
-  out.pixels_shaded = st.pixels_shaded;
-  return out;
-}
+using scanshade_test::differing;
+using scanshade_test::frame_out;
+using scanshade_test::render_frame;
 
 constexpr core::features with_lanes(int lanes) {
   core::features f;
@@ -69,17 +43,11 @@ constexpr core::features with_lanes(int lanes) {
 constexpr core::features lanes8 = with_lanes(8);
 constexpr core::features lanes1 = with_lanes(1);
 
-std::size_t differing(const std::vector<std::uint16_t>& a, const std::vector<std::uint16_t>& b) {
-  std::size_t d = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i] ? 1 : 0;
-  return d;
-}
-
 void check_three_ways(const sim::scene_desc& d, std::uint64_t frame, const std::string& name) {
   const sim::quantised_scene q(d);
-  const frame_out v8 = render<lanes8>(q, frame);
-  const frame_out v1 = render<lanes1>(q, frame);
-  const frame_out g = render<core::generic_rgb888>(q, frame);
+  const frame_out v8 = render_frame<lanes8>(q, frame);
+  const frame_out v1 = render_frame<lanes1>(q, frame);
+  const frame_out g = render_frame<core::generic_rgb888>(q, frame);
   ASSERT_GT(v1.pixels_shaded, 0u) << name;
   EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
   EXPECT_EQ(differing(v8.depth, v1.depth), 0u) << name << ": depth, eight lanes against the scalar loop";
@@ -141,7 +109,7 @@ TEST(Span565, WithoutTheDepthTestTheLoopsAgree) {
       for (const std::uint64_t frame : {0ull, 45ull, 1000ull}) {
         const std::string name = file.stem().string() + (mode == sim::shading_mode::flat ? " flat" : " gouraud") +
                                  " frame " + std::to_string(frame);
-        const frame_out v8 = render<n8>(q, frame), v1 = render<n1>(q, frame), g = render<ng>(q, frame);
+        const frame_out v8 = render_frame<n8>(q, frame), v1 = render_frame<n1>(q, frame), g = render_frame<ng>(q, frame);
         ASSERT_GT(v1.pixels_shaded, 0u) << name;
         EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
         EXPECT_EQ(differing(v1.color, g.color), 0u) << name << ": RGB565 loops against RGB888 packed";
@@ -216,7 +184,7 @@ TEST(Span565, FlatTrianglesBeyondThePlanesBoundsNeedNoWalk) {
     p.flat_intensity = {cs(rng), cs(rng), cs(rng)};
     d.polygons.push_back(p);
     const sim::quantised_scene q(d);
-    const frame_out a = render<no_planes>(q, 0), b = render<walks>(q, 0);
+    const frame_out a = render_frame<no_planes>(q, 0), b = render_frame<walks>(q, 0);
     EXPECT_EQ(differing(a.color, b.color), 0u) << "triangle " << i;
     EXPECT_EQ(a.pixels_shaded, b.pixels_shaded) << "triangle " << i;
     drawn += a.pixels_shaded > 0 ? 1 : 0;

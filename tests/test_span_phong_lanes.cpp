@@ -22,9 +22,10 @@
 
 #include "scanshade/core/render.hpp"
 #include "scanshade/core/span_phong_lanes.hpp"
-#include "scanshade/sim/frame_memory.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+
+#include "render_frame.hpp"
 
 namespace core = scanshade::core;
 namespace sim = scanshade::sim;
@@ -32,27 +33,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct frame_out {
-  std::vector<std::uint16_t> color, depth;
-  std::uint64_t pixels_shaded = 0;
-};
-
-template <core::features F>
-frame_out render(const sim::quantised_scene& q, std::uint64_t frame) {
-  const core::scene& sc = q.scene();
-  const auto n = static_cast<std::size_t>(sc.out.width * sc.out.height);
-  sim::host_frame_memory work(core::limits_of(sc, 0), F.format);
-  core::frame_memory& mem = work.memory();
-  core::frame_stats st{};
-  core::frame_geometry geo = core::build_frame<F>(sc, frame, mem, 0, st);
-  frame_out out;
-  out.color.resize(n);
-  out.depth.resize(n);
-  const core::band_target t{out.color.data(), out.depth.data(), sc.out.width, sc.out.width, 0, sc.out.height};
-  core::render_band<F>(sc, mem, geo, 0, t, st);
-  out.pixels_shaded = st.pixels_shaded;
-  return out;
-}
+using scanshade_test::differing;
+using scanshade_test::frame_out;
+using scanshade_test::render_frame;
 
 template <int Lanes, int Newton>
 constexpr core::features set_of() {
@@ -71,15 +54,9 @@ static_assert(core::lanes::phong_blocks<set_of<8, 2>(), 4>, "the eight-lane set 
 #endif
 static_assert(!core::lanes::phong_blocks<set_of<1, 2>(), 4>, "the scalar set does not");
 
-std::size_t differing(const std::vector<std::uint16_t>& a, const std::vector<std::uint16_t>& b) {
-  std::size_t d = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) d += a[i] != b[i] ? 1 : 0;
-  return d;
-}
-
 template <int Newton>
 void check(const sim::quantised_scene& q, std::uint64_t frame, const std::string& name) {
-  const frame_out v8 = render<set_of<8, Newton>()>(q, frame), v1 = render<set_of<1, Newton>()>(q, frame);
+  const frame_out v8 = render_frame<set_of<8, Newton>()>(q, frame), v1 = render_frame<set_of<1, Newton>()>(q, frame);
   ASSERT_GT(v1.pixels_shaded, 0u) << name;
   EXPECT_EQ(differing(v8.color, v1.color), 0u) << name << ": eight lanes against the scalar loop";
   EXPECT_EQ(differing(v8.depth, v1.depth), 0u) << name << ": depth";
