@@ -20,11 +20,11 @@
 // of the logical shift equal the arithmetic one's.
 //
 // A block is left to the scalar loop (nothing written) where an assumption
-// below fails: a squared length outside [2^59, 2^62) (|n| below 0.7 or at 2:
-// never on an interpolation of unit normals, but possible on a wide triangle
-// whose normals spread far), or a specular table whose index scale leaves
-// int32 (a shininess near 10,000). A span is, where its depth leaves
-// 0..65535.
+// below fails: a squared length outside [2^59, 2^62) (|n| below 0.7, which
+// an interpolation of unit normals reaches only where the vertex normals
+// spread far, some 90 degrees apart; or 2 and above), or a specular table
+// whose index scale leaves int32 (a shininess near 10,000). A whole span is
+// left to it where its depth leaves 0..65535 (raster.hpp: phong_span).
 #pragma once
 
 #include <bit>
