@@ -65,14 +65,25 @@ typedef std::int32_t i32x8 __attribute__((vector_size(32)));
   o = _mm256_add_epi64(o, _mm256_mul_epi32(_mm256_srli_epi64(va, 32), _mm256_srli_epi64(vb, 32)));
 }
 
-// round(p / 2^S), ties away from zero, of the even and odd lanes' 64-bit
-// values, back in eight int32 lanes (each result inside int32)
+// The low 32 bits of the even lanes' 64-bit values e and the odd lanes' o,
+// in eight int32 lanes
+[[gnu::always_inline]] inline i32x8 join(__m256i e, __m256i o) {
+  return reinterpret_cast<i32x8>(_mm256_blend_epi32(e, _mm256_slli_epi64(o, 32), 0xaa));
+}
+
+// round(v / 2^S), ties away from zero, of four 64-bit values: the low 32
+// bits are right wherever the result fits int32
+template <int S>
+[[gnu::always_inline]] inline __m256i round_shift(__m256i v) {
+  const __m256i h = _mm256_set1_epi64x(std::int64_t{1} << (S - 1));
+  return _mm256_srli_epi64(_mm256_sub_epi64(_mm256_add_epi64(v, h), _mm256_srli_epi64(v, 63)), S);
+}
+
+// round(p / 2^S) of the even and odd lanes' 64-bit values, back in eight
+// int32 lanes (each result inside int32)
 template <int S>
 [[gnu::always_inline]] inline i32x8 round_join(__m256i e, __m256i o) {
-  const __m256i h = _mm256_set1_epi64x(std::int64_t{1} << (S - 1));
-  e = _mm256_srli_epi64(_mm256_sub_epi64(_mm256_add_epi64(e, h), _mm256_srli_epi64(e, 63)), S);
-  o = _mm256_srli_epi64(_mm256_sub_epi64(_mm256_add_epi64(o, h), _mm256_srli_epi64(o, 63)), S);
-  return reinterpret_cast<i32x8>(_mm256_blend_epi32(e, _mm256_slli_epi64(o, 32), 0xaa));
+  return join(round_shift<S>(e), round_shift<S>(o));
 }
 
 template <int S>
@@ -114,11 +125,7 @@ inline void set_phong_steps(phong_steps& s, const std::int64_t* dn, std::int32_t
 // values are Q46 unit normals: inside int32 once rounded)
 [[gnu::always_inline]] inline i32x8 normal_lanes(std::int64_t n, const __m256i& lo, const __m256i& hi) {
   const __m256i b = _mm256_set1_epi64x(n);
-  const __m256i h = _mm256_set1_epi64x(std::int64_t{1} << (edge_extra_bits - 1));
-  auto round = [&](__m256i v) {
-    return _mm256_srli_epi64(_mm256_sub_epi64(_mm256_add_epi64(v, h), _mm256_srli_epi64(v, 63)), edge_extra_bits);
-  };
-  const __m256i a = round(_mm256_add_epi64(b, lo)), c = round(_mm256_add_epi64(b, hi));
+  const __m256i a = round_shift<edge_extra_bits>(_mm256_add_epi64(b, lo)), c = round_shift<edge_extra_bits>(_mm256_add_epi64(b, hi));
   // the low halves of the eight 64-bit values, in order
   const __m256i idx = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
   const __m128i a4 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(a, idx));
@@ -153,7 +160,7 @@ template <features F>
   const __m256i me = _mm256_blendv_epi8(le, _mm256_slli_epi64(le, 2), low_e);
   const __m256i mo = _mm256_blendv_epi8(lo, _mm256_slli_epi64(lo, 2), low_o);
   const __m256i re = _mm256_srli_epi64(me, 30), ro = _mm256_srli_epi64(mo, 30);  // Q30 in [1, 4): below 2^32
-  const i32x8 seed_index = reinterpret_cast<i32x8>(_mm256_blend_epi32(_mm256_srli_epi64(me, 54), _mm256_slli_epi64(_mm256_srli_epi64(mo, 54), 32), 0xaa)) - 64;
+  const i32x8 seed_index = join(_mm256_srli_epi64(me, 54), _mm256_srli_epi64(mo, 54)) - 64;
   const auto y32 = reinterpret_cast<__m256i>(gather(scanshade::detail::rsqrt_seeds.v, seed_index));
   __m256i ye = y32, yo = _mm256_srli_epi64(y32, 32);  // (the products read the low 32 bits of each 64-bit lane)
   const __m256i h29 = _mm256_set1_epi64x(std::int64_t{1} << 29), h30 = _mm256_set1_epi64x(std::int64_t{1} << 30);
@@ -171,7 +178,7 @@ template <features F>
   // the result's shift s = k: 2 y where k = -1 (below 2^31: l2 >= 2^59)
   ye = _mm256_blendv_epi8(ye, _mm256_slli_epi64(ye, 1), low_e);
   yo = _mm256_blendv_epi8(yo, _mm256_slli_epi64(yo, 1), low_o);
-  const auto inv = reinterpret_cast<i32x8>(_mm256_blend_epi32(ye, _mm256_slli_epi64(yo, 32), 0xaa));
+  const i32x8 inv = join(ye, yo);
   i32x8 ux = mul_round<30>(inv, mx), uy = mul_round<30>(inv, my), uz = mul_round<30>(inv, mz);
   if (sign < 0) {
     ux = -ux;
@@ -207,7 +214,7 @@ template <features F>
             return _mm256_sub_epi64(_mm256_srli_epi64(_mm256_add_epi64(q, _mm256_set1_epi64x(std::int64_t{1} << 62)), 30),
                                     _mm256_set1_epi64x(std::int64_t{1} << 32));
           };
-          s = reinterpret_cast<i32x8>(_mm256_blend_epi32(q_of(e), _mm256_slli_epi64(q_of(o), 32), 0xaa));
+          s = join(q_of(e), q_of(o));
         }
         // specular_factor_q30: 0 at or below s_min, 1 at or above 1 or past the table
         const specular_table& tb = *d.table;
@@ -218,10 +225,9 @@ template <features F>
         const __m256i ue = _mm256_srli_epi64(_mm256_mul_epu32(ds, sc), 30);
         const __m256i uo = _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(ds, 32), sc), 30);
         // the index u >> 16 (below 2^32: unsigned) and the fraction u & 0xffff
-        const auto index = reinterpret_cast<i32x8>(_mm256_blend_epi32(_mm256_srli_epi64(ue, 16), _mm256_slli_epi64(uo, 16), 0xaa));
-        const auto frac = reinterpret_cast<i32x8>(_mm256_blend_epi32(ue, _mm256_slli_epi64(uo, 32), 0xaa)) & 0xffff;
-        typedef std::uint32_t u32x8v __attribute__((vector_size(32)));
-        const i32x8 past = (s >= q30_one) | (reinterpret_cast<u32x8v>(index) >= tb.entries);
+        const i32x8 index = join(_mm256_srli_epi64(ue, 16), _mm256_srli_epi64(uo, 16));
+        const i32x8 frac = join(ue, uo) & 0xffff;
+        const i32x8 past = (s >= q30_one) | (reinterpret_cast<u32x8>(index) >= tb.entries);
         const i32x8 at = (zero | past) != 0 ? i32x8{} : index;  // a valid entry in every lane
         const i32x8 g0 = gather(tb.g, at), g1 = gather(tb.g + 1, at);
         const i32x8 v = g0 + mul_round<16>(g1 - g0, frac);
@@ -265,8 +271,8 @@ template <features F>
   u16x8 pass = inside;
   if constexpr (F.depth_test) {
     // depth_pass: nearer wins, ties keep what was drawn (the span's depth is inside 0..65535: no clamp)
-    typedef std::uint32_t u32x8v __attribute__((vector_size(32)));  // (unsigned: a lane past the span may wrap)
-    const u16x8 zn = __builtin_convertvector((static_cast<std::uint32_t>(z32) + reinterpret_cast<u32x8v>(st.dz)) >> depth_span_bits, u16x8);
+    // (unsigned: a lane past the span may wrap)
+    const u16x8 zn = __builtin_convertvector((static_cast<std::uint32_t>(z32) + reinterpret_cast<u32x8>(st.dz)) >> depth_span_bits, u16x8);
     const u16x8 old_z = load(zrow + x);
     pass = pass & reinterpret_cast<u16x8>(zn < old_z);
     store(zrow + x, pass ? zn : old_z);
