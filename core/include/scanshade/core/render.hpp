@@ -297,11 +297,34 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const bool two_sided = F.two_sided && ob.two_sided;
   const bool uniform = !F.non_uniform_scale || pose.uniform;
   const bool fast_gouraud = mode == shading::gouraud && !mirrored;
+  // Under directional lights and a viewer at infinity, what a vertex's light
+  // does not take from its normal, once for the object (prepare_directional:
+  // illuminate_directional gives illuminate's integers, with fewer products);
+  // elsewhere illuminate.
+  constexpr bool directional_vertices = F.gouraud && directional_only<F>;
+  [[maybe_unused]] std::conditional_t<directional_vertices, directional_terms, absent_member<3>> terms;
+  [[maybe_unused]] bool prepared = false;
+  if constexpr (directional_vertices) {
+    if (mode == shading::gouraud) prepared = prepare_directional<F>(terms, sc.lights, sc.light_count, mat);
+  }
+  auto light_at = [&](const vec3_q30& n, const std::int64_t p[3]) -> rgb_q16 {
+    if constexpr (directional_vertices) {
+      if (prepared) return illuminate_directional<F>(terms, n);
+    }
+    return illuminate<F>(sc, sc.lights, sc.light_count, mat, n, p);
+  };
+  // A compact vertex is lit where a face that is drawn first names it (the
+  // vertices only culled faces name, half of a closed mesh's, never are)
+  // when its light reads no position (directional_only: its normal is taken
+  // from the mesh again then); otherwise as it is transformed, while its eye
+  // position lives. Until then its intensity is unlit (no light sum is: they
+  // start from an ambient term, 0 or more, and add terms of 0 or more).
+  constexpr bool lit_when_drawn = compact && directional_vertices;
+  constexpr std::int32_t unlit = INT32_MIN;
   for (std::uint32_t i = 0; i < nv; ++i) {
     vertex& tv = tvs[i];
     if constexpr (compact) {
-      // the eye position and normal live only here: a Gouraud vertex inside
-      // every clip plane is lit now (a face may name it as a corner)
+      // the eye position and normal live only here
       std::int64_t p[3];
       transform_position(pose, me.vertices[i].position, p);
       const std::uint8_t outside = outside_mask(clip_distance(sc.cam, p));
@@ -315,10 +338,14 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       if constexpr (F.depth_test) tv.z = z;
       if constexpr (F.gouraud) {
         if (mode == shading::gouraud) {
-          vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
-          if (!uniform) n = renormalise(n);
-          const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, n, p);
-          for (int j = 0; j < 3; ++j) tv.rgb[j] = l.c[j];
+          if constexpr (lit_when_drawn) {
+            tv.rgb[0] = unlit;
+          } else {  // (a vertex inside every clip plane: a face may name it as a corner)
+            vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
+            if (!uniform) n = renormalise(n);
+            const rgb_q16 l = light_at(n, p);
+            for (int j = 0; j < 3; ++j) tv.rgb[j] = l.c[j];
+          }
         }
       }
     } else {
@@ -337,13 +364,21 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   }
   em.vertex_count += nv;
   em.stats->polygons += me.face_count;
-  // a vertex's Gouraud intensities, once per frame (a compact vertex has them already)
-  auto light = [&](vertex& t) {
+  // vertex i's Gouraud intensities, once per frame (a compact vertex lit as
+  // it was transformed has them already)
+  auto light = [&](std::uint32_t i) {
+    vertex& t = tvs[i];
     if constexpr (!compact) {
       if (t.lit) return;
-      const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, t.n, t.p);
+      const rgb_q16 l = light_at(t.n, t.p);
       for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
       t.lit = 1;
+    } else if constexpr (lit_when_drawn) {
+      if (t.rgb[0] != unlit) return;
+      vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
+      if (!uniform) n = renormalise(n);
+      const rgb_q16 l = light_at(n, nullptr);  // (directional_only: no position read)
+      for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
     } else {
       (void)t;
     }
@@ -378,9 +413,9 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
           if (a2 == 0 || (a2 > 0 && !two_sided)) continue;
           if (a2 < 0) {
             if (!em.ref_room()) { ++em.stats->dropped; continue; }
-            light(v0);
-            light(v1);
-            light(v2);
+            light(idx[0]);
+            light(idx[1]);
+            light(idx[2]);
             em.commit_shared(3, tvs, idx, oi, fi, false);
             continue;
           }
@@ -421,7 +456,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
             screen_vertex& s = out[k];
             s.x = tv.x; s.y = tv.y; s.z = tv.z;
             s.source = idx[k];
-            const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+            const rgb_q16 l = light_at(negate(tv.n), tv.p);
             for (int j = 0; j < 3; ++j) s.rgb[j] = l.c[j];
           }
           own = true;
@@ -431,7 +466,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         if (!em.ref_room()) { ++em.stats->dropped; continue; }
         if constexpr (F.gouraud) {
           if (mode == shading::gouraud)
-            for (std::uint32_t k = 0; k < cn; ++k) light(tvs[idx[k]]);
+            for (std::uint32_t k = 0; k < cn; ++k) light(idx[k]);
         }
       }
     } else if constexpr (!F.clipping) {
@@ -458,10 +493,10 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
         if constexpr (F.gouraud) {
           if (mode == shading::gouraud) {
             if (back) {
-              const rgb_q16 l = illuminate<F>(sc, sc.lights, sc.light_count, mat, negate(tv.n), tv.p);
+              const rgb_q16 l = light_at(negate(tv.n), tv.p);
               for (int j = 0; j < 3; ++j) c.rgb[j] = l.c[j];
             } else {
-              light(tv);
+              light(idx[k]);
               for (int j = 0; j < 3; ++j) c.rgb[j] = tv.rgb[j];
             }
           }
