@@ -513,23 +513,36 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     // of pixel 0 starts gx (0 - q) further (rare). The left edge changes at
     // b only when the long edge is on the right; the values are taken there
     // again. z is attribute 0 (absent without the depth test), r, g, b 1..3.
+    // Each walked value carries the span's rounding and offset, as the lanes'
+    // bias does: the span value is its bits down..down + 31, ((v + 2^(down-1))
+    // >> down) + half modulo 2^32 (down <= 32: the 64-bit sum's carries past
+    // bit 63 reach no bit of them).
+    static_assert(cdown <= 32 && zdown <= 32);
     struct plane_walk {
-      std::uint64_t at, step[2];  // the value at the crossing; its step a row, without and with the carry
+      std::uint64_t at, step[2];  // the value at the crossing (biased); its step a row, without and with the carry
     };
     plane_walk wz, wr, wg, wb;  // (wz set and read only with the depth test)
+    constexpr std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
+    constexpr std::uint64_t cbias = (std::uint64_t{1} << (cdown - 1)) + (std::uint64_t{chalf} << cdown);
     edge_cover& le = ts.long_left ? lng : sht;
     edge_cover& re = ts.long_left ? sht : lng;
     auto left_at = [&](std::int32_t row) {  // once a band, and at b
       const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
-      auto walk_of = [&](const plane& p, plane_walk& w) {
-        w.at = u(p.c) + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q));
+      auto walk_of = [&](const plane& p, plane_walk& w, std::uint64_t bias) {
+        w.at = u(p.c) + bias + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q));
         w.step[0] = u(p.gy) + u(mul_i64_i32(p.gx, sq));
         w.step[1] = w.step[0] + u(p.gx);
       };
-      if constexpr (F.depth_test) walk_of(pz, wz);
-      walk_of(pr_, wr);
-      walk_of(pg, wg);
-      walk_of(pb, wb);
+      if constexpr (F.depth_test) walk_of(pz, wz, zbias);
+      walk_of(pr_, wr, cbias);
+      walk_of(pg, wg, cbias);
+      walk_of(pb, wb, cbias);
+    };
+    // a walked value in the span format (its bits from `down`), gx (0 - q) further where the crossing is left of pixel 0
+    auto span_value = [&]<int down>(const plane& p, const plane_walk& w, edge_word lq) SCANSHADE_HOT_LAMBDA {
+      std::uint64_t v = w.at;
+      if (lq < 0) v += u(mul_i64_i32(p.gx, static_cast<std::int32_t>(-lq)));
+      return static_cast<std::uint32_t>(v >> down);
     };
     // (rows in 32 bits: below max_image_px)
     const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
@@ -549,20 +562,12 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       if (x0 <= x1) {
         const auto n = static_cast<std::uint32_t>(x1 - x0 + 1);
         cov += n;
-        std::uint64_t vr = wr.at, vg = wg.at, vb = wb.at;
-        if (lq < 0) {
-          const auto back = static_cast<std::int32_t>(-lq);
-          vr += u(mul_i64_i32(pr_.gx, back));
-          vg += u(mul_i64_i32(pg.gx, back));
-          vb += u(mul_i64_i32(pb.gx, back));
-        }
         // each plane's value in the span format, cdown fewer bits, rounded, plus
         // the span loop's rounding offset (detail::span_value: its low 32 bits
         // are the same for the unsigned shift)
-        constexpr std::uint64_t cbias = std::uint64_t{1} << (cdown - 1);
-        auto r = static_cast<std::uint32_t>((vr + cbias) >> cdown) + chalf;
-        auto g = static_cast<std::uint32_t>((vg + cbias) >> cdown) + chalf;
-        auto bl = static_cast<std::uint32_t>((vb + cbias) >> cdown) + chalf;
+        auto r = span_value.template operator()<cdown>(pr_, wr, lq);
+        auto g = span_value.template operator()<cdown>(pg, wg, lq);
+        auto bl = span_value.template operator()<cdown>(pb, wb, lq);
         std::uint16_t* cp = color + x0;
         if constexpr (!F.depth_test) {
           // every pixel is written: no count and no depth in the loop, the
@@ -572,9 +577,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
           written += n;
         } else {
-          std::uint64_t v0 = wz.at;
-          if (lq < 0) v0 += u(mul_i64_i32(pz.gx, static_cast<std::int32_t>(-lq)));
-          auto zu = static_cast<std::uint32_t>((v0 + (std::uint64_t{1} << (zdown - 1))) >> zdown) + zhalf;
+          auto zu = span_value.template operator()<zdown>(pz, wz, lq);
           std::uint16_t* dp = depth + x0;
           std::uint32_t m = 0;
           for (std::uint32_t k = n; k > 0; --k, ++cp, ++dp) {
