@@ -146,9 +146,10 @@ constexpr rgb_q16 illuminate(const scene& sc, const light* lights, std::uint32_t
           }
           s = dot_q30(n, h);
         } else {
-          // R.V = 2 (N.L)(N.V) - L.V
-          const std::int64_t nv = dot_q30(n, view);
-          const std::int64_t lv = dot_q30(l, view);
+          // R.V = 2 (N.L)(N.V) - L.V; with the viewer at infinity (V = (0, 0, 1))
+          // N.V = n.z and L.V = l.z, the dot products' integers
+          const std::int64_t nv = infinite_viewer ? n.z : dot_q30(n, view);
+          const std::int64_t lv = infinite_viewer ? l.z : dot_q30(l, view);
           // nl and nv are int32 values (dot_q30): a 32 x 32 product (wide.hpp)
           s = static_cast<std::int32_t>(
               clamp_i64(shift_right_round(2 * mul_i32_wide_call(nl, static_cast<std::int32_t>(nv)), 30) - lv, -q30_one, q30_one));

@@ -297,20 +297,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   const bool two_sided = F.two_sided && ob.two_sided;
   const bool uniform = !F.non_uniform_scale || pose.uniform;
   const bool fast_gouraud = mode == shading::gouraud && !mirrored;
-  // Under directional lights and a viewer at infinity, what a vertex's light
-  // does not take from its normal, once for the object (prepare_directional:
-  // illuminate_directional gives illuminate's integers, with fewer products);
-  // elsewhere illuminate.
-  constexpr bool directional_vertices = F.gouraud && directional_only<F>;
-  [[maybe_unused]] std::conditional_t<directional_vertices, directional_terms, absent_member<3>> terms;
-  [[maybe_unused]] bool prepared = false;
-  if constexpr (directional_vertices) {
-    if (mode == shading::gouraud) prepared = prepare_directional<F>(terms, sc.lights, sc.light_count, mat);
-  }
   auto light_at = [&](const vec3_q30& n, const std::int64_t p[3]) -> rgb_q16 {
-    if constexpr (directional_vertices) {
-      if (prepared) return illuminate_directional<F>(terms, n);
-    }
     return illuminate<F>(sc, sc.lights, sc.light_count, mat, n, p);
   };
   // A compact vertex is lit where a face that is drawn first names it (the
@@ -319,7 +306,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   // from the mesh again then); otherwise as it is transformed, while its eye
   // position lives. Until then its intensity is unlit (no light sum is: they
   // start from an ambient term, 0 or more, and add terms of 0 or more).
-  constexpr bool lit_when_drawn = compact && directional_vertices;
+  constexpr bool lit_when_drawn = compact && F.gouraud && directional_only<F>;
   constexpr std::int32_t unlit = INT32_MIN;
   for (std::uint32_t i = 0; i < nv; ++i) {
     vertex& tv = tvs[i];
