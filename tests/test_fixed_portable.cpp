@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <utility>
 
 #include "wide_reference.hpp"
 
@@ -238,6 +239,14 @@ void expect_half_up_by(std::uint64_t seed) {
     ASSERT_EQ(w::mul_shift_half_up<S>(a, b), test_ref::mul_shift_half_up_exact(a, b, S)) << a << " * " << b;
     ASSERT_EQ(w::mul_shift_half_up<S>(a + 1, b), test_ref::mul_shift_half_up_exact(a + 1, b, S)) << a + 1 << " * " << b;
     ASSERT_EQ(w::mul_shift_half_up<S>(a - 1, b), test_ref::mul_shift_half_up_exact(a - 1, b, S)) << a - 1 << " * " << b;
+    for (const std::int64_t x : {a - 1, a, a + 1})  // (NarrowA: either operand first)
+      for (const auto& [p, q] : {std::pair{x, b}, std::pair{b, x}})
+        ASSERT_EQ((w::mul_shift_half_up<S, true>(p, q)), test_ref::mul_shift_half_up_exact(p, q, S)) << p << " * " << q;
+    // ties whose first operand is below 2^32 (NarrowA's words; above 2^64, a product with no low word)
+    constexpr int jn = S - 1 < 29 ? S - 1 : 29;
+    const std::int64_t an = m * (std::int64_t{1} << jn), bn = std::int64_t{1} << (S - 1 - jn);
+    for (const std::int64_t x : {an - 1, an, an + 1})
+      ASSERT_EQ((w::mul_shift_half_up<S, true>(x, bn)), test_ref::mul_shift_half_up_exact(x, bn, S)) << x << " * " << bn;
   }
   int tried = 0;
   for (int i = 0; i < 200000; ++i) {
@@ -249,6 +258,8 @@ void expect_half_up_by(std::uint64_t seed) {
     ++tried;
     ASSERT_EQ(w::mul_shift_half_up<S>(a, b), test_ref::mul_shift_half_up_exact(a, b, S)) << a << " * " << b << " >> " << S;
     ASSERT_EQ(w::mul_shift_half_up<S>(a, b), w::mul_shift_half_up(a, b, S));
+    ASSERT_EQ((w::mul_shift_half_up<S, true>(a, b)), test_ref::mul_shift_half_up_exact(a, b, S)) << a << " * " << b << " >> " << S;
+    ASSERT_EQ((w::mul_shift_half_up<S, true>(b, a)), test_ref::mul_shift_half_up_exact(a, b, S)) << b << " * " << a << " >> " << S;
   }
   EXPECT_GT(tried, 50000);
 }

@@ -349,8 +349,9 @@ SCANSHADE_HOT constexpr bool plane_of(const triangle_frame& f, std::int64_t va, 
   const std::int64_t nx = times_sign(mul_i64_i32(d1, dy2) - mul_i64_i32(d2, dy1), f.sign),
                      ny = times_sign(mul_i64_i32(d2, dx1) - mul_i64_i32(d1, dx2), f.sign);  // < 2^plane_numerator_bits
   if (!(gradient_fits(nx, f.cabs) && gradient_fits(ny, f.cabs))) return false;
-  gx = mul_shift_half_up<to_px>(nx, f.inv);
-  gy = mul_shift_half_up<to_px>(ny, f.inv);
+  // (nx, ny below 2^32 for most triangles of a small panel: NarrowA)
+  gx = mul_shift_half_up<to_px, true>(nx, f.inv);
+  gy = mul_shift_half_up<to_px, true>(ny, f.inv);
   // pixel (px, py) samples (16 px + 8, 16 py + 8)
   // (the coordinates fit 32 bits: 64 x 32 products, mul_i64_i32)
   c = (va << edge_extra_bits) -

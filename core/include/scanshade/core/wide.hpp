@@ -467,9 +467,50 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_shift_half_up(std::int64_t a, s
 // mul_shift_half_up by a constant shift (every caller's): where wide_mul16,
 // one function a shift, whose 64-bit shifts by the constant are inline
 // (by a variable count each is an __aeabi_llsl / llsr call); the same integer.
-template <int S>
+//
+// NarrowA, for a caller whose a is mostly below 2^32 in magnitude (a small
+// triangle's gradient numerator), where there are no 128-bit integers: the
+// product of such an a with b, below 2^95, in a 64-bit word lo and a 32-bit
+// word hi from two 32 x 32 -> 64 pieces, the half added (less one for a
+// negative product, as above) and shifted by the constant in those words:
+// the same integer, without mul_u64's four pieces and 128-bit value (on a
+// Cortex-M0+ about a third of the instructions; in one function of words
+// shifted by a variable count, more branches took most of that back).
+template <int S, bool NarrowA = false>
 SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_half_up(std::int64_t a, std::int64_t b) {
   static_assert(S >= 1 && S < 127);
+#if !defined(__SIZEOF_INT128__)
+  if constexpr (NarrowA && S < 96) {
+    const std::uint64_t ma = detail::magnitude(a);
+    if ((ma >> 32) == 0) {
+      const bool neg = (a < 0) != (b < 0);
+      const auto x = static_cast<std::uint32_t>(ma);
+      const std::uint64_t y = detail::magnitude(b);
+      const std::uint64_t p0 = mul_u32_wide(x, static_cast<std::uint32_t>(y));
+      const std::uint64_t p1 = mul_u32_wide(x, static_cast<std::uint32_t>(y >> 32));
+      const std::uint64_t t = (p0 >> 32) + (p1 & 0xffffffffu);  // below 2^33
+      std::uint64_t lo = (t << 32) | (p0 & 0xffffffffu);
+      auto hi = static_cast<std::uint32_t>((p1 >> 32) + (t >> 32));  // the product's bits 64..95
+      const bool minus = neg && (lo | hi) != 0;
+      if constexpr (S - 1 < 64) {
+        const std::uint64_t h = (std::uint64_t{1} << (S - 1)) - (minus ? 1u : 0u);
+        const std::uint64_t sum = lo + h;
+        hi += sum < lo ? 1u : 0u;
+        lo = sum;
+      } else {
+        hi += std::uint32_t{1} << (S - 1 - 64);  // (S < 96: a bit of hi)
+        if (minus) {
+          if (lo == 0) --hi;
+          --lo;
+        }
+      }
+      std::uint64_t m = 0;
+      if constexpr (S < 64) m = (std::uint64_t{hi} << (64 - S)) | (lo >> S);
+      else m = hi >> (S - 64);
+      return minus ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
+    }
+  }
+#endif
   return mul_shift_half_up(a, b, S);
 }
 
