@@ -17,7 +17,7 @@ namespace scanshade::core {
 enum class scene_problem : std::uint8_t {
   none,
   image_size,            // an output side outside 1..max_image_px
-  camera_magnification,  // scale_q8 above 2^26 (pixels per eye unit, Q8)
+  camera_magnification,  // scale_q8 above 2^26 or below 0 (pixels per eye unit, Q8)
   camera_far,            // far plane beyond max_world_extent
   light_distance,        // a light's position more than max_world_extent from the eye (index: light)
   light_intensity,       // a light intensity channel above 64 (index: light, channel: which)
@@ -81,7 +81,8 @@ constexpr scene_check validate(const scene& sc) {
   const camera& cam = sc.cam;
   if (sc.out.width < 1 || sc.out.width > max_image_px || sc.out.height < 1 || sc.out.height > max_image_px)
     return {scene_problem::image_size, 0, 0};
-  if (cam.scale_q8 > max_magnification_q8) return {scene_problem::camera_magnification, 0, 0};
+  static_assert(max_magnification_q8 <= INT32_MAX, "vertex.hpp's scaled_q32 takes the scale as an int32");
+  if (cam.scale_q8 > max_magnification_q8 || cam.scale_q8 < 0) return {scene_problem::camera_magnification, 0, 0};
   if (cam.far_q24 > max_extent_q24) return {scene_problem::camera_far, 0, 0};
   constexpr auto extent_q16 = static_cast<std::uint64_t>(max_extent_q24) >> 8;
   auto light_check = [&](const light& l, std::uint32_t i) -> scene_check {

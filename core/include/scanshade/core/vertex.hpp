@@ -115,15 +115,22 @@ struct clip_distances {
   std::int64_t d[clip_planes];
 };
 
+// An eye-space coordinate (Q24) times the camera's scale (Q8, at most
+// max_magnification_q8 in a scene that passes validate: int32), Q32 px: a
+// 64 x 32 product (mul_i64_i32: on a Cortex-M0+ not the 64 x 64 helper).
+constexpr std::int64_t scaled_q32(const camera& cam, std::int64_t v) {
+  return mul_i64_i32(v, static_cast<std::int32_t>(cam.scale_q8));
+}
+
 constexpr clip_distances clip_distance(const camera& cam, const std::int64_t p[3]) {
   clip_distances c{};
   const std::int64_t w = -p[2];  // Q24, distance in front of the eye
   c.d[0] = (w - cam.near_q24) << 8;
   c.d[1] = (cam.far_q24 - w) << 8;
-  const std::int64_t sx = cam.scale_q8 * p[0];  // Q32 px (times w for perspective)
-  const std::int64_t sy = cam.scale_q8 * p[1];
-  const std::int64_t g = cam.perspective ? (std::int64_t{guard_band_px} * w) << 8
-                                         : std::int64_t{guard_band_px} << 32;
+  const std::int64_t sx = scaled_q32(cam, p[0]);  // Q32 px (times w for perspective)
+  const std::int64_t sy = scaled_q32(cam, p[1]);
+  static_assert(guard_band_px == 1 << 14);  // (a shift, not a product: on a Cortex-M0+ at -Os a call)
+  const std::int64_t g = cam.perspective ? w << (14 + 8) : std::int64_t{guard_band_px} << 32;
   c.d[2] = g - sx;
   c.d[3] = g + sx;
   c.d[4] = g - sy;
@@ -152,12 +159,12 @@ constexpr void project_snap(const camera& cam, const std::int64_t p[3], std::int
     // the quotients (below 2^19 and 2^33) are off by less than 2^-10 before
     // rounding
     const std::int64_t inv = reciprocal_62(w);
-    dx = mul_shift_half_up<62 + subpixel_bits>(p[0] * cam.scale_q8, inv);  // = 16 * scale * x / w
-    dy = mul_shift_half_up<62 + subpixel_bits>(p[1] * cam.scale_q8, inv);
+    dx = mul_shift_half_up<62 + subpixel_bits>(scaled_q32(cam, p[0]), inv);  // = 16 * scale * x / w
+    dy = mul_shift_half_up<62 + subpixel_bits>(scaled_q32(cam, p[1]), inv);
     if constexpr (Depth) zz = cam.depth_k1 - mul_shift_half_up<62>(cam.depth_k2, inv);
   } else {
-    dx = shift_right_round(p[0] * cam.scale_q8, position_bits + 8 - subpixel_bits);
-    dy = shift_right_round(p[1] * cam.scale_q8, position_bits + 8 - subpixel_bits);
+    dx = shift_right_round(scaled_q32(cam, p[0]), position_bits + 8 - subpixel_bits);
+    dy = shift_right_round(scaled_q32(cam, p[1]), position_bits + 8 - subpixel_bits);
     if constexpr (Depth) zz = mul_shift_round(w - cam.near_q24, cam.depth_ortho_q40, 40);
   }
   x = static_cast<std::int32_t>(cam.centre_x + dx);
