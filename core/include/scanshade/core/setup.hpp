@@ -320,7 +320,7 @@ SCANSHADE_HOT constexpr bool frame_of(const screen_vertex& a, const screen_verte
   // coordinate of the guard band, edge_cover, and cross fits 64 bits)
   if (planes && !(small(a.x) && small(a.y) && small(b.x) && small(b.y) && small(c.x) && small(c.y))) return false;
   f = {std::int64_t{b.x} - a.x, std::int64_t{b.y} - a.y, std::int64_t{c.x} - a.x, std::int64_t{c.y} - a.y, 0, 0, 1, 0, a.x, a.y};
-  f.cross = f.dx1 * f.dy2 - f.dx2 * f.dy1;
+  f.cross = cross3(a, b, c);  // dx1 dy2 - dx2 dy1 (32 x 32 products: on a Cortex-M0+ not the 64 x 64 helper)
   if (f.cross == 0) return true;
   f.sign = f.cross < 0 ? -1 : 1;
   f.cabs = f.cross < 0 ? -f.cross : f.cross;
