@@ -528,6 +528,10 @@ TEST(Validate, EachBoundNamesItsProblem) {
     EXPECT_TRUE(core::validate(s).ok());
     s.cam.scale_q8 += 1;
     EXPECT_EQ(core::validate(s).problem, core::scene_problem::camera_magnification);
+    s.cam.scale_q8 = 0;  // (the vertex stage takes the scale as an int32: 0 .. max_magnification_q8)
+    EXPECT_TRUE(core::validate(s).ok());
+    s.cam.scale_q8 = -1;
+    EXPECT_EQ(core::validate(s).problem, core::scene_problem::camera_magnification);
   }
   {
     core::scene s = base;
