@@ -113,8 +113,10 @@ SCANSHADE_KERNEL std::uint64_t flat_span(const band_target& t, const polygon_rec
 // spilled at every pixel).
 template <features F>
 [[gnu::noinline]] inline void gouraud_run_565(std::uint16_t* cp, std::uint16_t* const end, std::uint32_t r, std::uint32_t g,
-                                          std::uint32_t b, const std::uint32_t dr, const std::uint32_t dg, const std::uint32_t db) {
+                                          std::uint32_t b, const std::int32_t* d) {
   constexpr int sb = F.span_bits;
+  // (the steps by one pointer: two arguments on the stack a span, not four)
+  const auto dr = static_cast<std::uint32_t>(d[0]), dg = static_cast<std::uint32_t>(d[1]), db = static_cast<std::uint32_t>(d[2]);
   // the three tables are one array (r, then g, then b): with g and b moved up
   // by their table's start, each channel's value is its index (the lean
   // kernels' values are inside 0..255 at every pixel of a span)
@@ -530,7 +532,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
       auto walk_of = [&](const plane& p, plane_walk& w, std::uint64_t bias) {
         w.at = u(p.c) + bias + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q));
-        w.step[0] = u(p.gy) + u(mul_i64_i32(p.gx, sq));
+        // (most edges of a small triangle move 0 or 1 pixel a row: no product)
+        w.step[0] = u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)));
         w.step[1] = w.step[0] + u(p.gx);
       };
       if constexpr (F.depth_test) walk_of(pz, wz, zbias);
@@ -574,7 +577,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           // end pointer its only test (fewer live values: on a Cortex-M0+,
           // fewer of them spilled at every pixel)
           (void)udz;
-          detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, udr, udg, udb);
+          detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, ts.steps.dc);
           written += n;
         } else {
           auto zu = span_value.template operator()<zdown>(pz, wz, lq);
