@@ -273,6 +273,55 @@ TEST(WidePieces, MulShiftHalfUpByAConstantIsTheExactRounding) {
   expect_half_up_by<65>(7);
 }
 
+// mul_shift_round at a constant shift (a span's start: 30, NarrowB), against
+// the exact rounding (ties away from zero, saturated), both signs, ties,
+// zero and saturation; NarrowB's words where b is below 2^32.
+template <int S>
+void expect_round_by(std::uint64_t seed) {
+  std::uint64_t state = seed;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  };
+  auto check = [](std::int64_t a, std::int64_t b) {
+    ASSERT_EQ((w::mul_shift_round<S, true>(a, b)), test_ref::mul_shift_exact(a, b, S)) << a << " * " << b << " >> " << S;
+    ASSERT_EQ((w::mul_shift_round<S>(a, b)), test_ref::mul_shift_exact(a, b, S)) << a << " * " << b << " >> " << S;
+  };
+  // exact ties, (m / 2) 2^S for odd m, with b = 2^jb below 2^32
+  constexpr int jb = S - 1 < 31 ? S - 1 : 31;
+  for (const std::int64_t m : {0, 1, -1, 3, -3, 5, -5}) {
+    const std::int64_t a = m * (std::int64_t{1} << (S - 1 - jb)), b = std::int64_t{1} << jb;
+    for (const std::int64_t x : {a - 1, a, a + 1})
+      for (const std::int64_t y : {b, -b, b - 1, b + 1}) check(x, y);
+  }
+  if constexpr (S <= 17) {  // floor(P / 2^(S-1)) = 2^64 - 1 (= 65535 x 281479271743489): the + 1 carries out of 64 bits
+    check(281479271743489, std::int64_t{65535} << (S - 1));
+    check(-281479271743489, std::int64_t{65535} << (S - 1));
+  }
+  check(INT64_MAX, 0xffffffff);  // saturated, both signs
+  check(INT64_MIN + 1, 0xffffffff);
+  check(INT64_MIN + 1, -0xffffffff);
+  int narrow = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t r = next();
+    const auto a = static_cast<std::int64_t>(next()) >> (r & 63);
+    const auto b = static_cast<std::int64_t>(next()) >> ((r >> 6) & 63);
+    if (a == INT64_MIN || b == INT64_MIN) continue;
+    narrow += (b < (std::int64_t{1} << 32) && b > -(std::int64_t{1} << 32)) ? 1 : 0;
+    check(a, b);
+  }
+  EXPECT_GT(narrow, 50000);
+}
+TEST(WidePieces, MulShiftRoundByAConstantIsTheExactRounding) {
+  expect_round_by<30>(11);
+  expect_round_by<2>(12);
+  expect_round_by<31>(13);
+  expect_round_by<32>(14);
+  expect_round_by<33>(15);
+  expect_round_by<63>(16);
+  expect_round_by<64>(17);
+}
+
 // div_u64_by / mod_u64_by (div_u64_u32 for a divisor below 2^32,
 // div_u64_wide above: no library division where a 64-bit one is a call)
 // against the host's 64-bit division: divisors and numerators at every

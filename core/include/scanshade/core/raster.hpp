@@ -757,7 +757,10 @@ inline void span_between(const EW& l, const EW& r, std::int64_t x0, std::int64_t
     for (int k = First; k < K; ++k) {
       const std::int64_t delta = r.a[k] - l.a[k];
       grad[k] = mul_shift_round(delta, inv, 61 + e - 32);
-      first[k] = l.a[k] + mul_shift_round(delta, frac, 30);
+      // (a set with polygons: frac, Q30, below 2^32, NarrowB's two pieces; a
+      // set of triangles, whose walk is rare, keeps the one general copy)
+      if constexpr (Reciprocal) first[k] = l.a[k] + mul_shift_round<30, true>(delta, frac);
+      else first[k] = l.a[k] + mul_shift_round(delta, frac, 30);
     }
   } else {
     for (int k = First; k < K; ++k) { grad[k] = 0; first[k] = l.a[k]; }

@@ -464,6 +464,43 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_shift_half_up(std::int64_t a, s
 }
 #endif
 
+// mul_shift_round at a constant shift S (2..64). NarrowB, for a caller whose
+// b is mostly below 2^32 in magnitude (a span's fraction, Q30), where there
+// are no 128-bit integers: the product of such a b with a, below 2^95, in a
+// 64-bit word lo and a 32-bit word hi from two 32 x 32 -> 64 pieces, shifted
+// by the constant in those words, rounded and saturated as mul_shift_round:
+// the same integer, without mul_u64's four pieces and four words.
+template <int S, bool NarrowB = false>
+SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_round(std::int64_t a, std::int64_t b) {
+  static_assert(S >= 2 && S <= 64);
+#if !defined(__SIZEOF_INT128__)
+  if constexpr (NarrowB) {
+    const std::uint64_t mb = detail::magnitude(b);
+    if ((mb >> 32) == 0) {
+      const bool neg = (a < 0) != (b < 0);
+      const auto x = static_cast<std::uint32_t>(mb);
+      const std::uint64_t y = detail::magnitude(a);
+      const std::uint64_t p0 = mul_u32_wide(x, static_cast<std::uint32_t>(y));
+      const std::uint64_t p1 = mul_u32_wide(x, static_cast<std::uint32_t>(y >> 32));
+      const std::uint64_t t = (p0 >> 32) + (p1 & 0xffffffffu);  // below 2^33
+      const std::uint64_t lo = (t << 32) | (p0 & 0xffffffffu);
+      const auto hi = static_cast<std::uint32_t>((p1 >> 32) + (t >> 32));  // the product's bits 64..95
+      // q = floor(P / 2^(S-1)) in qhi:qlo, then (q + 1) >> 1, saturated beyond int64
+      constexpr int u = S - 1;  // 1..63
+      std::uint64_t qlo = (std::uint64_t{hi} << (64 - u)) | (lo >> u);
+      std::uint32_t qhi = 0;
+      if constexpr (u < 32) qhi = hi >> u;
+      qlo += 1u;
+      if (qlo == 0) ++qhi;
+      const std::uint64_t m = (qlo >> 1) | (std::uint64_t{qhi & 1u} << 63);
+      if ((qhi >> 1) != 0 || (m >> 63) != 0) return neg ? -INT64_MAX : INT64_MAX;
+      return neg ? -static_cast<std::int64_t>(m) : static_cast<std::int64_t>(m);
+    }
+  }
+#endif
+  return mul_shift_round(a, b, S);
+}
+
 // mul_shift_half_up by a constant shift (every caller's): where wide_mul16,
 // one function a shift, whose 64-bit shifts by the constant are inline
 // (by a variable count each is an __aeabi_llsl / llsr call); the same integer.
