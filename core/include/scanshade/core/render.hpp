@@ -300,6 +300,11 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
   auto light_at = [&](const vec3_q30& n, const std::int64_t p[3]) -> rgb_q16 {
     return illuminate<F>(sc, sc.lights, sc.light_count, mat, n, p);
   };
+  // mesh vertex i's unit normal in eye space
+  auto eye_normal = [&](std::uint32_t i) {
+    const vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
+    return uniform ? n : renormalise(n);
+  };
   // A compact vertex is lit where a face that is drawn first names it (the
   // vertices only culled faces name, half of a closed mesh's, never are)
   // when its light reads no position (directional_only: its normal is taken
@@ -328,9 +333,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
           if constexpr (lit_when_drawn) {
             tv.rgb[0] = unlit;
           } else {  // (a vertex inside every clip plane: a face may name it as a corner)
-            vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
-            if (!uniform) n = renormalise(n);
-            const rgb_q16 l = light_at(n, p);
+            const rgb_q16 l = light_at(eye_normal(i), p);
             for (int j = 0; j < 3; ++j) tv.rgb[j] = l.c[j];
           }
         }
@@ -339,8 +342,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       transform_position(pose, me.vertices[i].position, tv.p);
       if constexpr (F.gouraud || F.phong) {
         if (mode != shading::flat) {
-          tv.n = mat_apply(pose.normal, me.vertices[i].normal);
-          if (!uniform) tv.n = renormalise(tv.n);
+          tv.n = eye_normal(i);
         }
       }
       tv.outside = outside_mask(clip_distance(sc.cam, tv.p));
@@ -362,9 +364,7 @@ inline void emit_object(const scene& sc, std::uint32_t oi, std::uint64_t frame, 
       t.lit = 1;
     } else if constexpr (lit_when_drawn) {
       if (t.rgb[0] != unlit) return;
-      vec3_q30 n = mat_apply(pose.normal, me.vertices[i].normal);
-      if (!uniform) n = renormalise(n);
-      const rgb_q16 l = light_at(n, nullptr);  // (directional_only: no position read)
+      const rgb_q16 l = light_at(eye_normal(i), nullptr);  // (directional_only: no position read)
       for (int j = 0; j < 3; ++j) t.rgb[j] = l.c[j];
     } else {
       (void)t;

@@ -464,6 +464,23 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul_shift_half_up(std::int64_t a, s
 }
 #endif
 
+#if !defined(__SIZEOF_INT128__)
+namespace detail {
+// x y for x < 2^32 and y < 2^64, below 2^96: bits 0..63 in lo, 64..95 in hi,
+// from two 32 x 32 -> 64 pieces (the narrow roads below)
+struct u96 {
+  std::uint64_t lo;
+  std::uint32_t hi;
+};
+SCANSHADE_WIDE_INLINE constexpr u96 mul_u32_u64(std::uint32_t x, std::uint64_t y) {
+  const std::uint64_t p0 = mul_u32_wide(x, static_cast<std::uint32_t>(y));
+  const std::uint64_t p1 = mul_u32_wide(x, static_cast<std::uint32_t>(y >> 32));
+  const std::uint64_t t = (p0 >> 32) + (p1 & 0xffffffffu);  // below 2^33
+  return {(t << 32) | (p0 & 0xffffffffu), static_cast<std::uint32_t>((p1 >> 32) + (t >> 32))};
+}
+}  // namespace detail
+#endif
+
 // mul_shift_round at a constant shift S (2..64). NarrowB, for a caller whose
 // b is mostly below 2^32 in magnitude (a span's fraction, Q30), where there
 // are no 128-bit integers: the product of such a b with a, below 2^95, in a
@@ -478,13 +495,7 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_round(std::int64_t a, std::
     const std::uint64_t mb = detail::magnitude(b);
     if ((mb >> 32) == 0) {
       const bool neg = (a < 0) != (b < 0);
-      const auto x = static_cast<std::uint32_t>(mb);
-      const std::uint64_t y = detail::magnitude(a);
-      const std::uint64_t p0 = mul_u32_wide(x, static_cast<std::uint32_t>(y));
-      const std::uint64_t p1 = mul_u32_wide(x, static_cast<std::uint32_t>(y >> 32));
-      const std::uint64_t t = (p0 >> 32) + (p1 & 0xffffffffu);  // below 2^33
-      const std::uint64_t lo = (t << 32) | (p0 & 0xffffffffu);
-      const auto hi = static_cast<std::uint32_t>((p1 >> 32) + (t >> 32));  // the product's bits 64..95
+      const auto [lo, hi] = detail::mul_u32_u64(static_cast<std::uint32_t>(mb), detail::magnitude(a));
       // q = floor(P / 2^(S-1)) in qhi:qlo, then (q + 1) >> 1, saturated beyond int64
       constexpr int u = S - 1;  // 1..63
       std::uint64_t qlo = (std::uint64_t{hi} << (64 - u)) | (lo >> u);
@@ -521,13 +532,7 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_half_up(std::int64_t a, std
     const std::uint64_t ma = detail::magnitude(a);
     if ((ma >> 32) == 0) {
       const bool neg = (a < 0) != (b < 0);
-      const auto x = static_cast<std::uint32_t>(ma);
-      const std::uint64_t y = detail::magnitude(b);
-      const std::uint64_t p0 = mul_u32_wide(x, static_cast<std::uint32_t>(y));
-      const std::uint64_t p1 = mul_u32_wide(x, static_cast<std::uint32_t>(y >> 32));
-      const std::uint64_t t = (p0 >> 32) + (p1 & 0xffffffffu);  // below 2^33
-      std::uint64_t lo = (t << 32) | (p0 & 0xffffffffu);
-      auto hi = static_cast<std::uint32_t>((p1 >> 32) + (t >> 32));  // the product's bits 64..95
+      auto [lo, hi] = detail::mul_u32_u64(static_cast<std::uint32_t>(ma), detail::magnitude(b));
       const bool minus = neg && (lo | hi) != 0;
       if constexpr (S - 1 < 64) {
         const std::uint64_t h = (std::uint64_t{1} << (S - 1)) - (minus ? 1u : 0u);
