@@ -91,6 +91,35 @@ TEST(SpanPhongLanes, ExampleScenesInPhongMatchTheScalarLoop) {
   EXPECT_GE(compared, 6);
 }
 
+// Fast Phong's blocks (span_phong_fast.hpp: fast_block_lanes) against its
+// scalar loop: the same pixels, at several tolerances (which move triangles
+// between the whole-triangle form, the per-span form and the exact path)
+TEST(SpanPhongLanes, ExampleScenesInFastPhongMatchTheScalarLoop) {
+#if defined(__AVX2__)
+  static_assert(core::detail::fast_phong_blocks<set_of<8, 2>()>, "the eight-lane set takes the fast blocks");
+#endif
+  static_assert(!core::detail::fast_phong_blocks<set_of<1, 2>()>, "the scalar set does not");
+  std::vector<fs::path> files;
+  for (const char* dir : {"scenes", "scenes/mcu", "tests/data/extreme"})
+    for (const auto& e : fs::directory_iterator(fs::path(SCANSHADE_SOURCE_DIR) / dir))
+      if (e.path().extension() == ".toml") files.push_back(e.path());
+  int compared = 0;
+  for (const fs::path& file : files) {
+    sim::scene_desc d = sim::load_scene(file.string());
+    sim::override_shading(d, sim::shading_mode::phong);
+    for (const double tolerance : {1.0, 4.0}) {
+      d.render.phong_tolerance = tolerance;
+      const sim::quantised_scene q(d);
+      if (!fits(q)) continue;
+      ++compared;
+      for (const std::uint64_t frame : {0ull, 45ull})
+        check<2>(q, frame, file.stem().string() + " tolerance " + std::to_string(tolerance) + " frame " + std::to_string(frame));
+    }
+  }
+  std::printf("[ measured ] %d scene x tolerance cases compared\n", compared);
+  EXPECT_GE(compared, 12);
+}
+
 namespace {
 
 sim::scene_desc random_field(std::mt19937& rng, int field) {
@@ -156,6 +185,17 @@ TEST(SpanPhongLanes, RandomLitTrianglesMatchTheScalarLoop) {
       case 1: check<1>(q, 0, name + " (1 Newton step)"); break;
       default: check<0>(q, 0, name + " (no Newton step)"); break;
     }
+  }
+}
+
+TEST(SpanPhongLanes, RandomLitTrianglesInFastPhongMatchTheScalarLoop) {
+  std::mt19937 rng(11);
+  for (int field = 0; field < 30; ++field) {
+    sim::scene_desc d = random_field(rng, field);
+    d.render.phong_tolerance = field % 2 == 0 ? 1.0 : 8.0;
+    const sim::quantised_scene q(d);
+    ASSERT_TRUE(fits(q));
+    check<2>(q, 0, "random field " + std::to_string(field) + " (fast Phong)");
   }
 }
 

@@ -48,8 +48,10 @@
 //   C = (sum_l kd Od Il X'''_l + ks 255 Il slope_l S'''_l) / (72 sqrt 3),
 //
 // E0 the node values' own error (their 1/sqrt and dot products, 2^-27 of each
-// weight, times 5/4, the interpolation's Lebesgue constant: 2^-25 taken) and
-// the coefficients' rounding. Set-up solves E0 + C L^3 <= the tolerance less
+// weight, times 5/4, the interpolation's Lebesgue constant: 2^-25 taken),
+// the coefficients' rounding and what the pixels' 32-bit steps lose
+// (fast_pixels: fast_block_error units of a lane's format, Q16 LSB of a
+// channel, 2^-30 of S times its slope). Set-up solves E0 + C L^3 <= the tolerance less
 // 0.5 LSB (the final rounding) and 0.05 LSB (the exact path's own error: the
 // table, 1/sqrt) for the longest segment in pixels; every span is cut into
 // segments no longer, so the tolerance holds at every pixel against
@@ -66,6 +68,7 @@
 #include "scanshade/core/features.hpp"
 #include "scanshade/core/frame.hpp"
 #include "scanshade/core/illumination.hpp"
+#include "scanshade/core/lanes_avx2.hpp"
 #include "scanshade/core/math.hpp"
 #include "scanshade/core/pixel.hpp"
 #include "scanshade/core/scene.hpp"
@@ -80,6 +83,9 @@ inline constexpr std::uint32_t fast_phong_max_specular = 2;  // of them with a s
 inline constexpr int fast_node_bits = 24;                    // the channels at the nodes: Q24 LSB
 inline constexpr int fast_step_bits = 16;                    // the forward differences' bits below the nodes' format
 inline constexpr std::int32_t fast_phong_max_segment = 1024; // pixels (a longer span is cut)
+inline constexpr int fast_block = 8;                         // pixels stepped in 32 bits from one exact start (fast_pixels)
+// what the 32-bit steps of a block may lose, in units of a lane's format (fast_pixels: 1 + i + i (i - 1) / 2, i < fast_block)
+inline constexpr std::int64_t fast_block_error = fast_block + (fast_block - 1) * (fast_block - 2) / 2;
 // What the tolerance must leave for the final rounding (0.5) and the exact
 // path's own error (table and 1/sqrt, below 0.05 at any shininess), Q16 LSB.
 inline constexpr std::int64_t fast_phong_margin_q16 = (std::int64_t{55} << 16) / 100;
@@ -131,6 +137,7 @@ SCANSHADE_WIDE_INLINE constexpr std::int64_t mul32(std::int64_t a, std::int64_t 
   return mul_i32_wide(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
 }
 constexpr bool fits_i32(std::int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+constexpr std::int32_t clamp_s_q30(std::int32_t s) { return s < -q30_one ? -q30_one : (s > q30_one ? q30_one : s); }
 // Products of operands inside int32 take the 32 x 32 product first where a
 // 64-bit multiply is a call (ARMv6-M) or where mul_shift_round has no native
 // 128-bit product (32-bit targets: its portable pieces cost far more)
@@ -443,9 +450,12 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   constexpr int channels = F.color ? 3 : 1;
   std::int64_t kc[3] = {0, 0, 0};      // sum of weight times third-derivative bound (Q16 LSB per unit^3)
   std::int64_t kq[3] = {0, 0, 0};      // the same with the whole-triangle form's table slope
-  std::int64_t e0[3] = {64, 64, 64};   // the node values' and coefficients' own error (2^-10 LSB of roundings)
-  std::int64_t eq[3] = {64, 64, 64};   // the whole-triangle coefficients' own error
+  // the node values' and coefficients' own error (2^-10 LSB of roundings), and
+  // what the pixels' 32-bit steps lose (fast_pixels: fast_block_error units of Q16 LSB)
+  std::int64_t e0[3] = {64 + fast_block_error, 64 + fast_block_error, 64 + fast_block_error};
+  std::int64_t eq[3] = {64 + fast_block_error, 64 + fast_block_error, 64 + fast_block_error};  // the whole-triangle form's
   std::int64_t wsum[3] = {0, 0, 0};    // the diffuse weights' sum
+  std::int64_t wspec[3] = {0, 0, 0};   // the specular weights' sum
   std::int64_t kq_s[3] = {0, 0, 0}, eq_s[3] = {0, 0, 0};  // kq's and eq's specular parts
   fast_phong_segments sg{};
   std::int64_t amb_q24[3];
@@ -459,6 +469,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   std::int32_t diffuse_w[fast_phong_max_lights][3] = {};
   const bool spec = F.specular && mat.model != specular_model::none;
   bool any_specular = false;  // some light's S may pass the table's s_min somewhere on the triangle
+  std::int64_t s3_max = 0;     // the largest |S'''| bound of the specular lights (the per-span form's S range)
   bool blinn = false;
   if constexpr (F.blinn && F.phong_specular) blinn = mat.model == specular_model::blinn;
   else blinn = F.blinn;
@@ -509,6 +520,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
         s3 = 2 * (bx.d3 + 3 * m30(bx.d2, bz.d1) + 3 * m30(bx.d1, bz.d2) + bz.d3);
       }
       const std::int64_t s_hi = s0 + m30(s1, rr) + (one >> 20);
+      s3_max = s3 > s3_max ? s3 : s3_max;
       const std::int64_t slope = table_slope_q30(mat.table, s_hi);
       any_specular = any_specular || s_hi > mat.table.s_min;
       // the whole-triangle form's S exceeds the true S by at most its error:
@@ -516,21 +528,27 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       // the largest up to there)
       const std::int64_t s_err = m30(div_nonneg(s3, 6) + 1, r3) + d_s + s_round;
       const std::int64_t slope_q = table_slope_q30(mat.table, s_hi + (s_err < one ? s_err : one));
+      // the pixels read S in 32 bits, Q30: the expansion must stay inside |S| < 3/2
+      if (s_err >= one / 2) quad = false;
       for (int c = 0; c < 3; ++c) {
         const int cc = c < channels ? c : 0;
         const std::int64_t w = shift_right_round(std::int64_t{mat.specular} * lt.intensity[cc], 16);  // Q16 LSB
         out.weight[nl][c] = static_cast<std::int32_t>(w);
+        wspec[c] += w;
         const std::int64_t ws = m30(w, slope) + 1;  // LSB per unit of S
         kc[c] += m30(ws, s3) + 1;
-        e0[c] += (ws >> 25) + 1;
+        e0[c] += (ws >> 25) + 1 + m30(ws, fast_block_error) + 1;  // (the 32-bit steps: units of 2^-30 of S)
         const std::int64_t wq = m30(w, slope_q) + 1;
         kq_s[c] += m30(wq, s3) + 1;
-        eq_s[c] += m30(wq, d_s + s_round) + 1;
+        eq_s[c] += m30(wq, d_s + s_round + fast_block_error) + 1;
       }
       sg.view_l[nl] = lt.direction.z;
     }
     ++nl;
   }
+  // the pixels' channel sums in 32 bits (fast_pixels): the specular terms below 2^30 together
+  for (int c = 0; c < 3; ++c)
+    if (wspec[c] > (std::int64_t{1} << 30)) return false;
   // no S above s_min anywhere: the factor is 0 at every pixel, as on the exact path
   out.specular = static_cast<std::uint8_t>(spec && any_specular ? nl : 0);
   out.table = &mat.table;
@@ -581,7 +599,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   std::int64_t l3 = std::int64_t{1} << 62;  // L^3, Q30
   for (int c = 0; c < 3; ++c) {
     const std::int64_t room = budget - e0[c];
-    if (room <= 0) return false;
+    // (the pixels read the channels in 32 bits, Q16 LSB: below 2^15 LSB, as the whole-triangle form's)
+    if (room <= 0 || wsum[c] > (std::int64_t{1} << 29)) return false;
     const std::int64_t cc = div_nonneg(kc[c], 124) + 1;  // kc >= 0: a sum of bounds
     const std::int64_t t = mul_div_round(room, one, cc);
     l3 = t < l3 ? t : l3;
@@ -596,6 +615,8 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       const std::int64_t e = e0[c] + m30(div_nonneg(kc[c], 124) + 1, len3);
       worst = e > worst ? e : worst;
     }
+    // the pixels read S in 32 bits, Q30: its quadratics must stay inside |S| < 3/2
+    if (out.specular > 0 && m30(div_nonneg(s3_max, 124) + 1, len3) >= one / 2) return false;
   }
   sg.lights = static_cast<std::uint8_t>(nl);
   sg.blinn = blinn;
@@ -667,58 +688,212 @@ SCANSHADE_HOT inline void fast_node_at(fast_node& out, const fast_phong_terms& q
   fast_node_with<F>(out, q, mx, my, mz, inv, plain);
 }
 
-typedef std::int64_t fast_i64x4 __attribute__((vector_size(32)));
+// A segment's quadratics at its first pixel: each lane's value v and its
+// first and second forward differences d, dd, exact (lanes 0..2 the
+// channels, Q40 LSB; 3 and 4 the specular lights' S, Q46).
+struct fast_quadratics {
+  std::int64_t v[5], d[5], dd[5];
+};
 
-// The pixels xs..last of one segment: its quadratics' values v and
-// differences d, dd (channels and the first light's S; the second light's
-// S in v1, d1, dd1); z stepped past them.
+// The four 32-bit lanes stepped together inside a block (the channels and
+// the first light's S): one SIMD register where the target has them, four
+// plain words elsewhere (GCC lowers a vector type on a target without SIMD
+// through copies on the stack). The same integers either way.
+typedef std::uint32_t fast_u32x4 __attribute__((vector_size(16)));
+struct fast_words4 {
+  std::uint32_t e0, e1, e2, e3;
+  [[gnu::always_inline]] constexpr std::uint32_t operator[](int k) const { return k == 0 ? e0 : k == 1 ? e1 : k == 2 ? e2 : e3; }
+  [[gnu::always_inline]] constexpr fast_words4& operator+=(const fast_words4& o) {
+    e0 += o.e0; e1 += o.e1; e2 += o.e2; e3 += o.e3;
+    return *this;
+  }
+};
+template <features F>
+using fast_lanes32 = std::conditional_t<(F.span_lanes > 1), fast_u32x4, fast_words4>;
+
+// A set whose fast Phong blocks go eight pixels at a time (x86-64 with AVX2,
+// RGB565 without dither; span_phong_lanes.hpp says why these conditions)
+template <features F>
+inline constexpr bool fast_phong_blocks = lanes::phong_lanes_isa && F.span_lanes > 1 && is_rgb565(F.format) && !F.dither && F.color;
+
+#if defined(__AVX2__)
+// One block of fast_pixels, eight lanes: pixels x..x+count-1 (count 1..8, x + 8
+// within the row). Lane i holds c + i dc + i (i - 1) / 2 ddc, which is what
+// the scalar loop's i steps give (modulo 2^32), then the scalar pixel's
+// integers: the specular factor (lanes::specular_lanes: the table's index
+// scale below 2^31), the weighted terms' floor (both operands non-negative:
+// the unsigned product), the rounding, clamping and packing, and the depth
+// test on z32, the depth at x with its rounding half (inside 0..2^31 on the
+// span: no clamp). Returns the pixels written.
+template <features F, int DepthBits, int NS>
+[[gnu::always_inline]] inline int fast_block_lanes(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
+                                                   const fast_phong_terms& q, const std::uint32_t* c, const std::uint32_t* dc,
+                                                   const std::uint32_t* ddc, [[maybe_unused]] std::uint32_t z32,
+                                                   [[maybe_unused]] std::uint32_t dz32) {
+  using lanes::i32x8;
+  using lanes::u32x8;
+  const u32x8 iv = {0, 1, 2, 3, 4, 5, 6, 7}, tv = {0, 0, 1, 3, 6, 10, 15, 21};
+  auto lane = [&](int k) { return reinterpret_cast<i32x8>(u32x8{} + c[k] + iv * dc[k] + tv * ddc[k]); };
+  i32x8 ch[3] = {lane(0), lane(1), lane(2)};  // Q16 LSB
+  if constexpr (F.specular && NS > 0) {
+    for (int l = 0; l < NS; ++l) {
+      i32x8 sv = lane(3 + l);
+      sv = sv < -q30_one ? i32x8{} - q30_one : sv;
+      sv = sv > q30_one ? i32x8{} + q30_one : sv;
+      const auto f = reinterpret_cast<__m256i>(lanes::specular_lanes(*q.table, sv));
+      const __m256i fo = _mm256_srli_epi64(f, 32);
+      for (int k = 0; k < 3; ++k) {
+        const __m256i w = _mm256_set1_epi64x(q.weight[l][k]);
+        ch[k] += lanes::join(_mm256_srli_epi64(_mm256_mul_epu32(f, w), 30), _mm256_srli_epi64(_mm256_mul_epu32(fo, w), 30));
+      }
+    }
+  }
+  auto channel = [](const i32x8& a) {
+    const i32x8 v = (a + (1 << 15)) >> 16;
+    const i32x8 p = v < 0 ? i32x8{} : v;
+    return p > 255 ? i32x8{} + 255 : p;
+  };
+  const i32x8 r8 = channel(ch[0]), g8 = channel(ch[1]), b8 = channel(ch[2]);
+  // the nearest 5- and 6-bit codes (span_lanes.hpp: pixel.hpp's tables' values)
+  const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+  lanes::u16x8 px = __builtin_convertvector(p32, lanes::u16x8);
+  if constexpr (F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little) px = (px << 8) | (px >> 8);
+  const lanes::i16x8 lane16 = {0, 1, 2, 3, 4, 5, 6, 7};
+  lanes::u16x8 pass = reinterpret_cast<lanes::u16x8>(lane16 < static_cast<std::int16_t>(count));
+  if constexpr (F.depth_test) {
+    const lanes::u16x8 zn = __builtin_convertvector((u32x8{} + z32 + iv * dz32) >> DepthBits, lanes::u16x8);
+    const lanes::u16x8 old_z = lanes::load(zrow + x);
+    pass = pass & reinterpret_cast<lanes::u16x8>(zn < old_z);
+    lanes::store(zrow + x, pass ? zn : old_z);
+  }
+  const lanes::u16x8 old_c = lanes::load(crow + x);
+  lanes::store(crow + x, pass ? px : old_c);
+  // two mask bits a lane written
+  return std::popcount(static_cast<unsigned>(_mm_movemask_epi8(reinterpret_cast<__m128i>(pass)))) / 2;
+}
+#endif
+
+// The pixels xs..last of one segment, from its quadratics at xs (z stepped
+// past them). The pixels go in blocks of fast_block: at a block's first
+// pixel each lane's value and differences are cut to 32 bits in the formats
+// the pixel reads (the channels Q16 LSB, S Q30: floor, modulo 2^32) and
+// stepped by 32-bit additions inside the block; the exact 64-bit values move
+// on to the next block (v + 8 d + 28 dd, d + 8 dd: no drift from block to
+// block). Inside a block the i-th pixel's value is
+// below the exact quadratic's by less than 1 + i + i (i - 1) / 2 <= 29 units
+// of its format (the three cut fractions, summed over the steps):
+// fast_block_error, in the set-up's E0; setup_phong_fast keeps every value
+// inside its 32-bit format (the channels below 2^15 LSB, |S| below 3/2).
+// (On a Cortex-M0+ the 64-bit forward differences of every pixel were a
+// third of a fast Phong frame.)
 template <features F, int DepthBits, int NS, bool Clamp>
 SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xs, int last,
-                                               std::int64_t& z, std::int64_t dz, fast_i64x4 v, fast_i64x4 d, const fast_i64x4 dd,
-                                               std::int64_t v1, std::int64_t d1, const std::int64_t dd1) {
+                                               std::int64_t& z, std::int64_t dz, const fast_quadratics& in) {
   [[maybe_unused]] std::uint16_t* zrow = depth_row<F>(t, row);
   [[maybe_unused]] std::uint16_t* const crow =
       is_rgb565(F.format) ? static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride : nullptr;
   [[maybe_unused]] const specular_table& table = *q.table;
-  constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // -> Q16 LSB
-  constexpr int sdown = fast_step_bits;                        // -> Q30
+  constexpr int lanes = 3 + NS;
+  constexpr int cdown = fast_node_bits + fast_step_bits - 16;  // Q40 LSB -> Q16 LSB
+  constexpr int sdown = fast_step_bits;                        // Q46 -> Q30
+  static_assert(fast_block == 8, "the block's steps below: 8 d + 28 dd, 8 dd, 64 dd");
   [[maybe_unused]] const std::int64_t w00 = q.weight[0][0], w01 = q.weight[0][1], w02 = q.weight[0][2];
   [[maybe_unused]] const std::int64_t w10 = q.weight[1][0], w11 = q.weight[1][1], w12 = q.weight[1][2];
+  // the exact values at the block's first pixel and their first difference (modulo 2^64)
+  std::uint64_t v[lanes], d[lanes];
+  for (int k = 0; k < lanes; ++k) {
+    v[k] = static_cast<std::uint64_t>(in.v[k]);
+    d[k] = static_cast<std::uint64_t>(in.d[k]);
+  }
+  auto cut = []<int down>(std::uint64_t a) SCANSHADE_HOT_LAMBDA {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(static_cast<std::int64_t>(a) >> down));
+  };
+  auto cc = [&](std::uint64_t a) SCANSHADE_HOT_LAMBDA { return cut.template operator()<cdown>(a); };
+  auto cs = [&](std::uint64_t a) SCANSHADE_HOT_LAMBDA { return cut.template operator()<sdown>(a); };
   std::uint64_t written = 0;
-  for (int x = xs; x <= last; ++x, z += dz, v += d, d += dd) {
+  // eight lanes a block where the set has them and the span's values allow
+  // (else, and at a row's end, the scalar loop below: the same integers)
+  [[maybe_unused]] bool blocks = false;
+  [[maybe_unused]] std::uint32_t z32 = 0, dz32 = 0;
+  if constexpr (fast_phong_blocks<F>) {
+    blocks = NS == 0 || table.index_scale < (std::int64_t{1} << 31);
     if constexpr (F.depth_test) {
-      const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
-      const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
-      if (z16 >= zrow[x]) {
-        if constexpr (NS > 1) { v1 += d1; d1 += dd1; }
-        continue;
+      static_assert(DepthBits <= 16, "a depth inside 0..65535 with its rounding half in 32 bits");
+      blocks = blocks && !Clamp && fits_i32(dz);
+      z32 = static_cast<std::uint32_t>(z + (1 << (DepthBits - 1)));
+      dz32 = static_cast<std::uint32_t>(dz);
+    }
+  }
+  for (int x = xs; x <= last;) {
+    const int end = last - x >= fast_block ? x + fast_block - 1 : last;  // the block's last pixel
+    constexpr int s0 = NS > 0 ? 3 : 0;  // (the lane read where NS > 0)
+    fast_lanes32<F> c{cc(v[0]), cc(v[1]), cc(v[2]), NS > 0 ? cs(v[s0]) : 0u};
+    fast_lanes32<F> dc{cc(d[0]), cc(d[1]), cc(d[2]), NS > 0 ? cs(d[s0]) : 0u};
+    const fast_lanes32<F> ddc{cc(static_cast<std::uint64_t>(in.dd[0])), cc(static_cast<std::uint64_t>(in.dd[1])),
+                              cc(static_cast<std::uint64_t>(in.dd[2])), NS > 0 ? cs(static_cast<std::uint64_t>(in.dd[s0])) : 0u};
+    [[maybe_unused]] std::uint32_t c4 = 0, dc4 = 0, ddc4 = 0;  // the second specular light's S
+    if constexpr (NS > 1) {
+      c4 = cs(v[4]);
+      dc4 = cs(d[4]);
+      ddc4 = cs(static_cast<std::uint64_t>(in.dd[4]));
+    }
+#if defined(__AVX2__)
+    if constexpr (fast_phong_blocks<F>) {
+      if (blocks && x + lanes::width <= t.width) {
+        const std::uint32_t cl[5] = {c[0], c[1], c[2], c[3], c4}, dcl[5] = {dc[0], dc[1], dc[2], dc[3], dc4},
+                            ddcl[5] = {ddc[0], ddc[1], ddc[2], ddc[3], ddc4};
+        const int count = end - x + 1;
+        written += static_cast<std::uint64_t>(fast_block_lanes<F, DepthBits, NS>(crow, zrow, x, count, q, cl, dcl, ddcl,
+                                                                                 z32 + static_cast<std::uint32_t>(x - xs) * dz32, dz32));
+        z += dz * count;
+        x = end + 1;
       }
-      zrow[x] = static_cast<std::uint16_t>(z16);
     }
-    std::int64_t r = v[0] >> cdown, g = v[1] >> cdown, b = v[2] >> cdown;  // Q16 LSB
-    if constexpr (F.specular && NS > 0) {
-      const std::int64_t f = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v[3] >> sdown, -q30_one, q30_one)));
-      // the weights are int32 and the factor is in [0, 2^30]: 32 x 32 products
-      r += mul32(w00, f) >> 30; g += mul32(w01, f) >> 30; b += mul32(w02, f) >> 30;
-      if constexpr (NS > 1) {
-        const std::int64_t f1s = specular_factor_q30(table, static_cast<std::int32_t>(clamp_i64(v1 >> sdown, -q30_one, q30_one)));
-        r += mul32(w10, f1s) >> 30; g += mul32(w11, f1s) >> 30; b += mul32(w12, f1s) >> 30;
-        v1 += d1; d1 += dd1;
+#endif
+    for (; x <= end; ++x, z += dz, c += dc, dc += ddc, c4 += dc4, dc4 += ddc4) {
+      if constexpr (F.depth_test) {
+        const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
+        const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
+        if (z16 >= zrow[x]) continue;
+        zrow[x] = static_cast<std::uint16_t>(z16);
+      }
+      // Q16 LSB, in 32 bits: the channels below 2^30 (set-up: 2^14 LSB), each
+      // specular term below its weight (2^30: 64 x 255 LSB), the sum below 2^31
+      std::int32_t r = static_cast<std::int32_t>(c[0]), g = static_cast<std::int32_t>(c[1]), b = static_cast<std::int32_t>(c[2]);
+      if constexpr (F.specular && NS > 0) {
+        const std::int64_t f = specular_factor_q30(table, clamp_s_q30(static_cast<std::int32_t>(c[3])));
+        // the weights are int32 and the factor is in [0, 2^30]: 32 x 32 products
+        r += static_cast<std::int32_t>(mul32(w00, f) >> 30);
+        g += static_cast<std::int32_t>(mul32(w01, f) >> 30);
+        b += static_cast<std::int32_t>(mul32(w02, f) >> 30);
+        if constexpr (NS > 1) {
+          const std::int64_t f1s = specular_factor_q30(table, clamp_s_q30(static_cast<std::int32_t>(c4)));
+          r += static_cast<std::int32_t>(mul32(w10, f1s) >> 30);
+          g += static_cast<std::int32_t>(mul32(w11, f1s) >> 30);
+          b += static_cast<std::int32_t>(mul32(w12, f1s) >> 30);
+        }
+      }
+      const auto ri = static_cast<int>((r + (1 << 15)) >> 16), gi = static_cast<int>((g + (1 << 15)) >> 16),
+                 bi = static_cast<int>((b + (1 << 15)) >> 16);
+      // one test for the common case: all three inside 0..255 (no clamping)
+      if constexpr (is_rgb565(F.format) && !F.dither) {
+        // (store_pixel's RGB565 pixel without dither, into the row taken once:
+        // on a Cortex-M0+ the call and its row product were a tenth of a pixel)
+        if (((ri | gi | bi) & ~0xff) == 0) crow[x] = target_order<F>(pack_rgb565(ri, gi, bi));
+        else crow[x] = target_order<F>(pack_rgb565(clamp_u8(ri), clamp_u8(gi), clamp_u8(bi)));
+      } else {
+        if (((ri | gi | bi) & ~0xff) == 0) store_pixel<F>(t, x, row, ri, gi, bi, dither);
+        else store_pixel<F>(t, x, row, clamp_u8(ri), clamp_u8(gi), clamp_u8(bi), dither);
+      }
+      ++written;
+    }
+    if (x <= last) {
+      for (int k = 0; k < lanes; ++k) {  // v + 8 d + 28 dd, d + 8 dd (shifts: no multiply call at -Os)
+        const auto ddk = static_cast<std::uint64_t>(in.dd[k]);
+        v[k] += (d[k] << 3) + (ddk << 5) - (ddk << 2);
+        d[k] += ddk << 3;
       }
     }
-    const auto ri = static_cast<int>((r + (1 << 15)) >> 16), gi = static_cast<int>((g + (1 << 15)) >> 16),
-               bi = static_cast<int>((b + (1 << 15)) >> 16);
-    // one test for the common case: all three inside 0..255 (no clamping)
-    if constexpr (is_rgb565(F.format) && !F.dither) {
-      // (store_pixel's RGB565 pixel without dither, into the row taken once:
-      // on a Cortex-M0+ the call and its row product were a tenth of a pixel)
-      if (((ri | gi | bi) & ~0xff) == 0) crow[x] = target_order<F>(pack_rgb565(ri, gi, bi));
-      else crow[x] = target_order<F>(pack_rgb565(clamp_u8(ri), clamp_u8(gi), clamp_u8(bi)));
-    } else {
-      if (((ri | gi | bi) & ~0xff) == 0) store_pixel<F>(t, x, row, ri, gi, bi, dither);
-      else store_pixel<F>(t, x, row, clamp_u8(ri), clamp_u8(gi), clamp_u8(bi), dither);
-    }
-    ++written;
   }
   return written;
 }
@@ -727,9 +902,10 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
 // normal plane's values at xa (Q46), n_step its step per pixel. The span is
 // cut into at most q.seg.max_segment-pixel segments; each one's quadratics go
 // through the exact values at its ends and middle and are stepped by
-// forward differences (integers: no drift beyond the coefficients'
-// truncation, one unit of 2^-16 of a node unit per step and difference:
-// below 2^-27 of S and 2^-21 LSB over 1024 pixels, inside E0).
+// forward differences (fast_pixels: exact in 64 bits from block to block, no
+// drift beyond the coefficients' truncation, one unit of 2^-16 of a node
+// unit per step and difference: below 2^-27 of S and 2^-21 LSB over 1024
+// pixels, inside E0; in 32 bits inside a block, fast_block_error).
 // NS: the specular lights; Clamp: depth may leave 0..65535 on the span.
 template <features F, int DepthBits, int NS, bool Clamp>
 inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, int xa, int xb,
@@ -764,12 +940,17 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   for (int j = 0; j < segments; ++j) {
     const int w = base + (j < extra ? 1 : 0);
     const int xe = xs + w;
-    fast_i64x4 v{f0.c[0] * up, f0.c[1] * up, f0.c[2] * up, NS > 0 ? f0.s[0] * up : 0}, d{}, dd{};
-    std::int64_t v1 = NS > 1 ? f0.s[1] * up : 0, d1 = 0, dd1 = 0;
+    // (lanes 3 + NS on: the others are not read)
+    fast_quadratics qd;
+    auto lane_of = [](const fast_node& nd, int k) { return k < 3 ? nd.c[k] : nd.s[k - 3]; };
+    constexpr int lanes = 3 + NS;
+    for (int k = 0; k < lanes; ++k) {
+      qd.v[k] = lane_of(f0, k) * up;
+      qd.d[k] = qd.dd[k] = 0;
+    }
     if (w == 1) {
       node(2 * (xe - xa), f1);
-      d = fast_i64x4{f1.c[0] - f0.c[0], f1.c[1] - f0.c[1], f1.c[2] - f0.c[2], NS > 0 ? f1.s[0] - f0.s[0] : 0} * up;
-      if constexpr (NS > 1) d1 = (f1.s[1] - f0.s[1]) * up;
+      for (int k = 0; k < lanes; ++k) qd.d[k] = (lane_of(f1, k) - lane_of(f0, k)) * up;
     } else if (w > 1) {
       node(2 * (xe - xa), f1);
       node(2 * (xs - xa) + w, fm);
@@ -779,25 +960,11 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
       // w^2 at most 2^20: one reciprocal for the segment's divisions (wide.hpp: div_by, the
       // same truncated quotients; the division itself where a 64-bit divide is cheap)
       const divisor_u32 w2 = divisor_of(static_cast<std::uint32_t>(w) * static_cast<std::uint32_t>(w));
-      // (values, not references: a vector element binds to no reference in Clang)
-      auto first_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
+      for (int k = 0; k < lanes; ++k) {
+        const std::int64_t a0 = lane_of(f0, k), am = lane_of(fm, k), a1 = lane_of(f1, k);
         const std::int64_t s2 = a0 - 2 * am + a1, sa = 4 * am - 3 * a0 - a1;
-        return div_by((mul_i64_i32(sa, w) + 2 * s2) * up, w2);
-      };
-      auto second_difference = [&](std::int64_t a0, std::int64_t am, std::int64_t a1) SCANSHADE_HOT_LAMBDA {
-        return div_by(4 * (a0 - 2 * am + a1) * up, w2);
-      };
-      for (int k = 0; k < 3; ++k) {
-        d[k] = first_difference(f0.c[k], fm.c[k], f1.c[k]);
-        dd[k] = second_difference(f0.c[k], fm.c[k], f1.c[k]);
-      }
-      if constexpr (NS > 0) {
-        d[3] = first_difference(f0.s[0], fm.s[0], f1.s[0]);
-        dd[3] = second_difference(f0.s[0], fm.s[0], f1.s[0]);
-      }
-      if constexpr (NS > 1) {
-        d1 = first_difference(f0.s[1], fm.s[1], f1.s[1]);
-        dd1 = second_difference(f0.s[1], fm.s[1], f1.s[1]);
+        qd.d[k] = div_by((mul_i64_i32(sa, w) + 2 * s2) * up, w2);
+        qd.dd[k] = div_by(4 * s2 * up, w2);
       }
     }
     const int last = j + 1 == segments ? xe : xe - 1;
@@ -815,8 +982,8 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
       if constexpr (NS > 1) quiet1 = w > 1 ? below(f0.s[1], fm.s[1], f1.s[1]) : (f0.s[1] <= smin && (w == 0 || f1.s[1] <= smin));
       lit = !(quiet0 && quiet1);
     }
-    if (lit) written += fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
-    else written += fast_pixels<F, DepthBits, 0, Clamp>(t, q, dither, row, xs, last, z, dz, v, d, dd, v1, d1, dd1);
+    if (lit) written += fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xs, last, z, dz, qd);
+    else written += fast_pixels<F, DepthBits, 0, Clamp>(t, q, dither, row, xs, last, z, dz, qd);
     if (j + 1 < segments) f0 = f1;
     xs = xe;
   }
@@ -838,17 +1005,10 @@ inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_t
     d = rb + mul_i64_i32(p.cxx[k], dx21);
     dd = 2 * p.cxx[k];
   };
-  // (each lane set, the specular one 0 without specular lights: three
-  // zero-filled arrays were a memset call each a row on a Cortex-M0+)
-  std::int64_t v[4], d[4], dd[4];
-  for (int k = 0; k < 3; ++k) lane(k, v[k], d[k], dd[k]);
-  if constexpr (NS > 0) lane(3, v[3], d[3], dd[3]);
-  else v[3] = d[3] = dd[3] = 0;
-  std::int64_t v1 = 0, d1 = 0, dd1 = 0;
-  if constexpr (NS > 1) lane(4, v1, d1, dd1);
-  return fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, fast_i64x4{v[0], v[1], v[2], v[3]},
-                                              fast_i64x4{d[0], d[1], d[2], d[3]}, fast_i64x4{dd[0], dd[1], dd[2], dd[3]}, v1,
-                                              d1, dd1);
+  // (lanes 3 + NS set: the others are not read)
+  fast_quadratics qd;
+  for (int k = 0; k < 3 + NS; ++k) lane(k, qd.v[k], qd.d[k], qd.dd[k]);
+  return fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, qd);
 }
 
 template <features F, int DepthBits, int NS, bool Clamp>
