@@ -650,6 +650,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   for (int k = 0; k < K; ++k) rowv[k] = ts.c_of(k) + ts.gy_of(k) * row0;
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
+  [[maybe_unused]] detail::fast_quad_rows quad_rows;  // (fast Phong's whole-triangle form: its rows stepped)
   for (std::int64_t row = row0; row <= row1; ++row) {
     if (row == ts.row_b + 1 && row != row0) detail::triangle_lower(ts, sht);
     const std::int64_t il = le.q, ir = re.q - 1;
@@ -670,7 +671,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
           const std::int64_t z = shift_right_round(first[0], edge_extra_bits + 16 - depth_span_bits);
           ctx.stats->pixels_shaded += detail::phong_fast_span<F, depth_span_bits>(
               t, *fast, ctx.sc->out.dither, static_cast<int>(row - t.y0), row, static_cast<int>(x0), static_cast<int>(x1), z,
-              ts.steps.dz, first + 1, ts.gx_from_1());
+              ts.steps.dz, first + 1, ts.gx_from_1(), quad_rows);
         }
       } else {
         detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx_from_1(), ts.steps);

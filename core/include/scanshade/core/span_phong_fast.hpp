@@ -990,57 +990,82 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
   return written;
 }
 
+// A whole-triangle form's quadratics along its rows, dy rows below the
+// expansion's pixel: per lane A = a + by dy + cyy dy^2, B = bx + cxy dy and
+// A's step to the next row, by + cyy (2 dy + 1). The caller keeps one a
+// triangle's rows (draw_triangle, once a band); the next row's are the
+// previous row's stepped (the same integers, modulo 2^64), so a span takes
+// three 64 x 32 products a lane (B dx, cxx dx^2, cxx (2 dx + 1)), not six.
+struct fast_quad_rows {
+  std::int64_t a[5], b[5], da[5];
+  std::int32_t dy;
+  bool set = false;
+};
+
 // One span of a whole-triangle fast Phong triangle, pixels xa..xb of a row
 // dy rows below the expansion's pixel: each lane's quadratic and its first
-// and second differences at xa, exact integers (so the forward differences
-// along the span are the quadratic's values at every pixel, no drift).
+// and second differences at xa, exact integers (fast_pixels steps them).
 template <features F, int DepthBits, int NS, bool Clamp>
 inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int32_t dy,
-                                        int xa, int xb, std::int64_t z, std::int64_t dz) {
+                                        int xa, int xb, std::int64_t z, std::int64_t dz, fast_quad_rows& rows) {
   const fast_phong_quad& p = q.quad;
-  const std::int32_t dx = xa - p.xc, dx2 = dx * dx, dx21 = 2 * dx + 1, dy2 = dy * dy;
-  auto lane = [&](int k, std::int64_t& v, std::int64_t& d, std::int64_t& dd) SCANSHADE_HOT_LAMBDA {
-    const std::int64_t rb = p.bx[k] + mul_i64_i32(p.cxy[k], dy);
-    v = p.a[k] + mul_i64_i32(p.by[k], dy) + mul_i64_i32(p.cyy[k], dy2) + mul_i64_i32(rb, dx) + mul_i64_i32(p.cxx[k], dx2);
-    d = rb + mul_i64_i32(p.cxx[k], dx21);
-    dd = 2 * p.cxx[k];
-  };
-  // (lanes 3 + NS set: the others are not read)
+  constexpr int lanes = 3 + NS;  // (lanes 3 + NS set: the others are not read)
+  if (rows.set && dy == rows.dy + 1) {
+    for (int k = 0; k < lanes; ++k) {
+      rows.a[k] += rows.da[k];
+      rows.da[k] += 2 * p.cyy[k];
+      rows.b[k] += p.cxy[k];
+    }
+  } else if (!rows.set || dy != rows.dy) {
+    const std::int32_t dy2 = dy * dy, dy21 = 2 * dy + 1;
+    for (int k = 0; k < lanes; ++k) {
+      rows.a[k] = p.a[k] + mul_i64_i32(p.by[k], dy) + mul_i64_i32(p.cyy[k], dy2);
+      rows.b[k] = p.bx[k] + mul_i64_i32(p.cxy[k], dy);
+      rows.da[k] = p.by[k] + mul_i64_i32(p.cyy[k], dy21);
+    }
+  }
+  rows.dy = dy;
+  rows.set = true;
+  const std::int32_t dx = xa - p.xc, dx2 = dx * dx, dx21 = 2 * dx + 1;
   fast_quadratics qd;
-  for (int k = 0; k < 3 + NS; ++k) lane(k, qd.v[k], qd.d[k], qd.dd[k]);
+  for (int k = 0; k < lanes; ++k) {
+    qd.v[k] = rows.a[k] + mul_i64_i32(rows.b[k], dx) + mul_i64_i32(p.cxx[k], dx2);
+    qd.d[k] = rows.b[k] + mul_i64_i32(p.cxx[k], dx21);
+    qd.dd[k] = 2 * p.cxx[k];
+  }
   return fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, qd);
 }
 
 template <features F, int DepthBits, int NS, bool Clamp>
 inline std::uint64_t phong_fast_span_ns(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
                                         int xa, int xb, std::int64_t z, std::int64_t dz, const std::int64_t* n_first,
-                                        const std::int64_t* n_step) {
+                                        const std::int64_t* n_step, fast_quad_rows& rows) {
   if (q.whole)
     return phong_quad_span_of<F, DepthBits, NS, Clamp>(t, q, dither, row, static_cast<std::int32_t>(frame_row - q.quad.yc), xa, xb,
-                                                       z, dz);
+                                                       z, dz, rows);
   return phong_fast_span_of<F, DepthBits, NS, Clamp>(t, q, dither, row, xa, xb, z, dz, n_first, n_step);
 }
 
 template <features F, int DepthBits>
 inline std::uint64_t phong_fast_span(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int64_t frame_row,
                                      int xa, int xb, std::int64_t z, std::int64_t dz, const std::int64_t* n_first,
-                                     const std::int64_t* n_step) {
+                                     const std::int64_t* n_step, fast_quad_rows& rows) {
   // depth inside 0..65535 at both ends: inside on the whole span (linear), no clamping
   const std::int64_t ze = z + mul_i64_i32(dz, xb - xa);
   constexpr std::int64_t zhi = (std::int64_t{65535} << DepthBits) + (1 << (DepthBits - 1)) - 1;
   const bool clamp = !(z >= 0 && ze >= 0 && z <= zhi && ze <= zhi);
   const std::uint32_t ns = F.specular ? q.specular : 0;
   if (clamp) {
-    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
     if constexpr (F.specular) {
-      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
-      return phong_fast_span_ns<F, DepthBits, 2, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
+      return phong_fast_span_ns<F, DepthBits, 2, true>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
     }
   } else {
-    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+    if (ns == 0) return phong_fast_span_ns<F, DepthBits, 0, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
     if constexpr (F.specular) {
-      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
-      return phong_fast_span_ns<F, DepthBits, 2, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step);
+      if (ns == 1) return phong_fast_span_ns<F, DepthBits, 1, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
+      return phong_fast_span_ns<F, DepthBits, 2, false>(t, q, dither, row, frame_row, xa, xb, z, dz, n_first, n_step, rows);
     }
   }
   return 0;
