@@ -997,8 +997,8 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
 // previous row's stepped (the same integers, modulo 2^64), so a span takes
 // three 64 x 32 products a lane (B dx, cxx dx^2, cxx (2 dx + 1)), not six.
 struct fast_quad_rows {
-  std::int64_t a[5], b[5], da[5];
-  std::int32_t dy;
+  std::int64_t a[5] = {}, b[5] = {}, da[5] = {};  // (zero: a triangle's lanes are set before they are read)
+  std::int32_t dy = 0;
   bool set = false;
 };
 
@@ -1006,7 +1006,7 @@ struct fast_quad_rows {
 // dy rows below the expansion's pixel: each lane's quadratic and its first
 // and second differences at xa, exact integers (fast_pixels steps them).
 template <features F, int DepthBits, int NS, bool Clamp>
-inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int32_t dy,
+SCANSHADE_HOT inline std::uint64_t phong_quad_span_of(const band_target& t, const fast_phong_terms& q, bool dither, int row, std::int32_t dy,
                                         int xa, int xb, std::int64_t z, std::int64_t dz, fast_quad_rows& rows) {
   const fast_phong_quad& p = q.quad;
   constexpr int lanes = 3 + NS;  // (lanes 3 + NS set: the others are not read)
