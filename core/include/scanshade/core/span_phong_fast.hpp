@@ -632,8 +632,7 @@ namespace detail {
 // The channels (Q24 LSB) and each specular light's S (Q30) at one normal
 // (Q30, as interpolated: not unit, not yet flipped for a back face).
 struct fast_node {
-  std::int64_t c[3];
-  std::int64_t s[fast_phong_max_specular];
+  std::int64_t v[3 + fast_phong_max_specular];  // 0..2 the channels, 3.. the lights' S (a span's lanes, in order)
 };
 
 // P: the product of two values (plain, or mul32 where both fit int32).
@@ -641,21 +640,21 @@ template <features F, typename P>
 SCANSHADE_HOT inline void fast_node_with(fast_node& out, const fast_phong_terms& q, std::int64_t mx, std::int64_t my,
                                          std::int64_t mz, std::int64_t inv, P prod) {
   const std::int64_t ux = prod(mx, inv) >> 30, uy = prod(my, inv) >> 30, uz = prod(mz, inv) >> 30;  // Q30 unit normal
-  for (std::int64_t& v : out.s) v = 0;  // every field written (the span's nodes are not zero-filled)
-  out.c[0] = q.seg.ambient[0];
-  out.c[1] = q.seg.ambient[1];
-  out.c[2] = q.seg.ambient[2];
+  for (std::uint32_t i = 0; i < fast_phong_max_specular; ++i) out.v[3 + i] = 0;  // every field written (the span's nodes are not zero-filled)
+  out.v[0] = q.seg.ambient[0];
+  out.v[1] = q.seg.ambient[1];
+  out.v[2] = q.seg.ambient[2];
   constexpr int down = 30 + 16 - fast_node_bits;  // Q16 LSB * Q30 -> Q24 LSB
   for (std::uint32_t i = 0; i < q.seg.lights; ++i) {
     const fast_phong_light& fl = q.seg.light[i];
     const std::int64_t x = (prod(ux, fl.l[0]) + prod(uy, fl.l[1]) + prod(uz, fl.l[2])) >> 30;  // N.L, Q30
-    out.c[0] += prod(fl.diffuse[0], x) >> down;
-    out.c[1] += prod(fl.diffuse[1], x) >> down;
-    out.c[2] += prod(fl.diffuse[2], x) >> down;
+    out.v[0] += prod(fl.diffuse[0], x) >> down;
+    out.v[1] += prod(fl.diffuse[1], x) >> down;
+    out.v[2] += prod(fl.diffuse[2], x) >> down;
     if constexpr (F.specular) {
       if (i < q.specular) {
-        if (q.seg.blinn) out.s[i] = (prod(ux, fl.h[0]) + prod(uy, fl.h[1]) + prod(uz, fl.h[2])) >> 30;
-        else out.s[i] = ((2 * prod(x, uz)) >> 30) - q.seg.view_l[i];
+        if (q.seg.blinn) out.v[3 + i] = (prod(ux, fl.h[0]) + prod(uy, fl.h[1]) + prod(uz, fl.h[2])) >> 30;
+        else out.v[3 + i] = ((2 * prod(x, uz)) >> 30) - q.seg.view_l[i];
       }
     }
   }
@@ -942,7 +941,7 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
     const int xe = xs + w;
     // (lanes 3 + NS on: the others are not read)
     fast_quadratics qd;
-    auto lane_of = [](const fast_node& nd, int k) { return k < 3 ? nd.c[k] : nd.s[k - 3]; };
+    auto lane_of = [](const fast_node& nd, int k) { return nd.v[k]; };
     constexpr int lanes = 3 + NS;
     for (int k = 0; k < lanes; ++k) {
       qd.v[k] = lane_of(f0, k) * up;
@@ -977,9 +976,9 @@ inline std::uint64_t phong_fast_span_of(const band_target& t, const fast_phong_t
         const std::int64_t s2 = a0 - 2 * am + a1;
         return (a0 > a1 ? a0 : a1) + ((s2 < 0 ? -s2 : s2) + 1) / 2 <= smin;
       };
-      const bool quiet0 = w > 1 ? below(f0.s[0], fm.s[0], f1.s[0]) : (f0.s[0] <= smin && (w == 0 || f1.s[0] <= smin));
+      const bool quiet0 = w > 1 ? below(f0.v[3], fm.v[3], f1.v[3]) : (f0.v[3] <= smin && (w == 0 || f1.v[3] <= smin));
       bool quiet1 = true;
-      if constexpr (NS > 1) quiet1 = w > 1 ? below(f0.s[1], fm.s[1], f1.s[1]) : (f0.s[1] <= smin && (w == 0 || f1.s[1] <= smin));
+      if constexpr (NS > 1) quiet1 = w > 1 ? below(f0.v[4], fm.v[4], f1.v[4]) : (f0.v[4] <= smin && (w == 0 || f1.v[4] <= smin));
       lit = !(quiet0 && quiet1);
     }
     if (lit) written += fast_pixels<F, DepthBits, NS, Clamp>(t, q, dither, row, xs, last, z, dz, qd);
