@@ -6,6 +6,7 @@
 // integers. Empty without AVX2.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include "scanshade/core/illumination.hpp"
@@ -95,6 +96,36 @@ template <int S>
   const i32x8 g0 = gather(tb.g, at), g1 = gather(tb.g + 1, at);
   const i32x8 v = g0 + mul_round<16>(g1 - g0, frac);
   return zero != 0 ? i32x8{} : (past != 0 ? i32x8{} + q30_one : v);
+}
+// Eight pixels' channel sums (Q16 LSB) rounded to 8 bits, clamped and packed
+// to RGB565 (the nearest 5- and 6-bit codes: span_lanes.hpp, pixel.hpp's
+// tables' values; byte-swapped with Swap), stored at crow + x where the lane
+// is below count and, with Depth, where zn is nearer than the stored depth
+// (ties keep what was drawn; zn stored there too). The other lanes write back
+// what they read. Returns the pixels written.
+template <bool Swap, bool Depth>
+[[gnu::always_inline]] inline int store_block(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
+                                              const i32x8 (&acc)[3], [[maybe_unused]] u16x8 zn) {
+  auto channel = [](const i32x8& a) {
+    const i32x8 v = (a + (std::int32_t{1} << (intensity_bits - 1))) >> intensity_bits;
+    const i32x8 p = v < 0 ? i32x8{} : v;
+    return p > 255 ? i32x8{} + 255 : p;
+  };
+  const i32x8 r8 = channel(acc[0]), g8 = channel(acc[1]), b8 = channel(acc[2]);
+  const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+  u16x8 px = __builtin_convertvector(p32, u16x8);
+  if constexpr (Swap) px = (px << 8) | (px >> 8);
+  const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  u16x8 pass = reinterpret_cast<u16x8>(lane < static_cast<std::int16_t>(count));
+  if constexpr (Depth) {
+    const u16x8 old_z = load(zrow + x);
+    pass = pass & reinterpret_cast<u16x8>(zn < old_z);
+    store(zrow + x, pass ? zn : old_z);
+  }
+  const u16x8 old_c = load(crow + x);
+  store(crow + x, pass ? px : old_c);
+  // two mask bits a lane written
+  return std::popcount(static_cast<unsigned>(_mm_movemask_epi8(reinterpret_cast<__m128i>(pass)))) / 2;
 }
 #endif
 

@@ -747,28 +747,10 @@ template <features F, int DepthBits, int NS>
       }
     }
   }
-  auto channel = [](const i32x8& a) {
-    const i32x8 v = (a + (1 << 15)) >> 16;
-    const i32x8 p = v < 0 ? i32x8{} : v;
-    return p > 255 ? i32x8{} + 255 : p;
-  };
-  const i32x8 r8 = channel(ch[0]), g8 = channel(ch[1]), b8 = channel(ch[2]);
-  // the nearest 5- and 6-bit codes (span_lanes.hpp: pixel.hpp's tables' values)
-  const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
-  lanes::u16x8 px = __builtin_convertvector(p32, lanes::u16x8);
-  if constexpr (F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little) px = (px << 8) | (px >> 8);
-  const lanes::i16x8 lane16 = {0, 1, 2, 3, 4, 5, 6, 7};
-  lanes::u16x8 pass = reinterpret_cast<lanes::u16x8>(lane16 < static_cast<std::int16_t>(count));
-  if constexpr (F.depth_test) {
-    const lanes::u16x8 zn = __builtin_convertvector((u32x8{} + z32 + iv * dz32) >> DepthBits, lanes::u16x8);
-    const lanes::u16x8 old_z = lanes::load(zrow + x);
-    pass = pass & reinterpret_cast<lanes::u16x8>(zn < old_z);
-    lanes::store(zrow + x, pass ? zn : old_z);
-  }
-  const lanes::u16x8 old_c = lanes::load(crow + x);
-  lanes::store(crow + x, pass ? px : old_c);
-  // two mask bits a lane written
-  return std::popcount(static_cast<unsigned>(_mm_movemask_epi8(reinterpret_cast<__m128i>(pass)))) / 2;
+  constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
+  lanes::u16x8 zn{};
+  if constexpr (F.depth_test) zn = __builtin_convertvector((u32x8{} + z32 + iv * dz32) >> DepthBits, lanes::u16x8);
+  return lanes::store_block<swap, F.depth_test>(crow, zrow, x, count, ch, zn);
 }
 #endif
 

@@ -178,34 +178,13 @@ template <features F>
 [[gnu::always_inline]] inline int phong_block(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
                                               const std::int64_t* n, std::int32_t z32, int sign, const phong_steps& st,
                                               const directional_terms& d) {
-  const i32x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   i32x8 acc[3];
   if (!shade_lanes<F>(acc, n, sign, st, d)) return -1;
-  constexpr std::int32_t half = std::int32_t{1} << (intensity_bits - 1);
-  auto channel = [&](const i32x8& a) {
-    const i32x8 v = (a + half) >> intensity_bits;
-    const i32x8 p = v < 0 ? i32x8{} : v;
-    return p > 255 ? i32x8{} + 255 : p;
-  };
-  const i32x8 r8 = channel(acc[0]), g8 = channel(acc[1]), b8 = channel(acc[2]);
-  // the nearest 5- and 6-bit codes (span_lanes.hpp: pixel.hpp's tables' values)
-  const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
-  u16x8 px = __builtin_convertvector(p32, u16x8);
-  if constexpr (F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little) px = (px << 8) | (px >> 8);
-  const u16x8 inside = reinterpret_cast<u16x8>(__builtin_convertvector(lane, i16x8) < static_cast<std::int16_t>(count));
-  u16x8 pass = inside;
-  if constexpr (F.depth_test) {
-    // depth_pass: nearer wins, ties keep what was drawn (the span's depth is inside 0..65535: no clamp)
-    // (unsigned: a lane past the span may wrap)
-    const u16x8 zn = __builtin_convertvector((static_cast<std::uint32_t>(z32) + reinterpret_cast<u32x8>(st.dz)) >> depth_span_bits, u16x8);
-    const u16x8 old_z = load(zrow + x);
-    pass = pass & reinterpret_cast<u16x8>(zn < old_z);
-    store(zrow + x, pass ? zn : old_z);
-  }
-  const u16x8 old_c = load(crow + x);
-  store(crow + x, pass ? px : old_c);
-  // two mask bits a lane written
-  return std::popcount(static_cast<unsigned>(_mm_movemask_epi8(reinterpret_cast<__m128i>(pass)))) / 2;
+  constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
+  u16x8 zn{};
+  // (unsigned: a lane past the span may wrap; the span's depth is inside 0..65535: no clamp)
+  if constexpr (F.depth_test) zn = __builtin_convertvector((static_cast<std::uint32_t>(z32) + reinterpret_cast<u32x8>(st.dz)) >> depth_span_bits, u16x8);
+  return store_block<swap, F.depth_test>(crow, zrow, x, count, acc, zn);
 }
 #endif
 
