@@ -285,6 +285,58 @@ TEST(FrameDriver, ASmallActivePoolDrawsTheSameFrames) {
   EXPECT_GT(split, 0u);
 }
 
+// Fast Phong sets set their polygons up in batches where the build optimises
+// for speed (core/render.hpp, setups_batched): the batches draw the same
+// pixels and keep the same set-ups from band to band as the loop that sets up
+// each polygon as it is drawn. The unbatched loop is that of the same set
+// without fast Phong (every scene here draws the same pixels in both: none sets
+// a Phong tolerance), so the two must agree on the pixels, on the most set-ups
+// kept at once, the passes and the busiest list, for every pool, band height
+// and frame.
+TEST(FrameDriver, BatchedSetUpsKeepWhatTheUnbatchedLoopKeeps) {
+  constexpr core::features f_unbatched = [] {
+    core::features f = f_host;
+    f.fast_phong = false;
+    return f;
+  }();
+  static_assert(core::detail::setups_batched<f_host> && !core::detail::setups_batched<f_unbatched>);
+  std::uint32_t compared = 0, kept_any = 0;
+  for (const std::string& file : scene_files()) {
+    SCOPED_TRACE(file);
+    const sim::scene_desc d = sim::load_scene(file);
+    const sim::quantised_scene q(d);
+    const core::scene& sc = q.scene();
+    ASSERT_EQ(sc.fast_phong_tolerance_q16, 0) << "a scene without fast Phong: both sets draw the same pixels";
+    for (const std::uint32_t lines : {16u, 5u}) {
+      for (const std::uint32_t kept : {0u, 1u, 3u}) {
+        for (const std::uint64_t frame : {0u, 7u}) {
+          auto draw = [&]<core::features F>(std::vector<std::uint16_t>& px) {
+            core::scene_limits l = core::limits_of(sc, lines);
+            l.kept_setups = kept;
+            sim::host_frame_memory work(l, F.format);
+            core::frame_stats st{};
+            px.assign(static_cast<std::size_t>(sc.out.width) * static_cast<std::size_t>(sc.out.height), 0);
+            const core::frame_geometry g = render_host<F>(sc, frame, work, px, st);
+            EXPECT_EQ(st.dropped, 0u);
+            return g;
+          };
+          std::vector<std::uint16_t> a, b;
+          const core::frame_geometry ga = draw.template operator()<f_host>(a);
+          const core::frame_geometry gb = draw.template operator()<f_unbatched>(b);
+          EXPECT_EQ(a, b) << "bands of " << lines << ", kept " << kept << ", frame " << frame;
+          EXPECT_EQ(ga.most_kept, gb.most_kept) << "bands of " << lines << ", kept " << kept << ", frame " << frame;
+          EXPECT_EQ(ga.most_active, gb.most_active);
+          EXPECT_EQ(ga.passes, gb.passes);
+          kept_any += ga.most_kept > 0 ? 1 : 0;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(kept_any, 0u) << "some frame keeps set-ups from band to band";
+  std::printf("[ measured ] %u frames compared, %u of them keep set-ups between bands\n", compared, kept_any);
+}
+
 // Bands drawn in any order (here bottom to top, then one band twice): a band
 // that does not follow the one drawn before builds its active list anew.
 TEST(FrameDriver, BandsInAnyOrderDrawTheSamePixels) {

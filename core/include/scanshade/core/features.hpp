@@ -33,6 +33,14 @@
 
 namespace scanshade::core {
 
+// A build for size (-Os: the microcontrollers, whose code runs from flash
+// with no instruction cache to keep warm)
+#if defined(__OPTIMIZE_SIZE__)
+inline constexpr bool build_for_size = true;
+#else
+inline constexpr bool build_for_size = false;
+#endif
+
 // rgb565: 16-bit values in host order (R in bits 15..11); rgb565_be: the
 // same values stored big-endian, the panel's byte order on the SPI wire, so
 // a band can go to DMA as it is; rgb888: three bytes, R first.

@@ -296,6 +296,7 @@ struct frame_geometry {
   std::uint32_t active_count = 0;
   std::uint32_t free_count = 0;  // kept slots on the free_slots stack
   std::uint32_t fresh_slots = 0; // kept slots [fresh_slots, scratch slot) not used since the list was built
+  std::uint32_t kept_now = 0;    // slots held by polygons that cross into a later band (not a batch's, draw_active)
   std::uint32_t passes = 0;      // extra passes over a band (bands crossed by more polygons than the list holds)
   std::uint32_t most_active = 0; // the most polygons crossing one band drawn: the list that needs no extra pass
   std::uint32_t most_kept = 0;   // the most set-ups kept at once (polygons crossing into a later band)

@@ -671,6 +671,7 @@ inline frame_geometry build_frame(const scene& sc, std::uint64_t frame, frame_me
   geo.active_count = 0;
   geo.free_count = 0;
   geo.fresh_slots = 0;
+  geo.kept_now = 0;
   // the polygons that reach the frame's rows, placed by their first band, in draw order
   for (std::uint32_t b = 0; b < geo.band_count; ++b) starts[b + 1] += starts[b];
   detail::in_draw_order<F>(mem, geo, [&](std::uint32_t i) SCANSHADE_HOT_LAMBDA {
@@ -696,58 +697,128 @@ inline std::uint32_t scratch_slot(const frame_memory& mem) { return mem.setup_ca
 // from a polygon's first band to its last, and set-up happens as late as it
 // can (a fresh set-up drawn from a later band covers the same pixels with
 // the same values as one stepped down from its first row).
+//
+// A fast Phong set, where the build optimises for speed (setups_batched),
+// takes the polygons in batches: every fresh polygon of the batch is set up,
+// into a free slot of its own, before the batch is drawn, so that set-up's
+// code and then the kernels' stay in the instruction cache (interleaved,
+// fast Phong's large set-up and its kernels missed a 32 KiB cache about
+// 64,000 times a bench-sphere frame; Gouraud and exact Phong under 300, and
+// batching added 0.8% and 0.2% to their instructions). A batch ends where no
+// slot is free (drawing it frees the slots of the polygons that end in this
+// band). The order of drawing is the same, and so are the kept set-ups:
+// kept_now counts, in list order, the slots of the polygons that cross into
+// a later band as the unbatched loop holds them.
+template <features F>
+inline constexpr bool setups_batched = !build_for_size && F.phong && F.fast_phong;
+
 template <features F>
 inline void draw_active(const raster_context& ctx, frame_memory& mem, frame_geometry& geo, active_polygon_of<F>* list,
                         std::uint32_t n, std::uint32_t band, frame_stats& stats, corner_buffer<F>& buf) {
-  polygon_record derived;  // (the record of a polygon set up now, or walked from its corners: set before it is read)
+  polygon_record derived;  // (the record of a polygon set up in the scratch slot, or walked from its corners: set before it is read)
   const scene& sc = *ctx.sc;
   using entry = active_polygon_of<F>;
   using index = typename entry::index;
   index* const free_slots = free_slots_of<F>(mem);
-  for (std::uint32_t e = 0; e < n; ++e) {
-    entry& a = list[e];
-    const bool fresh = a.slot == entry::unkept;
-    if (fresh && a.last_band > band) {  // crosses into a later band: keep its set-up, where a slot is free
-      if (geo.free_count > 0) a.slot = free_slots[--geo.free_count];
-      else if (geo.fresh_slots < scratch_slot(mem)) a.slot = static_cast<index>(geo.fresh_slots++);
-    }
-    const bool kept = a.slot != entry::unkept;
-    const std::uint32_t slot = kept ? a.slot : scratch_slot(mem);
-    polygon_setup_of<F>& ps = setup_slot<F>(mem, slot);
-    polygon_record* pr = &derived;
+  // a free pool slot for a fresh polygon, where one is (else it stays unkept)
+  auto take_slot = [&](entry& a) __attribute__((always_inline)) {
+    if (geo.free_count > 0) a.slot = free_slots[--geo.free_count];
+    else if (geo.fresh_slots < scratch_slot(mem)) a.slot = static_cast<index>(geo.fresh_slots++);
+  };
+  // where a polygon's set-up and record are: its slot, else the scratch slot and `derived`
+  struct place {
+    bool kept;
+    polygon_setup_of<F>* ps;
+    polygon_record* pr;
+  };
+  auto place_of = [&](const entry& a) __attribute__((always_inline)) {
+    place p;
+    p.kept = a.slot != entry::unkept;
+    const std::uint32_t slot = p.kept ? a.slot : scratch_slot(mem);
+    p.ps = &setup_slot<F>(mem, slot);
+    p.pr = &derived;
     if constexpr (keeps_records(F)) {
-      if (kept) pr = &mem.slot_records[slot];
+      if (p.kept) p.pr = &mem.slot_records[slot];
     }
-    if (fresh) {  // set up now, from this band's first row
-      record_into<F>(*pr, sc, mem, a.polygon, false);
-      setup_polygon<F>(ps, *pr, sc, corners_for<F>(*pr, mem, buf));
-    }
+    return p;
+  };
+  // a fresh polygon's record and set-up
+  auto set_up = [&](const entry& a, const place& p) __attribute__((always_inline)) {
+    record_into<F>(*p.pr, sc, mem, a.polygon, false);
+    setup_polygon<F>(*p.ps, *p.pr, sc, corners_for<F>(*p.pr, mem, buf));
+  };
+  // draws a set-up polygon and frees its slot at its last band (in_derived:
+  // `derived` holds its record); true where it wrote its record into `derived`
+  auto draw = [&](entry& a, const place& p, bool in_derived) __attribute__((always_inline)) {
+    bool wrote = false;
+    polygon_setup_of<F>& ps = *p.ps;
     // the triangle kernels step what set-up stored; the polygon walkers read corners
     const bool walked = ps.k == kernel::convex || ps.k == kernel::convex_565 || ps.k == kernel::concave;
     if constexpr (!keeps_records(F)) {
       // (no kernel of the set but these reads the record: keeps_records)
-      if (!fresh && (walked || ps.k == kernel::triangle)) record_into<F>(derived, sc, mem, a.polygon, false);
+      if (!in_derived && (walked || ps.k == kernel::triangle)) {
+        record_into<F>(derived, sc, mem, a.polygon, false);
+        wrote = true;
+      }
     }
     // (each member stored: GCC -Os on a Cortex-M0+ clears a 12-byte value with a memset call)
     polygon_corners corners;
     corners.own = nullptr;
     corners.shared = nullptr;
     corners.index = nullptr;
-    if (!compact_vertices(F) || walked) corners = corners_for<F>(*pr, mem, buf);
-    const std::uint64_t covered = draw_polygon<F>(ctx, *pr, ps, corners);
+    if (!compact_vertices(F) || walked) corners = corners_for<F>(*p.pr, mem, buf);
+    const std::uint64_t covered = draw_polygon<F>(ctx, *p.pr, ps, corners);
     auto& ref = refs_of<F>(mem)[a.polygon];
     if (covered > 0 && !(ref.flags & polygon_ref::drawn)) {
       ref.flags = static_cast<std::uint8_t>(ref.flags | polygon_ref::drawn);
       ++stats.polygons_drawn;
     }
-    if (kept && a.last_band <= band) {  // its last band: the slot is free again
+    if (p.kept && a.last_band <= band) {  // its last band: the slot is free again
       free_slots[geo.free_count++] = a.slot;
       a.slot = entry::unkept;
     }
+    return wrote;
+  };
+  if constexpr (!setups_batched<F>) {
+    for (std::uint32_t e = 0; e < n; ++e) {
+      entry& a = list[e];
+      const bool fresh = a.slot == entry::unkept;
+      if (fresh && a.last_band > band) take_slot(a);  // crosses into a later band: keep its set-up, where a slot is free
+      const place p = place_of(a);
+      if (fresh) set_up(a, p);  // set up now, from this band's first row
+      // (fresh: `derived` holds its record where the set keeps none)
+      draw(a, p, fresh && p.pr == &derived);
+    }
+    // (a freed slot is taken again before a new one: the slots taken since the
+    // list was built are the most kept at once)
+    if (geo.fresh_slots > geo.most_kept) geo.most_kept = geo.fresh_slots;
+    return;
   }
-  // (a freed slot is taken again before a new one: the slots taken since the
-  // list was built are the most kept at once)
-  if (geo.fresh_slots > geo.most_kept) geo.most_kept = geo.fresh_slots;
+  // batches: set up the fresh polygons from e on, as many as have slots, then draw them
+  std::uint32_t e = 0;
+  while (e < n) {
+    std::uint32_t end = e, in_derived = n;  // in_derived: the entry whose record `derived` holds (none)
+    for (; end < n; ++end) {
+      entry& a = list[end];
+      if (a.slot != entry::unkept) {  // kept from an earlier band
+        if (a.last_band <= band) --geo.kept_now;  // its last band: freed as it is drawn
+        continue;
+      }
+      take_slot(a);
+      if (a.slot == entry::unkept && end > e) break;  // draw the batch: the slots it frees may serve this one
+      const bool crosses = a.last_band > band;        // into a later band: kept, as unbatched
+      if (a.slot != entry::unkept && crosses && ++geo.kept_now > geo.most_kept) geo.most_kept = geo.kept_now;
+      const place p = place_of(a);
+      set_up(a, p);
+      if (p.pr == &derived) in_derived = end;
+      if (a.slot == entry::unkept) {  // alone, in the scratch slot
+        ++end;
+        break;
+      }
+    }
+    for (; e < end; ++e)
+      if (draw(list[e], place_of(list[e]), e == in_derived)) in_derived = n;  // (derived no longer holds its set-up's record)
+  }
 }
 
 // Every polygon crossing `band`, in draw order: as the active list when they
@@ -764,6 +835,7 @@ template <features F>
   bool split = false;
   geo.free_count = 0;
   geo.fresh_slots = 0;
+  geo.kept_now = 0;
   in_draw_order<F>(mem, geo, [&](std::uint32_t i) {
     std::int32_t b0, b1;
     band_range<F>(sc, mem, i, geo, b0, b1);
