@@ -805,8 +805,38 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
       dz32 = static_cast<std::uint32_t>(dz);
     }
   }
+  // the exact values at the next block's first pixel
+  auto next_block = [&]() __attribute__((always_inline)) {
+    for (int k = 0; k < lanes; ++k) {  // v + 8 d + 28 dd, d + 8 dd (shifts: no multiply call at -Os)
+      const auto ddk = static_cast<std::uint64_t>(in.dd[k]);
+      v[k] += (d[k] << 3) + (ddk << 5) - (ddk << 2);
+      d[k] += ddk << 3;
+    }
+  };
   for (int x = xs; x <= last;) {
     const int end = last - x >= fast_block ? x + fast_block - 1 : last;  // the block's last pixel
+#if defined(__AVX2__)
+    if constexpr (fast_phong_blocks<F>) {
+      if (blocks && x + lanes::width <= t.width) {
+        // (the lanes cut straight from the 64-bit values: a span of the
+        // sphere's whole-triangle form is often one block)
+        std::uint32_t cl[lanes], dcl[lanes], ddcl[lanes];
+        for (int k = 0; k < lanes; ++k) {
+          const auto ddk = static_cast<std::uint64_t>(in.dd[k]);
+          cl[k] = k < 3 ? cc(v[k]) : cs(v[k]);
+          dcl[k] = k < 3 ? cc(d[k]) : cs(d[k]);
+          ddcl[k] = k < 3 ? cc(ddk) : cs(ddk);
+        }
+        const int count = end - x + 1;
+        written += static_cast<std::uint64_t>(fast_block_lanes<F, DepthBits, NS>(crow, zrow, x, count, q, cl, dcl, ddcl,
+                                                                                 z32 + static_cast<std::uint32_t>(x - xs) * dz32, dz32));
+        z += dz * count;
+        x = end + 1;
+        if (x <= last) next_block();
+        continue;
+      }
+    }
+#endif
     constexpr int s0 = NS > 0 ? 3 : 0;  // (the lane read where NS > 0)
     fast_lanes32<F> c{cc(v[0]), cc(v[1]), cc(v[2]), NS > 0 ? cs(v[s0]) : 0u};
     fast_lanes32<F> dc{cc(d[0]), cc(d[1]), cc(d[2]), NS > 0 ? cs(d[s0]) : 0u};
@@ -818,19 +848,6 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
       dc4 = cs(d[4]);
       ddc4 = cs(static_cast<std::uint64_t>(in.dd[4]));
     }
-#if defined(__AVX2__)
-    if constexpr (fast_phong_blocks<F>) {
-      if (blocks && x + lanes::width <= t.width) {
-        const std::uint32_t cl[5] = {c[0], c[1], c[2], c[3], c4}, dcl[5] = {dc[0], dc[1], dc[2], dc[3], dc4},
-                            ddcl[5] = {ddc[0], ddc[1], ddc[2], ddc[3], ddc4};
-        const int count = end - x + 1;
-        written += static_cast<std::uint64_t>(fast_block_lanes<F, DepthBits, NS>(crow, zrow, x, count, q, cl, dcl, ddcl,
-                                                                                 z32 + static_cast<std::uint32_t>(x - xs) * dz32, dz32));
-        z += dz * count;
-        x = end + 1;
-      }
-    }
-#endif
     for (; x <= end; ++x, z += dz, c += dc, dc += ddc, c4 += dc4, dc4 += ddc4) {
       if constexpr (F.depth_test) {
         const std::int64_t zr = (z + (1 << (DepthBits - 1))) >> DepthBits;
@@ -868,13 +885,7 @@ SCANSHADE_HOT inline std::uint64_t fast_pixels(const band_target& t, const fast_
       }
       ++written;
     }
-    if (x <= last) {
-      for (int k = 0; k < lanes; ++k) {  // v + 8 d + 28 dd, d + 8 dd (shifts: no multiply call at -Os)
-        const auto ddk = static_cast<std::uint64_t>(in.dd[k]);
-        v[k] += (d[k] << 3) + (ddk << 5) - (ddk << 2);
-        d[k] += ddk << 3;
-      }
-    }
+    if (x <= last) next_block();
   }
   return written;
 }
