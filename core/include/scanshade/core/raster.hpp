@@ -518,7 +518,11 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     // Each walked value carries the span's rounding and offset, as the lanes'
     // bias does: the span value is its bits down..down + 31, ((v + 2^(down-1))
     // >> down) + half modulo 2^32 (down <= 32: the 64-bit sum's carries past
-    // bit 63 reach no bit of them).
+    // bit 63 reach no bit of them). The walk holds each value and its steps
+    // moved up by 32 - down bits (modulo 2^64: the bits it drops are above
+    // those the span reads), so that the span value is the upper word, no
+    // shift (on a Cortex-M0+ a shift of the two words and a call a plane a
+    // row).
     static_assert(cdown <= 32 && zdown <= 32);
     struct plane_walk {
       std::uint64_t at, step[2];  // the value at the crossing (biased); its step a row, without and with the carry
@@ -530,22 +534,23 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     edge_cover& re = ts.long_left ? sht : lng;
     auto left_at = [&](std::int32_t row) {  // once a band, and at b
       const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
-      auto walk_of = [&](const plane& p, plane_walk& w, std::uint64_t bias) {
-        w.at = u(p.c) + bias + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q));
+      auto walk_of = [&]<int down>(const plane& p, plane_walk& w, std::uint64_t bias) {
+        constexpr int up = 32 - down;
+        w.at = (u(p.c) + bias + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q))) << up;
         // (most edges of a small triangle move 0 or 1 pixel a row: no product)
-        w.step[0] = u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)));
-        w.step[1] = w.step[0] + u(p.gx);
+        w.step[0] = (u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)))) << up;
+        w.step[1] = w.step[0] + (u(p.gx) << up);
       };
-      if constexpr (F.depth_test) walk_of(pz, wz, zbias);
-      walk_of(pr_, wr, cbias);
-      walk_of(pg, wg, cbias);
-      walk_of(pb, wb, cbias);
+      if constexpr (F.depth_test) walk_of.template operator()<zdown>(pz, wz, zbias);
+      walk_of.template operator()<cdown>(pr_, wr, cbias);
+      walk_of.template operator()<cdown>(pg, wg, cbias);
+      walk_of.template operator()<cdown>(pb, wb, cbias);
     };
-    // a walked value in the span format (its bits from `down`), gx (0 - q) further where the crossing is left of pixel 0
-    auto span_value = [&]<int down>(const plane& p, const plane_walk& w, edge_word lq) SCANSHADE_HOT_LAMBDA {
-      std::uint64_t v = w.at;
-      if (lq < 0) v += u(mul_i64_i32(p.gx, static_cast<std::int32_t>(-lq)));
-      return static_cast<std::uint32_t>(v >> down);
+    // a walked value in the span format: its upper word, gx (0 - q) further
+    // where the crossing is left of pixel 0 (rare: a call of its own)
+    auto upper = [](std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); };
+    auto left_of_0 = [&]<int down>(const plane& p, const plane_walk& w, edge_word lq) {
+      return upper(w.at + (u(mul_i64_i32(p.gx, static_cast<std::int32_t>(-lq))) << (32 - down)));
     };
     // (rows in 32 bits: below max_image_px)
     const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
@@ -568,9 +573,12 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         // each plane's value in the span format, cdown fewer bits, rounded, plus
         // the span loop's rounding offset (detail::span_value: its low 32 bits
         // are the same for the unsigned shift)
-        auto r = span_value.template operator()<cdown>(pr_, wr, lq);
-        auto g = span_value.template operator()<cdown>(pg, wg, lq);
-        auto bl = span_value.template operator()<cdown>(pb, wb, lq);
+        std::uint32_t r = upper(wr.at), g = upper(wg.at), bl = upper(wb.at);
+        if (lq < 0) [[unlikely]] {
+          r = left_of_0.template operator()<cdown>(pr_, wr, lq);
+          g = left_of_0.template operator()<cdown>(pg, wg, lq);
+          bl = left_of_0.template operator()<cdown>(pb, wb, lq);
+        }
         std::uint16_t* cp = color + x0;
         if constexpr (!F.depth_test) {
           // every pixel is written: no count and no depth in the loop, the
@@ -580,7 +588,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, ts.steps.dc);
           written += n;
         } else {
-          auto zu = span_value.template operator()<zdown>(pz, wz, lq);
+          std::uint32_t zu = lq < 0 ? left_of_0.template operator()<zdown>(pz, wz, lq) : upper(wz.at);
           std::uint16_t* dp = depth + x0;
           std::uint32_t m = 0;
           for (std::uint32_t k = n; k > 0; --k, ++cp, ++dp) {
