@@ -157,7 +157,10 @@ SCANSHADE_HOT inline edge_word cover_step(edge_cover& e);
 template <>
 [[gnu::always_inline]] inline edge_word cover_step<true>(edge_cover& e) {
   e.r += e.sr;
-  const edge_word c = e.r >= e.den ? 1 : 0;
+  // (r and sr are in [0, den): the unsigned comparison is the same, and on
+  // a Cortex-M0+ one compare and the carry flag)
+  using uword = std::make_unsigned_t<edge_word>;
+  const edge_word c = static_cast<uword>(e.r) >= static_cast<uword>(e.den) ? 1 : 0;
   e.r -= e.den & -c;
   e.q += e.sq + c;
   return c;  // 1 when the first pixel moved by sq + 1
