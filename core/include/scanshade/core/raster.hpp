@@ -536,7 +536,12 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
       auto walk_of = [&]<int down>(const plane& p, plane_walk& w, std::uint64_t bias) {
         constexpr int up = 32 - down;
-        w.at = (u(p.c) + bias + u(mul_i64_i32(p.gy, row)) + u(mul_i64_i32(p.gx, q))) << up;
+        // (a row, and a crossing right of pixel 0, is below 2^16: the inline
+        // 64 x 16 product, not the call; a plane triangle's corners are
+        // inside 2^plane_coordinate_bits sub-pixels)
+        static_assert(detail::image_bits <= 16 && detail::plane_coordinate_bits - subpixel_bits <= 16);
+        const std::int64_t at_q = q >= 0 ? mul_i64_u16(p.gx, static_cast<std::uint32_t>(q)) : mul_i64_i32(p.gx, q);
+        w.at = (u(p.c) + bias + u(mul_i64_u16(p.gy, static_cast<std::uint32_t>(row))) + u(at_q)) << up;
         // (most edges of a small triangle move 0 or 1 pixel a row: no product)
         w.step[0] = (u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)))) << up;
         w.step[1] = w.step[0] + (u(p.gx) << up);
