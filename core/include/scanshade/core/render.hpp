@@ -703,12 +703,12 @@ inline std::uint32_t scratch_slot(const frame_memory& mem) { return mem.setup_ca
 // into a free slot of its own, before the batch is drawn, so that set-up's
 // code and then the kernels' stay in the instruction cache (interleaved,
 // fast Phong's large set-up and its kernels missed a 32 KiB cache about
-// 64,000 times a bench-sphere frame; Gouraud and exact Phong under 300, and
-// batching added 0.8% and 0.2% to their instructions). A batch ends where no
-// slot is free (drawing it frees the slots of the polygons that end in this
-// band). The order of drawing is the same, and so are the kept set-ups:
-// kept_now counts, in list order, the slots of the polygons that cross into
-// a later band as the unbatched loop holds them.
+// 64,000 times a bench-sphere frame, batched about 15,000; Gouraud and exact
+// Phong miss it under 300 times unbatched, so they keep the plain loop). A
+// batch ends where no slot is free (drawing it frees the slots of the
+// polygons that end in this band). The order of drawing is the same, and so
+// are the kept set-ups: kept_now counts, in list order, the slots of the
+// polygons that cross into a later band as the unbatched loop holds them.
 template <features F>
 inline constexpr bool setups_batched = !build_for_size && F.phong && F.fast_phong;
 
