@@ -72,6 +72,14 @@ constexpr attribute_set attributes_for(const polygon_record& pr, const scene& sc
   return s;
 }
 
+// attribute() in set F: without Phong, attributes_for gives only depth and
+// intensities, read in place (no call a corner and attribute at -Os)
+template <features F>
+[[gnu::always_inline]] constexpr std::int64_t attribute_of(const screen_vertex& v, const attribute_set& s, int k) {
+  if constexpr (!F.phong) return k == 0 ? static_cast<std::int64_t>(v.z) : (k >= 1 && k <= 3 ? v.rgb[k - 1] : 0);
+  else return attribute(v, s, k);
+}
+
 // The most attributes a polygon of set f interpolates (attributes_for).
 constexpr int max_attributes_of(const features& f) {
   return f.phong && (f.point || f.local_viewer) ? 7 : (f.gouraud || f.phong ? 4 : 1);
@@ -587,14 +595,9 @@ inline void setup_triangle(polygon_setup_of<F>& ps, const polygon_record& pr, co
   bool ok = detail::frame_of(a, b, c, f, s.count > first) && f.cross != 0;
   // the planes past s.count are never read (and s.count is at most kmax)
   constexpr int kmax = max_attributes_of(F);
-  // a vertex's attribute k: in a set without Phong depth or an intensity
-  // (attributes_for), read in place; else attribute() chooses
-  auto attr = [&](const screen_vertex& sv, int k) -> std::int64_t {
-    if constexpr (!F.phong) return k == 0 ? static_cast<std::int64_t>(sv.z) : (k >= 1 && k <= 3 ? sv.rgb[k - 1] : 0);
-    else return attribute(sv, s, k);
-  };
   for (int k = first; k < s.count && k < kmax && ok; ++k)
-    ok = detail::plane_of(f, attr(a, k), attr(b, k), attr(c, k), ts.c[k - first], ts.gx[k - first], ts.gy[k - first]);
+    ok = detail::plane_of(f, attribute_of<F>(a, s, k), attribute_of<F>(b, s, k), attribute_of<F>(c, s, k), ts.c[k - first],
+                          ts.gx[k - first], ts.gy[k - first]);
   if (!ok) {
     if constexpr (!may_walk(F)) {  // (no plane: frame_of holds for every triangle with area)
       (void)area2;
