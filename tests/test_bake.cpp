@@ -22,6 +22,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "scratch_dir.hpp"
 #include "target_program.hpp"
 
 namespace fs = std::filesystem;
@@ -107,9 +108,7 @@ TEST(Bake, BakedSceneRendersTheHostsPixels) {
 // the fast one (a tolerance inside the margin, a point light, a local viewer,
 // Gouraud with a tolerance).
 TEST(Bake, FastPhongOnlyWhereTheSceneAsksForIt) {
-  const fs::path d = fs::path(testing::TempDir()) / ("scanshade-bake-fast-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const fs::path d = scanshade::test::scratch_dir("scanshade-bake-fast");  // empty; scratch_dir.hpp
   const fs::path mcu = fs::path(SCANSHADE_SOURCE_DIR) / "scenes" / "mcu";
   const std::string fast_scene = slurp(mcu / "bench-sphere-phong-fast.toml");
   ASSERT_NE(fast_scene.find("phong_tolerance = 1.0"), std::string::npos);
@@ -148,13 +147,10 @@ TEST(Bake, FastPhongOnlyWhereTheSceneAsksForIt) {
     // the host's derivation says the same
     EXPECT_EQ(quantised_scene(load_scene(c.scene.string())).needed_features(core::pixel_format::rgb565).fast_phong, c.fast) << c.scene;
   }
-  fs::remove_all(d);
 }
 
 TEST(Bake, BadSceneOneErrorLineExit2NoOutput) {
-  const fs::path d = fs::path(testing::TempDir()) / ("scanshade-bake-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const fs::path d = scanshade::test::scratch_dir("scanshade-bake");  // empty: the listing below sees only this run
   {
     std::ofstream(d / "bad.toml") << "[output]\nwidth = 240\nheight = \"tall\"\n";
     std::ofstream(d / "kept.hpp") << "previous\n";
@@ -172,5 +168,4 @@ TEST(Bake, BadSceneOneErrorLineExit2NoOutput) {
   EXPECT_EQ(run((d / "kept.hpp").string()), 2);
   EXPECT_EQ(slurp(d / "kept.hpp"), "previous\n");
   for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
-  fs::remove_all(d);
 }

@@ -6,11 +6,15 @@
 #include <unistd.h>
 
 #include "fw_config.hpp"
+#include "scratch_dir.hpp"
 
 using namespace scanshade;
 
 namespace {
 const std::string data = std::string(SCANSHADE_TEST_DATA) + "/fw/";
+
+// This process's scratch folder (scratch_dir.hpp: kept when a test fails).
+const std::string& scratch_dir() { return test::scratch_dir("scanshade-fw-config"); }
 
 std::string error_of(const std::string& file) {
   try {
@@ -22,10 +26,7 @@ std::string error_of(const std::string& file) {
 }
 // The message of a config with this text (written to a scratch file), or "".
 std::string error_of_text(const std::string& text, const std::string& name = "c.toml") {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /
-                                    ("scanshade-fw-config-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = (std::filesystem::path(scratch_dir()) / name).string();
   std::ofstream(path) << text;
   try {
     fw::validate_config(fw::load_config(path));
@@ -97,8 +98,7 @@ TEST(FirmwareConfig, MessagesNameTheTableAndTheValue) {
 TEST(FirmwareConfig, MissingSceneNamesTheConfigLine) {
   EXPECT_EQ(error_of_text("[render]\nband_lines = 8\nscene = \"nosuch.toml\"\n"),
             ":3: [render] scene = \"nosuch.toml\": no such file (looked for " +
-                (std::filesystem::path(testing::TempDir()) / ("scanshade-fw-config-" + std::to_string(::getpid())) /
-                 "nosuch.toml").string() +
+                (std::filesystem::path(scratch_dir()) / "nosuch.toml").string() +
                 " and nosuch.toml)");
   EXPECT_EQ(error_of_text("[render]\nscene = \"/no/such/scene.toml\"\n"),
             ":2: [render] scene = \"/no/such/scene.toml\": no such file (looked for /no/such/scene.toml)");

@@ -22,6 +22,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/panel_sim.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "scratch_dir.hpp"
 #include "target_program.hpp"
 
 namespace fs = std::filesystem;
@@ -29,17 +30,8 @@ using namespace scanshade;
 
 namespace {
 
-// A scratch folder of this process alone: ctest runs test cases of one binary
-// in parallel, and other checkouts may run the same tests at the same time.
-std::string scratch_dir() {
-  static const std::string dir = [] {
-    const std::filesystem::path d = std::filesystem::path(testing::TempDir()) /
-                                    ("scanshade-fw-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+// This process's scratch folder (scratch_dir.hpp: kept when a test fails).
+const std::string& scratch_dir() { return test::scratch_dir("scanshade-fw"); }
 
 // scanshade-fw as the words that start it: $SCANSHADE_FW (a command, to try
 // the tests on another build), else this build's binary, through the

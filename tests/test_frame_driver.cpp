@@ -19,6 +19,7 @@
 #include "scanshade/sim/frame_renderer.hpp"
 #include "scanshade/sim/quantise.hpp"
 #include "scanshade/sim/scene_desc.hpp"
+#include "scratch_dir.hpp"
 
 using namespace scanshade;
 namespace fs = std::filesystem;
@@ -397,8 +398,7 @@ TEST(FrameDriver, CapacityIsTheFacadeSizing) {
 // two-sided flat cube, a mirrored Phong sphere, through a small pool: the
 // frames equal the facade's, nothing dropped.
 TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("scanshade-corners-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test::scratch_dir("scanshade-corners");  // scratch_dir.hpp: kept when a test fails
   const fs::path file = dir / "s.toml";
   std::ofstream(file) << "[output]\nwidth = 160\nheight = 120\n[camera]\neye = [0.0, 1.0, 7.0]\nfov_y_deg = 40.0\n"
                          "[[light]]\nkind = \"point\"\nposition = [2.0, 3.0, 4.0]\nintensity = [0.9, 0.8, 0.7]\n"
@@ -411,7 +411,6 @@ TEST(FrameDriver, FacesNameTheirVerticesWithoutClipRoom) {
                          "[[object]]\nprimitive = \"sphere\"\nmaterial = \"m\"\nshading = \"phong\"\n"
                          "scale = [-0.6, 0.6, 0.6]\ntranslate = [0.0, -1.0, 0.0]\n";
   const sim::scene_desc d = sim::load_scene(file.string());
-  fs::remove_all(dir);
   const sim::quantised_scene q(d);
   const core::scene& sc = q.scene();
   core::scene_limits l = core::limits_of(sc, 16);
@@ -634,8 +633,7 @@ TEST(Validate, EachBoundNamesItsProblem) {
 
 // The facade's messages come from validate's answer, worded as before.
 TEST(Validate, FacadeMessages) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("scanshade-validate-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = test::scratch_dir("scanshade-validate");  // scratch_dir.hpp: kept when a test fails
   auto message = [&](const std::string& toml) -> std::string {
     const fs::path p = dir / "s.toml";
     std::ofstream(p) << toml;

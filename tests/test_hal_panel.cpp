@@ -17,23 +17,15 @@
 #include "scanshade/hal/errors.hpp"
 #include "scanshade/hal/panel.hpp"
 #include "scanshade/hal/spi_log.hpp"
+#include "scratch_dir.hpp"
 
 using namespace scanshade;
 using hal::controller;
 
 namespace {
 
-// A scratch folder of this process alone: ctest runs test cases of one binary
-// in parallel, and other checkouts may run the same tests at the same time.
-std::string scratch_dir() {
-  static const std::string dir = [] {
-    const std::filesystem::path d = std::filesystem::path(testing::TempDir()) /
-                                    ("scanshade-hal-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+// This process's scratch folder (scratch_dir.hpp: kept when a test fails).
+const std::string& scratch_dir() { return test::scratch_dir("scanshade-hal"); }
 
 
 hal::panel_config cfg(controller m, int w, int h, int ox, int oy, int rot,

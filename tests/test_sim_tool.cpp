@@ -18,6 +18,7 @@
 
 #include "scanshade/sim/scene_desc.hpp"
 #include "scanshade/sim/tool.hpp"
+#include "scratch_dir.hpp"
 #include "target_program.hpp"
 
 namespace fs = std::filesystem;
@@ -28,9 +29,10 @@ namespace {
 const fs::path source_dir = SCANSHADE_SOURCE_DIR;
 const std::string tiny = std::string(SCANSHADE_TEST_DATA) + "/sim-tool/tiny.toml";
 
-// A scratch folder of this test alone (ctest runs the cases in parallel).
+// A scratch folder of this test alone (ctest runs the cases in parallel), made
+// empty, under this process's folder (scratch_dir.hpp: kept when a test fails).
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("scanshade-sim-tool-" + std::to_string(::getpid())) / name;
+  const fs::path d = fs::path(scanshade::test::scratch_dir("scanshade-sim-tool")) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "scanshade/sim/png_io.hpp"
+#include "scratch_dir.hpp"
 #include "target_program.hpp"
 #include "x11_session.hpp"
 
@@ -17,14 +18,8 @@ using test::x11_session;
 
 namespace {
 
-std::string scratch_dir() {
-  static const std::string dir = [] {
-    const fs::path d = fs::path(testing::TempDir()) / ("scanshade-view-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+// This process's scratch folder (scratch_dir.hpp: kept when a test fails).
+const std::string& scratch_dir() { return test::scratch_dir("scanshade-view"); }
 
 const std::string sim_tool = test::target_command(SCANSHADE_SIM);  // for a shell line
 // For the sanitize preset: SDL2's start-up leaves a D-Bus connection that
@@ -57,11 +52,12 @@ long screenshot_difference(const x11_session& x, const std::string& win, const s
     }
     diff = test::differing_pixels(shot, want);
     if (diff == 0) return 0;
-    if (attempt == 29) {  // kept for a person to look at
+    if (attempt == 29) {  // kept for a person to look at: a failed test keeps its scratch folder
       sim::write_png_rgb8(scratch_dir() + "/shot.png", shot.width, shot.height, shot.rgb.data());
       sim::write_png_rgb8(scratch_dir() + "/want.png", want.width, want.height, want.rgb.data());
       ADD_FAILURE() << "screenshot " << shot.width << "x" << shot.height << " and expected " << want.width << "x"
-                    << want.height << " kept as shot.png and want.png in " << scratch_dir();
+                    << want.height << " kept as shot.png and want.png in " << scratch_dir()
+                    << " (the folder stays, as a test failed)";
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }

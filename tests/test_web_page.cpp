@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "scanshade/sim/png_io.hpp"
+#include "scratch_dir.hpp"
 #include "target_program.hpp"
 #include "x11_session.hpp"
 
@@ -18,14 +19,8 @@ using namespace scanshade;
 
 namespace {
 
-std::string scratch_dir() {
-  static const std::string dir = [] {
-    const fs::path d = fs::path(testing::TempDir()) / ("scanshade-web-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+// This process's scratch folder (scratch_dir.hpp: kept when a test fails).
+const std::string& scratch_dir() { return test::scratch_dir("scanshade-web"); }
 
 const std::string source = SCANSHADE_SOURCE_DIR;
 const std::string sim_tool = test::target_command(SCANSHADE_SIM);  // for a shell line
