@@ -24,9 +24,11 @@ does not (or the run faults), 2 on bad arguments.
 Usage: run_elf.py ELF --scene SCENE.toml --sim SCANSHADE_SIM --cpu cortex-m0plus|cortex-m4
 """
 import argparse
+import atexit
 import json
 import os
 import re
+import shutil
 import struct
 import subprocess
 import sys
@@ -227,6 +229,8 @@ def main():
 
     work = tempfile.mkdtemp(prefix="scanshade-mcu-") if not args.keep else args.keep
     os.makedirs(work, exist_ok=True)
+    if not args.keep:  # the host renders go with the run (fail's sys.exit included)
+        atexit.register(shutil.rmtree, work, ignore_errors=True)
 
     # The host render of each frame the ELF draws (frame 0 and the later one
     # named by its SCANSHADE_MCU_LATER_FRAME): found by running, so the frame
