@@ -52,6 +52,8 @@ BENCHMARK_CAPTURE(render_frames, bench_sphere_gouraud_band24, "bench-sphere.toml
 BENCHMARK_CAPTURE(render_frames, bench_sphere_gouraud_band16, "bench-sphere.toml", shading_mode::gouraud, pixel_format::rgb565, 16)->Unit(benchmark::kMicrosecond);
 // the same sphere as quads (triangulate = false), against bench_sphere_gouraud
 BENCHMARK_CAPTURE(render_frames, bench_sphere_quads_gouraud, "../tests/data/bench-sphere-quads.toml", shading_mode::gouraud, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
+// the sphere with four times the triangles (64 x 32 segments, 3,968 triangles), against bench_sphere_gouraud
+BENCHMARK_CAPTURE(render_frames, bench_sphere64_gouraud, "../tests/data/bench-sphere-64.toml", shading_mode::gouraud, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(render_frames, torus_phong, "torus.toml", shading_mode::phong, pixel_format::rgb565, 0)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
