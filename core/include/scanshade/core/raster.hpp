@@ -379,6 +379,10 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   constexpr std::int32_t zhalf = std::int32_t{1} << (depth_span_bits - 1);
   constexpr std::int32_t chalf = std::int32_t{1} << (F.span_bits - 1);
   constexpr int sb = F.span_bits;
+  // a plane value's rounding half and the span loop's offset, in the plane's units: the
+  // span value is ((v + bias) >> down) modulo 2^32 (detail::span_value)
+  [[maybe_unused]] constexpr std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
+  [[maybe_unused]] constexpr std::uint64_t cbias = (std::uint64_t{1} << (cdown - 1)) + (std::uint64_t{chalf} << cdown);
   const std::int32_t dz = ts.steps.dz;
   const std::int32_t dr = ts.steps.dc[0], dg = ts.steps.dc[1], db = ts.steps.dc[2];
   // 8 lanes: the planes at the left crossing, stepped down the left edge
@@ -393,24 +397,29 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter> own_count;
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter*> lane_count{};
-  [[maybe_unused]] detail::lane_only<lanes_on, lanes::span_start> lss{};
-  [[maybe_unused]] u64x4 lv_gy{}, lv_gx{}, lv_left{};
+  [[maybe_unused]] u64x4 lv_gy{}, lv_gx{}, lv_left{}, lv_c{};
   [[maybe_unused]] u64x4 lv_step[2] = {};  // without and with the carry: indexed, so kept in memory, not in registers
   auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
   if constexpr (lanes_on) {
     lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
     lanes::set_steps(ls, dz, dr, dg, db);
-    lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)};
-    lv_gx = lanes::u64x4{u(pz.gx), u(pr_.gx), u(pg.gx), u(pb.gx)};
-    const std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
-    const std::uint64_t cbias = (std::uint64_t{1} << (cdown - 1)) + (std::uint64_t{chalf} << cdown);
-    lss.bias = lanes::u64x4{zbias, cbias, cbias, cbias};
-    lss.down = lanes::u64x4{zdown, cdown, cdown, cdown};
+    // Each plane walked with its rounding and the span loop's offset (bias),
+    // moved up by 32 - down bits (modulo 2^64: the bits dropped are above
+    // those a span reads), so that a span's first value, ((v + bias) >> down)
+    // modulo 2^32 (raster.hpp's span_value), is the lane's upper word: no add
+    // and no shift by a lane's own count per span (without AVX2 a shift per
+    // lane, in scalar code). At covered pixel centres v is at least -2^-8 of a
+    // unit (the plane bounds), so v + bias is not negative and the logical
+    // shift it stands for equals the arithmetic one.
+    static_assert(zdown <= 32 && cdown <= 32);
+    constexpr lanes::u64x4 up = {32 - zdown, 32 - cdown, 32 - cdown, 32 - cdown};
+    lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)} << up;
+    lv_gx = lanes::u64x4{u(pz.gx), u(pr_.gx), u(pg.gx), u(pb.gx)} << up;
+    lv_c = (lanes::u64x4{u(pz.c), u(pr_.c), u(pg.c), u(pb.c)} + lanes::u64x4{zbias, cbias, cbias, cbias}) << up;
   }
   auto left_from = [&](const edge_cover& e, std::int64_t row) SCANSHADE_HOT_LAMBDA {
     if constexpr (F.span_lanes > 1) {
-      const lanes::u64x4 at0 = {u(pz.c), u(pr_.c), u(pg.c), u(pb.c)};
-      lv_left = at0 + lv_gy * u(row) + lv_gx * u(e.q);
+      lv_left = lv_c + lv_gy * u(row) + lv_gx * u(e.q);
       lv_step[0] = lv_gy + lv_gx * u(e.sq);
       lv_step[1] = lv_step[0] + lv_gx;
     }
@@ -451,7 +460,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         lanes::u64x4 at_x0 = lv_left;
         if (lq < 0) at_x0 -= lv_gx * u(lq);
         lanes::span<sb, depth_span_bits, Gouraud, swap, F.depth_test>(color, depth, static_cast<int>(x0), static_cast<int>(x1 - x0 + 1),
-                                                        at_x0, lss, ls, flat_pixel, width, *lane_count);
+                                                        at_x0, ls, flat_pixel, width, *lane_count);
       } else {
         const auto x0_32 = static_cast<std::int32_t>(x0);  // a column: 0 <= x0 < width (below 2^16: mul_i64_u16)
         const auto x0_u = static_cast<std::uint32_t>(x0);
@@ -528,8 +537,6 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       std::uint64_t at, step[2];  // the value at the crossing (biased); its step a row, without and with the carry
     };
     plane_walk wz, wr, wg, wb;  // (wz set and read only with the depth test)
-    constexpr std::uint64_t zbias = (std::uint64_t{1} << (zdown - 1)) + (std::uint64_t{zhalf} << zdown);
-    constexpr std::uint64_t cbias = (std::uint64_t{1} << (cdown - 1)) + (std::uint64_t{chalf} << cdown);
     edge_cover& le = ts.long_left ? lng : sht;
     edge_cover& re = ts.long_left ? sht : lng;
     auto left_at = [&](std::int32_t row) {  // once a band, and at b
@@ -860,7 +867,6 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::counter*> lane_count{};
   if constexpr (lanes_on) lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
-  [[maybe_unused]] detail::lane_only<lanes_on, lanes::span_start> lss{};
   [[maybe_unused]] std::uint64_t written = 0;
   // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
   // (a set without the depth test walks no depth: first_plane_of)
@@ -912,10 +918,11 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
             constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
             lanes::set_steps(ls, steps.dz, steps.dc[0], steps.dc[1], steps.dc[2]);
             auto u = [](std::int64_t q) { return static_cast<std::uint64_t>(q); };
-            const lanes::u64x4 at_x0{u(z + zhalf), u(c[0] + half), u(c[1] + half), u(c[2] + half)};
+            // (the span values in the lanes' upper words)
+            const lanes::u64x4 at_x0 = lanes::u64x4{u(z + zhalf), u(c[0] + half), u(c[1] + half), u(c[2] + half)} << 32;
             lanes::span<sb, depth_span_bits, true, swap, F.depth_test>(static_cast<std::uint16_t*>(t.color) + r * t.stride,
                                                          depth_row<F>(t, r), static_cast<int>(x0),
-                                                         static_cast<int>(x1 - x0 + 1), at_x0, lss, ls, 0, t.width,
+                                                         static_cast<int>(x1 - x0 + 1), at_x0, ls, 0, t.width,
                                                          *lane_count);
           } else {
             written += detail::gouraud_span_565<F>(t, r, static_cast<int>(x0), static_cast<int>(x1), z + zhalf,

@@ -98,20 +98,14 @@ struct counter {
   }
 };
 
-// The four planes of a triangle (z, r, g, b: the lanes of one vector) in
-// edge precision. The span's first values are (v + bias) >> down, v the
-// planes at the span's first pixel and bias the rounding half plus the span
-// loop's offset (shifted up by down): raster.hpp's span_value exactly. At
-// covered pixel centres v is at least -2^-8 of a unit (the plane bounds in
-// raster.hpp), so v + bias is not negative and the logical shift equals the
-// arithmetic one.
+// A span's first values z, r, g, b, one in each 64-bit lane's upper word
+// (the lower word is below the span's precision: raster.hpp's walks carry
+// each plane moved up so that its span value is that word, with no shift
+// per span).
 typedef std::uint64_t u64x4 __attribute__((vector_size(32)));
-struct span_start {
-  u64x4 bias, down;
-};
 
 // Pixels [x, x + n) of a row, n >= 1, x + n <= row_end (the row's width);
-// v: the planes at pixel x. Counts the pixels written into `written`. Swap is
+// v: the values at pixel x, as above. Counts the pixels written into `written`. Swap is
 // a compile-time byte swap of the packed value (the panel's order).
 //
 // Depth: a lane outside the span gets 0xffff, which never passes; the new
@@ -121,19 +115,21 @@ struct span_start {
 // span passes.
 template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
 [[gnu::always_inline]] inline void span(std::uint16_t* color, std::uint16_t* depth, int x, int n, const u64x4& v,
-                                        const span_start& ss, const steps& st, std::uint16_t flat_pixel, int row_end,
-                                        counter& written) {
+                                        const steps& st, std::uint16_t flat_pixel, int row_end, counter& written) {
   static_assert(Sb >= 16 && Sb <= 24, "8-bit values below 2^(Sb + 8) <= 2^32");
   static_assert(Zb <= 16, "16-bit depth below 2^(Zb + 16) <= 2^32");
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  // lane k of the 64-bit vector is elements 2k (low half) and 2k + 1 of the 32-bit view
-  const auto v32 = reinterpret_cast<u32x8>((v + ss.bias) >> ss.down);
-  u32x8 vz = __builtin_shufflevector(v32, v32, 0, 0, 0, 0, 0, 0, 0, 0) + st.lz;
+  // lane k of the 64-bit vector is elements 2k and 2k + 1 of the 32-bit view, the upper word
+  // 2k + 1 where the target is little-endian
+  const auto v32 = reinterpret_cast<u32x8>(v);
+  constexpr int up = std::endian::native == std::endian::little ? 1 : 0;
+  u32x8 vz = __builtin_shufflevector(v32, v32, up, up, up, up, up, up, up, up) + st.lz;
   u32x8 vr{}, vg{}, vb{};
   if constexpr (Gouraud) {
-    vr = __builtin_shufflevector(v32, v32, 2, 2, 2, 2, 2, 2, 2, 2) + st.lr;
-    vg = __builtin_shufflevector(v32, v32, 4, 4, 4, 4, 4, 4, 4, 4) + st.lg;
-    vb = __builtin_shufflevector(v32, v32, 6, 6, 6, 6, 6, 6, 6, 6) + st.lb;
+    constexpr int r = 2 + up, g = 4 + up, b = 6 + up;
+    vr = __builtin_shufflevector(v32, v32, r, r, r, r, r, r, r, r) + st.lr;
+    vg = __builtin_shufflevector(v32, v32, g, g, g, g, g, g, g, g) + st.lg;
+    vb = __builtin_shufflevector(v32, v32, b, b, b, b, b, b, b, b) + st.lb;
   }
   if (written.blocks > 32000 - 512) written.flush();  // a row has at most 512 blocks
   for (;;) {
