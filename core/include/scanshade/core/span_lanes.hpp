@@ -60,12 +60,20 @@ inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t d
   s.round6 = u16x16{} + 129;
 }
 
-// The upper 16-bit half of each 32-bit lane (a shuffle, no saturation and
-// no mask register).
+// The upper 16-bit half of each 32-bit lane. With AVX2 a shuffle of the
+// halves (two byte shuffles and a lane permute, no saturation and no mask
+// register); elsewhere a shift and a narrowing conversion, which GCC 12 makes
+// one uzp2 on AArch64, a shift and vmovn on 32-bit NEON and a few unpacks on
+// SSE2, where the shuffle of halves became lane-by-lane moves through
+// general registers (SSE2, both NEONs).
 [[gnu::always_inline]] inline u16x8 upper_halves(u32x8 v) {
+#if defined(__AVX2__)
   const auto h = reinterpret_cast<u16x16>(v);
   if constexpr (std::endian::native == std::endian::little) return __builtin_shufflevector(h, h, 1, 3, 5, 7, 9, 11, 13, 15);
   else return __builtin_shufflevector(h, h, 0, 2, 4, 6, 8, 10, 12, 14);
+#else
+  return __builtin_convertvector(v >> 16, u16x8);
+#endif
 }
 
 constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
