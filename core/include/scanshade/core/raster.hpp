@@ -403,14 +403,13 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
   if constexpr (lanes_on) {
     lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
     lanes::set_steps(ls, dz, dr, dg, db);
-    // Each plane walked with its rounding and the span loop's offset (bias),
-    // moved up by 32 - down bits (modulo 2^64: the bits dropped are above
-    // those a span reads), so that a span's first value, ((v + bias) >> down)
-    // modulo 2^32 (raster.hpp's span_value), is the lane's upper word: no add
-    // and no shift by a lane's own count per span (without AVX2 a shift per
-    // lane, in scalar code). At covered pixel centres v is at least -2^-8 of a
-    // unit (the plane bounds), so v + bias is not negative and the logical
-    // shift it stands for equals the arithmetic one.
+    // Each plane walked with its bias, moved up by 32 - down bits (modulo
+    // 2^64: the bits dropped are above those a span reads), so that a span's
+    // first value is the lane's upper word: no add and no shift by a lane's
+    // own count per span (without AVX2 a shift per lane, in scalar code). At
+    // covered pixel centres v is at least -2^-8 of a unit (the plane bounds),
+    // so v + bias is not negative and the logical shift this stands for
+    // equals the arithmetic one.
     static_assert(zdown <= 32 && cdown <= 32);
     constexpr lanes::u64x4 up = {32 - zdown, 32 - cdown, 32 - cdown, 32 - cdown};
     lv_gy = lanes::u64x4{u(pz.gy), u(pr_.gy), u(pg.gy), u(pb.gy)} << up;

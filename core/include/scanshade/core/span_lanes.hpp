@@ -61,11 +61,10 @@ inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t d
 }
 
 // The upper 16-bit half of each 32-bit lane. With AVX2 a shuffle of the
-// halves (two byte shuffles and a lane permute, no saturation and no mask
-// register); elsewhere a shift and a narrowing conversion, which GCC 12 makes
-// one uzp2 on AArch64, a shift and vmovn on 32-bit NEON and a few unpacks on
-// SSE2, where the shuffle of halves became lane-by-lane moves through
-// general registers (SSE2, both NEONs).
+// halves (two byte shuffles and a lane permute); elsewhere a shift and a
+// narrowing conversion (GCC 12: one uzp2 on AArch64, shifts and vmovn on
+// 32-bit NEON, shifts and unpacks on SSE2; there it made the shuffle
+// lane-by-lane moves through general registers).
 [[gnu::always_inline]] inline u16x8 upper_halves(u32x8 v) {
 #if defined(__AVX2__)
   const auto h = reinterpret_cast<u16x16>(v);
@@ -127,14 +126,14 @@ template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
   static_assert(Sb >= 16 && Sb <= 24, "8-bit values below 2^(Sb + 8) <= 2^32");
   static_assert(Zb <= 16, "16-bit depth below 2^(Zb + 16) <= 2^32");
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  // lane k of the 64-bit vector is elements 2k and 2k + 1 of the 32-bit view, the upper word
-  // 2k + 1 where the target is little-endian
+  // lane k of the 64-bit vector is elements 2k and 2k + 1 of the 32-bit view, its upper
+  // word 2k + hi (hi 1 where the target is little-endian)
   const auto v32 = reinterpret_cast<u32x8>(v);
-  constexpr int up = std::endian::native == std::endian::little ? 1 : 0;
-  u32x8 vz = __builtin_shufflevector(v32, v32, up, up, up, up, up, up, up, up) + st.lz;
+  constexpr int hi = std::endian::native == std::endian::little ? 1 : 0;
+  u32x8 vz = __builtin_shufflevector(v32, v32, hi, hi, hi, hi, hi, hi, hi, hi) + st.lz;
   u32x8 vr{}, vg{}, vb{};
   if constexpr (Gouraud) {
-    constexpr int r = 2 + up, g = 4 + up, b = 6 + up;
+    constexpr int r = 2 + hi, g = 4 + hi, b = 6 + hi;
     vr = __builtin_shufflevector(v32, v32, r, r, r, r, r, r, r, r) + st.lr;
     vg = __builtin_shufflevector(v32, v32, g, g, g, g, g, g, g, g) + st.lg;
     vb = __builtin_shufflevector(v32, v32, b, b, b, b, b, b, b, b) + st.lb;
