@@ -217,7 +217,6 @@ TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
     for (std::uint32_t mi = 0; mi < sc.material_count; ++mi) {
       core::directional_terms dt{};
       if (!core::prepare_directional<F>(dt, sc.polygon_lights, sc.light_count, sc.materials[mi])) continue;  // five lights
-      core::lanes::phong_steps st;
       for (int trial = 0; trial < 400; ++trial) {
         // a unit normal (Q46), a step per pixel up to a tenth of a unit (or, now and then, half a unit)
         const glm::dvec3 n0 = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
@@ -229,9 +228,14 @@ TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
           dn[k] = static_cast<std::int64_t>(std::llround(reach * u(rng) * q46));
         }
         const int sign = trial % 3 == 0 ? -1 : 1;
-        core::lanes::set_phong_steps(st, dn, 0);
+        // the eight pixels' normals as phong_span queues them: the planes at x + i rounded to Q30
+        auto lanes_of = [&](int k) {
+          auto at = [&](int i) { return core::detail::phong_q30(n[k] + i * dn[k]); };
+          return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
+        };
+        const core::lanes::i32x8 m[3] = {lanes_of(0), lanes_of(1), lanes_of(2)};
         core::lanes::i32x8 acc[3];
-        if (!core::lanes::shade_lanes<F>(acc, n, sign, st, dt)) {
+        if (!core::lanes::shade_normals<F>(acc, m[0], m[1], m[2], sign, dt)) {
           ++blocks_left;
           continue;
         }
@@ -251,6 +255,81 @@ TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
   EXPECT_GT(lanes_compared, 100000u);
   EXPECT_GT(lit_lanes, lanes_compared / 4);
   EXPECT_GT(blocks_left, 0u);
+#else
+  GTEST_SKIP() << "no AVX2: the scalar loop draws every Phong pixel";
+#endif
+}
+
+// The queue itself (raster.hpp: flush_phong_queue): one to eight queued
+// pixels, each written where its pointer says with the scalar pixel's value
+// (phong_unit_normal, illuminate_directional, rounding and packing), front
+// and back faces, normals near unit length (eight lanes at once) and short
+// or long ones (the lanes decline: one pixel at a time); the pixels not
+// queued are left as they were.
+TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
+#if defined(__AVX2__)
+  constexpr core::features F = set_of<8, 2>();
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> count_of(1, core::lanes::width);
+  std::uint64_t pixels = 0, declined = 0, back = 0;
+  for (int field = 0; field < 6; ++field) {
+    const sim::quantised_scene q(random_field(rng, field));
+    const core::scene& sc = q.scene();
+    for (std::uint32_t mi = 0; mi < sc.material_count; ++mi) {
+      core::directional_terms dt{};
+      if (!core::prepare_directional<F>(dt, sc.polygon_lights, sc.light_count, sc.materials[mi])) continue;
+      for (int trial = 0; trial < 200; ++trial) {
+        std::uint16_t row[3 * core::lanes::width];
+        for (std::uint16_t& p : row) p = 0xbeef;
+        core::lanes::phong_queue queue;
+        queue.d = &dt;
+        queue.sign = trial % 2 == 0 ? -1 : 1;
+        back += queue.sign < 0 ? 1 : 0;
+        const int count = count_of(rng);
+        // lengths near 1, or (a trial in five) from 0.5 to 2.5: outside what the lanes take
+        const double length = trial % 5 == 0 ? 0.5 + 2.0 * (u(rng) + 1.0) / 2.0 : 1.0 + 0.01 * u(rng);
+        const double q46 = std::ldexp(1.0, 46);
+        std::int64_t n[core::lanes::width][3];
+        for (int i = 0; i < count; ++i) {
+          const glm::dvec3 v = length * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+          for (int k = 0; k < 3; ++k) {
+            n[i][k] = static_cast<std::int64_t>(std::llround(v[k] * q46));
+            queue.m[k][i] = core::detail::phong_q30(n[i][k]);
+          }
+          queue.at[i] = row + 3 * i;  // every third pixel
+          ++queue.count;
+        }
+        core::lanes::i32x8 acc[3];
+        const auto lanes_of = [&](int k) {
+          auto at = [&](int i) { return queue.m[k][i < count ? i : 0]; };
+          return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
+        };
+        declined += core::lanes::shade_normals<F>(acc, lanes_of(0), lanes_of(1), lanes_of(2), queue.sign, dt) ? 0 : 1;
+        core::detail::flush_phong_queue<F>(queue);
+        ASSERT_EQ(queue.count, 0);
+        for (int x = 0; x < 3 * core::lanes::width; ++x) {
+          const int i = x / 3;
+          if (x % 3 != 0 || i >= count) {
+            ASSERT_EQ(row[x], 0xbeef) << "a pixel not queued was written";
+            continue;
+          }
+          const core::rgb_q16 c = core::illuminate_directional<F>(dt, core::detail::phong_unit_normal<F>(n[i], queue.sign));
+          int r, g, b;
+          core::detail::phong_rgb(c, r, g, b);
+          ASSERT_EQ(row[x], core::target_order<F>(core::pack_rgb565(r, g, b)))
+              << "field " << field << " material " << mi << " trial " << trial << " pixel " << i << " of " << count;
+          ++pixels;
+        }
+      }
+    }
+  }
+  std::printf("[ measured ] %llu queued pixels equal, %llu of the flushes one pixel at a time, %llu of back faces\n",
+              static_cast<unsigned long long>(pixels), static_cast<unsigned long long>(declined),
+              static_cast<unsigned long long>(back));
+  EXPECT_GT(pixels, 10000u);
+  EXPECT_GT(declined, 100u);
+  EXPECT_GT(back, 1000u);
 #else
   GTEST_SKIP() << "no AVX2: the scalar loop draws every Phong pixel";
 #endif

@@ -99,13 +99,9 @@ template <int S>
 }
 // Eight pixels' channel sums (Q16 LSB) rounded to 8 bits, clamped and packed
 // to RGB565 (the nearest 5- and 6-bit codes: span_lanes.hpp, pixel.hpp's
-// tables' values; byte-swapped with Swap), stored at crow + x where the lane
-// is below count and, with Depth, where zn is nearer than the stored depth
-// (ties keep what was drawn; zn stored there too). The other lanes write back
-// what they read. Returns the pixels written.
-template <bool Swap, bool Depth>
-[[gnu::always_inline]] inline int store_block(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
-                                              const i32x8 (&acc)[3], [[maybe_unused]] u16x8 zn) {
+// tables' values; byte-swapped with Swap)
+template <bool Swap>
+[[gnu::always_inline]] inline u16x8 pack_block(const i32x8 (&acc)[3]) {
   auto channel = [](const i32x8& a) {
     const i32x8 v = (a + (std::int32_t{1} << (intensity_bits - 1))) >> intensity_bits;
     const i32x8 p = v < 0 ? i32x8{} : v;
@@ -115,6 +111,17 @@ template <bool Swap, bool Depth>
   const i32x8 p32 = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
   u16x8 px = __builtin_convertvector(p32, u16x8);
   if constexpr (Swap) px = (px << 8) | (px >> 8);
+  return px;
+}
+
+// pack_block's pixels stored at crow + x where the lane is below count and,
+// with Depth, where zn is nearer than the stored depth (ties keep what was
+// drawn; zn stored there too). The other lanes write back what they read.
+// Returns the pixels written.
+template <bool Swap, bool Depth>
+[[gnu::always_inline]] inline int store_block(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
+                                              const i32x8 (&acc)[3], [[maybe_unused]] u16x8 zn) {
+  const u16x8 px = pack_block<Swap>(acc);
   const i16x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   u16x8 pass = reinterpret_cast<u16x8>(lane < static_cast<std::int16_t>(count));
   if constexpr (Depth) {

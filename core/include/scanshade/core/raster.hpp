@@ -173,22 +173,70 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, i
 // The unit normal of a Phong pixel (flipped for a back face, sign -1) from
 // the interpolated one n (Q46): renormalised by a 1/sqrt by table and Newton,
 // no division
+// (the normal's planes rounded to Q30: m, then phong_unit_of)
 template <features F>
-SCANSHADE_HOT inline vec3_q30 phong_unit_normal(const std::int64_t* n, int sign) {
-  const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
-                   static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
-                   static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
+SCANSHADE_HOT inline vec3_q30 phong_unit_of(const vec3_q30& m, int sign) {
   const std::int64_t l2 = dot_q60(m, m);
   const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
   return {static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
           static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
           static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
 }
+SCANSHADE_HOT inline std::int32_t phong_q30(std::int64_t n) { return static_cast<std::int32_t>(shift_right_round(n, edge_extra_bits)); }
+template <features F>
+SCANSHADE_HOT inline vec3_q30 phong_unit_normal(const std::int64_t* n, int sign) {
+  return phong_unit_of<F>(vec3_q30{phong_q30(n[0]), phong_q30(n[1]), phong_q30(n[2])}, sign);
+}
+
+// An intensity sum (Q16) rounded to 0..255: the sum saturates at 255 and its
+// terms are non-negative for a scene's non-negative intensities, so one test
+// finds the common case; a negative value clamps to 0 whether its rounding
+// tie goes up or away from zero
+inline void phong_rgb(const rgb_q16& c, int& r, int& g, int& b) {
+  constexpr std::int32_t half = std::int32_t{1} << (intensity_bits - 1);
+  r = (c.c[0] + half) >> intensity_bits;
+  g = (c.c[1] + half) >> intensity_bits;
+  b = (c.c[2] + half) >> intensity_bits;
+  if (((r | g | b) & ~0xff) != 0) {
+    r = clamp_u8(r);
+    g = clamp_u8(g);
+    b = clamp_u8(b);
+  }
+}
+
+#if defined(__AVX2__)
+// Shades the queued pixels (span_phong_lanes.hpp: phong_queue), eight lanes
+// at once, or one at a time where the lanes decline the block; empties it.
+template <features F>
+inline void flush_phong_queue(lanes::phong_queue& q) {
+  const int n = q.count;
+  if (n == 0) return;
+  q.count = 0;
+  for (int i = n; i < lanes::width; ++i)  // (the unused lanes repeat the first pixel: in range as it is)
+    for (int k = 0; k < 3; ++k) q.m[k][i] = q.m[k][0];
+  lanes::i32x8 m[3], acc[3];
+  for (int k = 0; k < 3; ++k) __builtin_memcpy(&m[k], q.m[k], sizeof m[k]);
+  if (lanes::shade_normals<F>(acc, m[0], m[1], m[2], q.sign, *q.d)) {
+    constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
+    const lanes::u16x8 px = lanes::pack_block<swap>(acc);
+    for (int i = 0; i < n; ++i) *q.at[i] = px[i];
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const rgb_q16 c = illuminate_directional<F>(*q.d, phong_unit_of<F>(vec3_q30{q.m[0][i], q.m[1][i], q.m[2][i]}, q.sign));
+    int r, g, b;
+    phong_rgb(c, r, g, b);
+    *q.at[i] = target_order<F>(pack_rgb565(r, g, b));
+  }
+}
+#endif
+template <features F>
+inline void flush_phong_queue(lanes::no_phong_queue&) {}
 
 template <features F, int K>
 SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polygon_record& pr, int row, int xa, int xb,
                                           std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
-                                          const std::int64_t* da1) {
+                                          const std::int64_t* da1, [[maybe_unused]] lanes::phong_queue_of<F>* queue) {
   const band_target& t = ctx.target;
   std::uint16_t* zrow = depth_row<F>(t, row);
   const bool dither = ctx.sc->out.dither;
@@ -211,27 +259,24 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
   int x = xa;
 #if defined(__AVX2__)
   if constexpr (lanes::phong_blocks<F, K>) {
-    // eight pixels at a time (span_phong_lanes.hpp: the same integers) where
-    // its assumptions hold on the span: depth inside 0..65535 at both ends
-    // (linear: inside between, no clamp), a depth step inside int32
-    constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
-    const std::int64_t ze = z + (xb - xa) * dz;
-    bool blocks = dt != nullptr && dz < (std::int64_t{1} << 27) && dz > -(std::int64_t{1} << 27);
-    if constexpr (F.depth_test) blocks = blocks && z >= 0 && ze >= 0 && z <= zhi && ze <= zhi;
-    if (blocks) {
-      lanes::phong_steps st;
-      lanes::set_phong_steps(st, da1, static_cast<std::int32_t>(dz));
+    // the pixels queued, eight shaded at a time (flush_phong_queue: the same integers)
+    if (dt != nullptr && queue != nullptr) {
+      lanes::phong_queue& q = *queue;
+      if (q.count > 0 && (q.d != dt || q.sign != sign)) flush_phong_queue<F>(q);  // (a polygon's spans share them)
+      q.d = dt;
+      q.sign = sign;
       auto* crow = static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride;
-      while (x <= xb && x + lanes::width <= t.width) {
-        const int count = xb - x + 1 < lanes::width ? xb - x + 1 : lanes::width;
-        const auto z32 = static_cast<std::int32_t>(z + (1 << (depth_span_bits - 1)));
-        const int w = lanes::phong_block<F>(crow, zrow, x, count, n, z32, sign, st, *dt);
-        if (w < 0) break;
-        written += static_cast<std::uint64_t>(w);
-        x += count;
-        z += count * dz;
-        for (int k = 0; k < 3; ++k) n[k] += count * da1[k];
+      for (; x <= xb; ++x, z += dz, n[0] += da1[0], n[1] += da1[1], n[2] += da1[2]) {
+        if (!depth_pass<F>(zrow, x, z)) continue;
+        const int i = q.count;
+        q.m[0][i] = phong_q30(n[0]);
+        q.m[1][i] = phong_q30(n[1]);
+        q.m[2][i] = phong_q30(n[2]);
+        q.at[i] = crow + x;
+        if (++q.count == lanes::width) flush_phong_queue<F>(q);
+        ++written;
       }
+      return written;
     }
   }
 #endif
@@ -246,14 +291,9 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
         for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
         c = illuminate<F>(sc, lights, sc.light_count, mat, u, pq);
       }
-      // rounded to 0..255: the sum saturates at 255 and its terms are non-negative for a scene's
-      // non-negative intensities, so one test finds the common case; a negative value clamps to 0
-      // whether its rounding tie goes up or away from zero
-      constexpr std::int32_t half = std::int32_t{1} << (intensity_bits - 1);
-      const int r = (c.c[0] + half) >> intensity_bits, g = (c.c[1] + half) >> intensity_bits,
-                b = (c.c[2] + half) >> intensity_bits;
-      if (((r | g | b) & ~0xff) == 0) store_pixel<F>(t, x, row, r, g, b, dither);
-      else store_pixel<F>(t, x, row, clamp_u8(r), clamp_u8(g), clamp_u8(b), dither);
+      int r, g, b;
+      phong_rgb(c, r, g, b);
+      store_pixel<F>(t, x, row, r, g, b, dither);
       ++written;
     }
     n[0] += da1[0]; n[1] += da1[1]; n[2] += da1[2];
@@ -270,7 +310,7 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
 template <features F, int K>
 inline void shade_span(const raster_context& ctx, const polygon_record& pr, const attribute_set& s, int row,
                        std::int64_t x0, std::int64_t x1, const std::int64_t* a_first, const std::int64_t* da1,
-                       const span_steps& steps) {
+                       const span_steps& steps, lanes::phong_queue_of<F>* queue = nullptr) {
   const band_target& t = ctx.target;
   const bool dither = ctx.sc->out.dither;
   const auto xa = static_cast<int>(x0), xb = static_cast<int>(x1);
@@ -282,7 +322,7 @@ inline void shade_span(const raster_context& ctx, const polygon_record& pr, cons
   } else if (s.rgb) {
     if constexpr (F.gouraud) written = gouraud_span<F>(t, dither, row, xa, xb, z, dz, a_first, steps);
   } else {
-    if constexpr (F.phong) written = phong_span<F, K>(ctx, pr, row, xa, xb, z, dz, a_first, da1);
+    if constexpr (F.phong) written = phong_span<F, K>(ctx, pr, row, xa, xb, z, dz, a_first, da1, queue);
   }
   ctx.stats->pixels_shaded += written;
 }
@@ -670,6 +710,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   [[maybe_unused]] detail::fast_quad_rows quad_rows;  // (fast Phong's whole-triangle form: its rows stepped)
+  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
   for (std::int64_t row = row0; row <= row1; ++row) {
     if (row == ts.row_b + 1 && row != row0) detail::triangle_lower(ts, sht);
     const std::int64_t il = le.q, ir = re.q - 1;
@@ -693,7 +734,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
               ts.steps.dz, first + 1, ts.gx_from_1(), quad_rows);
         }
       } else {
-        detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx_from_1(), ts.steps);
+        detail::shade_span<F, K>(ctx, pr, s, static_cast<int>(row - t.y0), x0, x1, first, ts.gx_from_1(), ts.steps, &queue);
       }
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
@@ -703,6 +744,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
     cover_step(le);
     cover_step(re);
   }
+  detail::flush_phong_queue<F>(queue);
   detail::triangle_edges_leave(ts, row1, lng, sht);
   return covered;
 }
@@ -867,6 +909,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   if constexpr (lanes_on) lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
   [[maybe_unused]] std::uint64_t written = 0;
+  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
   // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
   // (a set without the depth test walks no depth: first_plane_of)
   constexpr int first = first_plane_of(F);
@@ -929,7 +972,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
           }
         }
       }
-      if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad + 1, steps);
+      if (!fast) detail::shade_span<F, K>(ctx, pr, s, r, x0, x1, a_first, span_grad + 1, steps, &queue);
       covered += static_cast<std::uint64_t>(x1 - x0 + 1);
     }
     edge_step<K, max_attributes_of(F), first>(left.e);
@@ -937,6 +980,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
     ++left.row;
     ++right.row;
   }
+  detail::flush_phong_queue<F>(queue);
   if constexpr (Lean565) {
     if constexpr (F.span_lanes > 1) {
       if (ctx.band_lanes == nullptr) written += own_count.sum();

@@ -4,8 +4,9 @@
 // baseline package, ARM, the web build) phong_blocks is false and the scalar
 // loop of raster.hpp draws every pixel.
 //
-// Every lane computes the scalar pixel's integers, step for step: the
-// normal's planes at pixel x + i are n + i dn (exact), rounded to Q30; its
+// The pixels of a polygon's spans are queued (phong_queue below) and shaded
+// eight at a time. Every lane computes the scalar pixel's integers, step for
+// step: the normal's planes at the pixel rounded to Q30 (phong_span), its
 // squared length, the 1/sqrt (rsqrt_fixed's seed table and Newton steps), the
 // unit normal, the dot products, the specular table and the channel sums with
 // their roundings and saturation. Where the scalar code branches (a dark
@@ -23,12 +24,12 @@
 // below fails: a squared length outside [2^59, 2^62) (|n| below 0.7, which
 // an interpolation of unit normals reaches only where the vertex normals
 // spread far, some 90 degrees apart; or 2 and above), or a specular table
-// whose index scale leaves int32 (a shininess near 10,000). A whole span is
-// left to it where its depth leaves 0..65535 (raster.hpp: phong_span).
+// whose index scale leaves int32 (a shininess near 10,000).
 #pragma once
 
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 #include "scanshade/core/features.hpp"
 #include "scanshade/core/illumination.hpp"
@@ -45,46 +46,37 @@ template <features F, int K>
 inline constexpr bool phong_blocks = phong_lanes_isa && F.span_lanes > 1 && K == 4 && is_rgb565(F.format) && !F.dither &&
                                      F.color && directional_only<F>;
 
+// A polygon's Phong pixels waiting to be shaded eight at a time (raster.hpp:
+// phong_span queues each pixel that passes the depth test, with its
+// normal's planes rounded to Q30, and shades the queue when it is full and
+// when the polygon's draw ends): a polygon's eight lanes are full whatever
+// its spans' lengths (the bench sphere's spans are five pixels on average).
+// Each pixel is covered once by a polygon, so its colour written late is
+// the one written at once; the queue is empty again before the next polygon
+// draws.
+struct phong_queue;
+struct no_phong_queue {};
+template <features F>
+using phong_queue_of = std::conditional_t<phong_blocks<F, 4>, phong_queue, no_phong_queue>;
+
 #if defined(__AVX2__)
-// The span's lane constants: lane i's offset from the block's first pixel
-// for the normal's planes (i dn, 64-bit, as two halves of four) and depth.
-struct phong_steps {
-  __m256i dn_lo[3], dn_hi[3];  // lanes 0..3 and 4..7
-  i32x8 dz;
+struct phong_queue {
+  alignas(32) std::int32_t m[3][width];  // the normals, Q30 (phong_unit_normal's rounding of the planes)
+  std::uint16_t* at[width];              // where each pixel goes
+  int count = 0;
+  int sign = 1;                          // -1: a back face
+  const directional_terms* d = nullptr;  // the polygon's material's terms
 };
 
-inline void set_phong_steps(phong_steps& s, const std::int64_t* dn, std::int32_t dz) {
-  for (int k = 0; k < 3; ++k) {
-    s.dn_lo[k] = _mm256_setr_epi64x(0, dn[k], 2 * dn[k], 3 * dn[k]);
-    s.dn_hi[k] = _mm256_setr_epi64x(4 * dn[k], 5 * dn[k], 6 * dn[k], 7 * dn[k]);
-  }
-  s.dz = i32x8{0, 1, 2, 3, 4, 5, 6, 7} * dz;
-}
-
-// shift_right_round(n + i dn, 16) for the eight lanes, int32 (the planes'
-// values are Q46 unit normals: inside int32 once rounded)
-[[gnu::always_inline]] inline i32x8 normal_lanes(std::int64_t n, const __m256i& lo, const __m256i& hi) {
-  const __m256i b = _mm256_set1_epi64x(n);
-  const __m256i a = round_shift<edge_extra_bits>(_mm256_add_epi64(b, lo)), c = round_shift<edge_extra_bits>(_mm256_add_epi64(b, hi));
-  // the low halves of the eight 64-bit values, in order
-  const __m256i idx = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
-  const __m128i a4 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(a, idx));
-  const __m128i c4 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(c, idx));
-  return reinterpret_cast<i32x8>(_mm256_inserti128_si256(_mm256_castsi128_si256(a4), c4, 1));
-}
-
 // The intensities (Q16, illuminate_directional's) of the eight pixels whose
-// normals' planes are n + i dn (Q46; dn in st), flipped where sign is -1:
+// normals (Q30, as interpolated) are mx, my, mz, flipped where sign is -1:
 // false where the block is left to the scalar loop (acc not written).
 template <features F>
-[[gnu::always_inline]] inline bool shade_lanes(i32x8 (&acc)[3], const std::int64_t* n, int sign, const phong_steps& st,
-                                               const directional_terms& d) {
+[[gnu::always_inline]] inline bool shade_normals(i32x8 (&acc)[3], i32x8 mx, i32x8 my, i32x8 mz, int sign,
+                                                 const directional_terms& d) {
   if constexpr (F.specular) {
     if (d.specular && d.table->index_scale >= (std::int64_t{1} << 31)) return false;  // below: a 32 x 32 product
   }
-  const i32x8 mx = normal_lanes(n[0], st.dn_lo[0], st.dn_hi[0]);
-  const i32x8 my = normal_lanes(n[1], st.dn_lo[1], st.dn_hi[1]);
-  const i32x8 mz = normal_lanes(n[2], st.dn_lo[2], st.dn_hi[2]);
   // the squared length, Q60, in the even and odd 64-bit lanes
   __m256i le = _mm256_setzero_si256(), lo = _mm256_setzero_si256();
   add_products(le, lo, mx, mx);
@@ -169,23 +161,6 @@ template <features F>
   return true;
 }
 
-// Pixels x..x+count-1 (count 1..8) of one row of a Phong span, x + 8 within
-// the row: n the normal's planes at x (Q46), z32 the depth at x with its
-// rounding half (Q15, inside 0..65535 on the span). Lanes past count read
-// and write back what they read. Returns the pixels written, or -1 where the
-// block is left to the scalar loop (nothing written then).
-template <features F>
-[[gnu::always_inline]] inline int phong_block(std::uint16_t* crow, [[maybe_unused]] std::uint16_t* zrow, int x, int count,
-                                              const std::int64_t* n, std::int32_t z32, int sign, const phong_steps& st,
-                                              const directional_terms& d) {
-  i32x8 acc[3];
-  if (!shade_lanes<F>(acc, n, sign, st, d)) return -1;
-  constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
-  u16x8 zn{};
-  // (unsigned: a lane past the span may wrap; the span's depth is inside 0..65535: no clamp)
-  if constexpr (F.depth_test) zn = __builtin_convertvector((static_cast<std::uint32_t>(z32) + reinterpret_cast<u32x8>(st.dz)) >> depth_span_bits, u16x8);
-  return store_block<swap, F.depth_test>(crow, zrow, x, count, acc, zn);
-}
 #endif
 
 }  // namespace scanshade::core::lanes
