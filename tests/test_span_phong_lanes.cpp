@@ -233,16 +233,16 @@ TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
           auto at = [&](int i) { return core::detail::phong_q30(n[k] + i * dn[k]); };
           return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
         };
-        const core::lanes::i32x8 m[3] = {lanes_of(0), lanes_of(1), lanes_of(2)};
-        core::lanes::i32x8 acc[3];
-        if (!core::lanes::shade_normals<F>(acc, m[0], m[1], m[2], sign, dt)) {
+        const core::lanes::i32x8 m[1][3] = {{lanes_of(0), lanes_of(1), lanes_of(2)}};
+        core::lanes::i32x8 acc1[1][3];
+        if (!core::lanes::shade_normals<F, 1>(acc1, m, sign, dt)) {
           ++blocks_left;
           continue;
         }
         for (int i = 0; i < core::lanes::width; ++i) {
           const std::int64_t ni[3] = {n[0] + i * dn[0], n[1] + i * dn[1], n[2] + i * dn[2]};
           const core::rgb_q16 c = core::illuminate_directional<F>(dt, core::detail::phong_unit_normal<F>(ni, sign));
-          for (int ch = 0; ch < 3; ++ch) ASSERT_EQ(acc[ch][i], c.c[ch]) << "field " << field << " material " << mi << " trial " << trial << " lane " << i << " channel " << ch;
+          for (int ch = 0; ch < 3; ++ch) ASSERT_EQ(acc1[0][ch][i], c.c[ch]) << "field " << field << " material " << mi << " trial " << trial << " lane " << i << " channel " << ch;
           lit_lanes += c.c[0] != dt.ambient[0] ? 1 : 0;
           ++lanes_compared;
         }
@@ -260,8 +260,8 @@ TEST(SpanPhongLanes, BlockIntensitiesAreTheScalarPixelsIntensities) {
 #endif
 }
 
-// The queue itself (raster.hpp: flush_phong_queue): one to eight queued
-// pixels, each written where its pointer says with the scalar pixel's value
+// The queue itself (raster.hpp: flush_phong_queue): one to sixteen queued
+// pixels (one block or two side by side), each written where its pointer says with the scalar pixel's value
 // (phong_unit_normal, illuminate_directional, rounding and packing), front
 // and back faces, normals near unit length (eight lanes at once) and short
 // or long ones (the lanes decline: one pixel at a time); the pixels not
@@ -271,7 +271,8 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
   constexpr core::features F = set_of<8, 2>();
   std::mt19937 rng(41);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_int_distribution<int> count_of(1, core::lanes::width);
+  constexpr int capacity = core::lanes::phong_queue::capacity;
+  std::uniform_int_distribution<int> count_of(1, capacity);
   std::uint64_t pixels = 0, declined = 0, back = 0;
   for (int field = 0; field < 6; ++field) {
     const sim::quantised_scene q(random_field(rng, field));
@@ -280,7 +281,7 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
       core::directional_terms dt{};
       if (!core::prepare_directional<F>(dt, sc.polygon_lights, sc.light_count, sc.materials[mi])) continue;
       for (int trial = 0; trial < 200; ++trial) {
-        std::uint16_t row[3 * core::lanes::width];
+        std::uint16_t row[3 * capacity];
         for (std::uint16_t& p : row) p = 0xbeef;
         core::lanes::phong_queue queue;
         queue.d = &dt;
@@ -290,7 +291,7 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
         // lengths near 1, or (a trial in five) from 0.5 to 2.5: outside what the lanes take
         const double length = trial % 5 == 0 ? 0.5 + 2.0 * (u(rng) + 1.0) / 2.0 : 1.0 + 0.01 * u(rng);
         const double q46 = std::ldexp(1.0, 46);
-        std::int64_t n[core::lanes::width][3];
+        std::int64_t n[capacity][3];
         for (int i = 0; i < count; ++i) {
           const glm::dvec3 v = length * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
           for (int k = 0; k < 3; ++k) {
@@ -300,15 +301,21 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
           queue.at[i] = row + 3 * i;  // every third pixel
           ++queue.count;
         }
-        core::lanes::i32x8 acc[3];
-        const auto lanes_of = [&](int k) {
-          auto at = [&](int i) { return queue.m[k][i < count ? i : 0]; };
-          return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
-        };
-        declined += core::lanes::shade_normals<F>(acc, lanes_of(0), lanes_of(1), lanes_of(2), queue.sign, dt) ? 0 : 1;
+        // (a flush declines where a block of its pixels, padded with the first, is out of the lanes' range)
+        bool lanes_take = true;
+        for (int j = 0; j * core::lanes::width < count; ++j) {
+          const auto lanes_of = [&](int k) {
+            auto at = [&](int i) { return queue.m[k][j * 8 + i < count ? j * 8 + i : 0]; };
+            return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
+          };
+          const core::lanes::i32x8 m[1][3] = {{lanes_of(0), lanes_of(1), lanes_of(2)}};
+          core::lanes::i32x8 acc[1][3];
+          lanes_take = lanes_take && core::lanes::shade_normals<F, 1>(acc, m, queue.sign, dt);
+        }
+        declined += lanes_take ? 0 : 1;
         core::detail::flush_phong_queue<F>(queue);
         ASSERT_EQ(queue.count, 0);
-        for (int x = 0; x < 3 * core::lanes::width; ++x) {
+        for (int x = 0; x < 3 * capacity; ++x) {
           const int i = x / 3;
           if (x % 3 != 0 || i >= count) {
             ASSERT_EQ(row[x], 0xbeef) << "a pixel not queued was written";

@@ -205,21 +205,22 @@ inline void phong_rgb(const rgb_q16& c, int& r, int& g, int& b) {
 }
 
 #if defined(__AVX2__)
-// Shades the queued pixels (span_phong_lanes.hpp: phong_queue), eight lanes
-// at once, or one at a time where the lanes decline the block; empties it.
-template <features F>
-inline void flush_phong_queue(lanes::phong_queue& q) {
-  const int n = q.count;
-  if (n == 0) return;
-  q.count = 0;
-  for (int i = n; i < lanes::width; ++i)  // (the unused lanes repeat the first pixel: in range as it is)
+// Shades the n queued pixels (span_phong_lanes.hpp: phong_queue) in N
+// blocks of eight lanes side by side, or one at a time where the lanes
+// decline a block; flush_phong_queue empties the queue.
+template <features F, int N>
+inline void flush_phong_blocks(lanes::phong_queue& q, int n) {
+  for (int i = n; i < N * lanes::width; ++i)  // (the unused lanes repeat the first pixel: in range as it is)
     for (int k = 0; k < 3; ++k) q.m[k][i] = q.m[k][0];
-  lanes::i32x8 m[3], acc[3];
-  for (int k = 0; k < 3; ++k) __builtin_memcpy(&m[k], q.m[k], sizeof m[k]);
-  if (lanes::shade_normals<F>(acc, m[0], m[1], m[2], q.sign, *q.d)) {
+  lanes::i32x8 m[N][3], acc[N][3];
+  for (int j = 0; j < N; ++j)
+    for (int k = 0; k < 3; ++k) __builtin_memcpy(&m[j][k], q.m[k] + j * lanes::width, sizeof m[j][k]);
+  if (lanes::shade_normals<F, N>(acc, m, q.sign, *q.d)) {
     constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
-    const lanes::u16x8 px = lanes::pack_block<swap>(acc);
-    for (int i = 0; i < n; ++i) *q.at[i] = px[i];
+    for (int j = 0; j < N; ++j) {
+      const lanes::u16x8 px = lanes::pack_block<swap>(acc[j]);
+      for (int i = 0; i < lanes::width && j * lanes::width + i < n; ++i) *q.at[j * lanes::width + i] = px[i];
+    }
     return;
   }
   for (int i = 0; i < n; ++i) {
@@ -228,6 +229,15 @@ inline void flush_phong_queue(lanes::phong_queue& q) {
     phong_rgb(c, r, g, b);
     *q.at[i] = target_order<F>(pack_rgb565(r, g, b));
   }
+}
+template <features F>
+inline void flush_phong_queue(lanes::phong_queue& q) {
+  const int n = q.count;
+  q.count = 0;
+  if (n > 3 * lanes::width) flush_phong_blocks<F, 4>(q, n);
+  else if (n > 2 * lanes::width) flush_phong_blocks<F, 3>(q, n);
+  else if (n > lanes::width) flush_phong_blocks<F, 2>(q, n);
+  else if (n > 0) flush_phong_blocks<F, 1>(q, n);
 }
 #endif
 template <features F>
@@ -273,7 +283,7 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
         q.m[1][i] = phong_q30(n[1]);
         q.m[2][i] = phong_q30(n[2]);
         q.at[i] = crow + x;
-        if (++q.count == lanes::width) flush_phong_queue<F>(q);
+        if (++q.count == lanes::phong_queue::capacity) flush_phong_queue<F>(q);
         ++written;
       }
       return written;
