@@ -296,7 +296,7 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
           const glm::dvec3 v = length * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
           for (int k = 0; k < 3; ++k) {
             n[i][k] = static_cast<std::int64_t>(std::llround(v[k] * q46));
-            queue.m[k][i] = core::detail::phong_q30(n[i][k]);
+            queue.n[k][i] = n[i][k];
           }
           queue.at[i] = row + 3 * i;  // every third pixel
           ++queue.count;
@@ -305,7 +305,7 @@ TEST(SpanPhongLanes, QueuedPixelsAreTheScalarPixels) {
         bool lanes_take = true;
         for (int j = 0; j * core::lanes::width < count; ++j) {
           const auto lanes_of = [&](int k) {
-            auto at = [&](int i) { return queue.m[k][j * 8 + i < count ? j * 8 + i : 0]; };
+            auto at = [&](int i) { return core::detail::phong_q30(queue.n[k][j * 8 + i < count ? j * 8 + i : 0]); };
             return core::lanes::i32x8{at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
           };
           const core::lanes::i32x8 m[1][3] = {{lanes_of(0), lanes_of(1), lanes_of(2)}};

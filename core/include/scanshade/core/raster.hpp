@@ -211,10 +211,10 @@ inline void phong_rgb(const rgb_q16& c, int& r, int& g, int& b) {
 template <features F, int N>
 inline void flush_phong_blocks(lanes::phong_queue& q, int n) {
   for (int i = n; i < N * lanes::width; ++i)  // (the unused lanes repeat the first pixel: in range as it is)
-    for (int k = 0; k < 3; ++k) q.m[k][i] = q.m[k][0];
+    for (int k = 0; k < 3; ++k) q.n[k][i] = q.n[k][0];
   lanes::i32x8 m[N][3], acc[N][3];
   for (int j = 0; j < N; ++j)
-    for (int k = 0; k < 3; ++k) __builtin_memcpy(&m[j][k], q.m[k] + j * lanes::width, sizeof m[j][k]);
+    for (int k = 0; k < 3; ++k) m[j][k] = lanes::round_narrow<edge_extra_bits>(q.n[k] + j * lanes::width);  // phong_q30
   if (lanes::shade_normals<F, N>(acc, m, q.sign, *q.d)) {
     constexpr bool swap = F.format == pixel_format::rgb565_be && std::endian::native == std::endian::little;
     for (int j = 0; j < N; ++j) {
@@ -224,7 +224,8 @@ inline void flush_phong_blocks(lanes::phong_queue& q, int n) {
     return;
   }
   for (int i = 0; i < n; ++i) {
-    const rgb_q16 c = illuminate_directional<F>(*q.d, phong_unit_of<F>(vec3_q30{q.m[0][i], q.m[1][i], q.m[2][i]}, q.sign));
+    const std::int64_t ni[3] = {q.n[0][i], q.n[1][i], q.n[2][i]};
+    const rgb_q16 c = illuminate_directional<F>(*q.d, phong_unit_normal<F>(ni, q.sign));
     int r, g, b;
     phong_rgb(c, r, g, b);
     *q.at[i] = target_order<F>(pack_rgb565(r, g, b));
@@ -276,16 +277,29 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
       q.d = dt;
       q.sign = sign;
       auto* crow = static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride;
-      for (; x <= xb; ++x, z += dz, n[0] += da1[0], n[1] += da1[1], n[2] += da1[2]) {
-        if (!depth_pass<F>(zrow, x, z)) continue;
-        const int i = q.count;
-        q.m[0][i] = phong_q30(n[0]);
-        q.m[1][i] = phong_q30(n[1]);
-        q.m[2][i] = phong_q30(n[2]);
-        q.at[i] = crow + x;
-        if (++q.count == lanes::phong_queue::capacity) flush_phong_queue<F>(q);
-        ++written;
-      }
+      auto queue_span = [&]<bool Clamp>() SCANSHADE_HOT_LAMBDA {
+        for (; x <= xb; ++x, z += dz, n[0] += da1[0], n[1] += da1[1], n[2] += da1[2]) {
+          if constexpr (F.depth_test) {
+            // (depth_pass, without its clamp where the span's depth stays inside 0..65535)
+            const std::int64_t zr = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
+            const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
+            if (z16 >= zrow[x]) continue;
+            zrow[x] = static_cast<std::uint16_t>(z16);
+          }
+          const int i = q.count;
+          q.n[0][i] = n[0];
+          q.n[1][i] = n[1];
+          q.n[2][i] = n[2];
+          q.at[i] = crow + x;
+          if (++q.count == lanes::phong_queue::capacity) flush_phong_queue<F>(q);
+          ++written;
+        }
+      };
+      // depth inside 0..65535 at both ends: inside on the whole span (linear)
+      constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
+      const std::int64_t ze = z + (xb - xa) * dz;
+      if (z >= 0 && ze >= 0 && z <= zhi && ze <= zhi) queue_span.template operator()<false>();
+      else queue_span.template operator()<true>();
       return written;
     }
   }

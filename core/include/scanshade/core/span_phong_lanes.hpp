@@ -48,7 +48,7 @@ inline constexpr bool phong_blocks = phong_lanes_isa && F.span_lanes > 1 && K ==
 
 // A polygon's Phong pixels waiting to be shaded eight at a time (raster.hpp:
 // phong_span queues each pixel that passes the depth test, with its
-// normal's planes rounded to Q30, and shades the queue when it is full and
+// normal's planes there, and shades the queue when it is full and
 // when the polygon's draw ends): a polygon's eight lanes are full whatever
 // its spans' lengths (the bench sphere's spans are five pixels on average).
 // Each pixel is covered once by a polygon, so its colour written late is
@@ -63,12 +63,28 @@ using phong_queue_of = std::conditional_t<phong_blocks<F, 4>, phong_queue, no_ph
 struct phong_queue {
   static constexpr int blocks = 4;       // shaded side by side (shade_normals)
   static constexpr int capacity = blocks * width;
-  alignas(32) std::int32_t m[3][capacity];  // the normals, Q30 (phong_unit_normal's rounding of the planes)
+  alignas(32) std::int64_t n[3][capacity];  // the normals' planes at the pixels, Q46 (rounded to Q30 by the flush)
   std::uint16_t* at[capacity];              // where each pixel goes
   int count = 0;
   int sign = 1;                          // -1: a back face
   const directional_terms* d = nullptr;  // the polygon's material's terms
 };
+
+// shift_right_round(v[i], S) of eight 64-bit values (each result inside
+// int32), in eight int32 lanes
+template <int S>
+[[gnu::always_inline]] inline i32x8 round_narrow(const std::int64_t* v) {
+  __m256i a, c;
+  __builtin_memcpy(&a, v, sizeof a);
+  __builtin_memcpy(&c, v + 4, sizeof c);
+  a = round_shift<S>(a);
+  c = round_shift<S>(c);
+  // the low halves of the eight 64-bit values, in order
+  const __m256i idx = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
+  const __m128i a4 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(a, idx));
+  const __m128i c4 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(c, idx));
+  return reinterpret_cast<i32x8>(_mm256_inserti128_si256(_mm256_castsi128_si256(a4), c4, 1));
+}
 
 // The intensities (Q16, illuminate_directional's) of N blocks of eight
 // pixels whose normals (Q30, as interpolated) are m[j] (x, y, z), flipped
