@@ -244,10 +244,69 @@ inline void flush_phong_queue(lanes::phong_queue& q) {
 template <features F>
 inline void flush_phong_queue(lanes::no_phong_queue&) {}
 
+#if defined(__AVX2__)
+// A polygon's queue made ready for its spans: its material's terms and its
+// side (d stays null where the terms are not directional ones: its spans
+// take the scalar loop)
+template <features F>
+inline void open_phong_queue(const raster_context& ctx, const polygon_record& pr, lanes::phong_queue& q) {
+  const scene& sc = *ctx.sc;
+  const light* lights = pr.object >= sc.object_count ? sc.polygon_lights : sc.lights;
+  q.d = ctx.directional != nullptr ? cached_directional<F>(*ctx.directional, lights, sc.light_count, sc.materials[pr.material])
+                                   : nullptr;
+  q.sign = pr.back_face ? -1 : 1;
+}
+
+// The pixels xa..xb of a Phong span queued, those that pass the depth test
+// (n the normal's planes at xa, Q46, dn their step): eight shaded at a time
+// by flush_phong_queue, the same integers as phong_span's scalar loop.
+template <features F>
+SCANSHADE_HOT inline std::uint64_t queue_phong_span(const band_target& t, lanes::phong_queue& q, int row, int xa, int xb, std::int64_t z,
+                                                    std::int64_t dz, const std::int64_t* n_first, const std::int64_t* dn) {
+  std::uint16_t* zrow = depth_row<F>(t, row);
+  auto* crow = static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride;
+  std::int64_t n[3] = {n_first[0], n_first[1], n_first[2]};
+  std::uint64_t written = 0;
+  int x = xa;
+  auto queue_span = [&]<bool Clamp>() SCANSHADE_HOT_LAMBDA {
+    for (; x <= xb; ++x, z += dz, n[0] += dn[0], n[1] += dn[1], n[2] += dn[2]) {
+      if constexpr (F.depth_test) {
+        // (depth_pass, without its clamp where the span's depth stays inside 0..65535)
+        const std::int64_t zr = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
+        const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
+        if (z16 >= zrow[x]) continue;
+        zrow[x] = static_cast<std::uint16_t>(z16);
+      }
+      const int i = q.count;
+      q.n[0][i] = n[0];
+      q.n[1][i] = n[1];
+      q.n[2][i] = n[2];
+      q.at[i] = crow + x;
+      if (++q.count == lanes::phong_queue::capacity) flush_phong_queue<F>(q);
+      ++written;
+    }
+  };
+  // depth inside 0..65535 at both ends: inside on the whole span (linear)
+  constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
+  const std::int64_t ze = z + (xb - xa) * dz;
+  if (z >= 0 && ze >= 0 && z <= zhi && ze <= zhi) queue_span.template operator()<false>();
+  else queue_span.template operator()<true>();
+  return written;
+}
+#endif
+template <features F>
+inline void open_phong_queue(const raster_context&, const polygon_record&, lanes::no_phong_queue&) {}
+
 template <features F, int K>
 SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polygon_record& pr, int row, int xa, int xb,
                                           std::int64_t z, std::int64_t dz, const std::int64_t* a_first,
                                           const std::int64_t* da1, [[maybe_unused]] lanes::phong_queue_of<F>* queue) {
+#if defined(__AVX2__)
+  if constexpr (lanes::phong_blocks<F, K>) {
+    // the pixels queued, eight shaded at a time (flush_phong_queue: the same integers)
+    if (queue != nullptr && queue->d != nullptr) return queue_phong_span<F>(ctx.target, *queue, row, xa, xb, z, dz, a_first + 1, da1);
+  }
+#endif
   const band_target& t = ctx.target;
   std::uint16_t* zrow = depth_row<F>(t, row);
   const bool dither = ctx.sc->out.dither;
@@ -268,42 +327,6 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
     if (ctx.directional != nullptr) dt = cached_directional<F>(*ctx.directional, lights, sc.light_count, mat);
   }
   int x = xa;
-#if defined(__AVX2__)
-  if constexpr (lanes::phong_blocks<F, K>) {
-    // the pixels queued, eight shaded at a time (flush_phong_queue: the same integers)
-    if (dt != nullptr && queue != nullptr) {
-      lanes::phong_queue& q = *queue;
-      if (q.count > 0 && (q.d != dt || q.sign != sign)) flush_phong_queue<F>(q);  // (a polygon's spans share them)
-      q.d = dt;
-      q.sign = sign;
-      auto* crow = static_cast<std::uint16_t*>(t.color) + static_cast<std::ptrdiff_t>(row) * t.stride;
-      auto queue_span = [&]<bool Clamp>() SCANSHADE_HOT_LAMBDA {
-        for (; x <= xb; ++x, z += dz, n[0] += da1[0], n[1] += da1[1], n[2] += da1[2]) {
-          if constexpr (F.depth_test) {
-            // (depth_pass, without its clamp where the span's depth stays inside 0..65535)
-            const std::int64_t zr = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
-            const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
-            if (z16 >= zrow[x]) continue;
-            zrow[x] = static_cast<std::uint16_t>(z16);
-          }
-          const int i = q.count;
-          q.n[0][i] = n[0];
-          q.n[1][i] = n[1];
-          q.n[2][i] = n[2];
-          q.at[i] = crow + x;
-          if (++q.count == lanes::phong_queue::capacity) flush_phong_queue<F>(q);
-          ++written;
-        }
-      };
-      // depth inside 0..65535 at both ends: inside on the whole span (linear)
-      constexpr std::int64_t zhi = (std::int64_t{65535} << depth_span_bits) + (1 << (depth_span_bits - 1)) - 1;
-      const std::int64_t ze = z + (xb - xa) * dz;
-      if (z >= 0 && ze >= 0 && z <= zhi && ze <= zhi) queue_span.template operator()<false>();
-      else queue_span.template operator()<true>();
-      return written;
-    }
-  }
-#endif
   for (; x <= xb; ++x, z += dz) {
     if (depth_pass<F>(zrow, x, z)) {
       const vec3_q30 u = phong_unit_normal<F>(n, sign);
@@ -735,6 +758,9 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   const std::int64_t x_max = t.width - 1;
   [[maybe_unused]] detail::fast_quad_rows quad_rows;  // (fast Phong's whole-triangle form: its rows stepped)
   lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
+  if constexpr (lanes::phong_blocks<F, K>) {
+    if (!s.rgb && fast == nullptr) detail::open_phong_queue<F>(ctx, pr, queue);
+  }
   for (std::int64_t row = row0; row <= row1; ++row) {
     if (row == ts.row_b + 1 && row != row0) detail::triangle_lower(ts, sht);
     const std::int64_t il = le.q, ir = re.q - 1;
@@ -934,6 +960,9 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
   [[maybe_unused]] std::uint64_t written = 0;
   lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
+  if constexpr (lanes::phong_blocks<F, K>) {
+    if (!s.rgb) detail::open_phong_queue<F>(ctx, pr, queue);
+  }
   // the band's first row positions both chains; a later row moves a chain only when it reaches the edge's end
   // (a set without the depth test walks no depth: first_plane_of)
   constexpr int first = first_plane_of(F);
