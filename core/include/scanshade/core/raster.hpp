@@ -258,7 +258,7 @@ inline void open_phong_queue(const raster_context& ctx, const polygon_record& pr
 }
 
 // The pixels xa..xb of a Phong span queued, those that pass the depth test
-// (n the normal's planes at xa, Q46, dn their step): eight shaded at a time
+// (n the normal's planes at xa, Q46, dn their step): shaded 32 at a time
 // by flush_phong_queue, the same integers as phong_span's scalar loop.
 template <features F>
 SCANSHADE_HOT inline std::uint64_t queue_phong_span(const band_target& t, lanes::phong_queue& q, int row, int xa, int xb, std::int64_t z,
@@ -303,7 +303,7 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
                                           const std::int64_t* da1, [[maybe_unused]] lanes::phong_queue_of<F>* queue) {
 #if defined(__AVX2__)
   if constexpr (lanes::phong_blocks<F, K>) {
-    // the pixels queued, eight shaded at a time (flush_phong_queue: the same integers)
+    // the pixels queued, shaded 32 at a time (flush_phong_queue: the same integers)
     if (queue != nullptr && queue->d != nullptr) return queue_phong_span<F>(ctx.target, *queue, row, xa, xb, z, dz, a_first + 1, da1);
   }
 #endif
@@ -757,7 +757,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   [[maybe_unused]] detail::fast_quad_rows quad_rows;  // (fast Phong's whole-triangle form: its rows stepped)
-  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
+  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded 32 at a time (empty where the set has no blocks)
   if constexpr (lanes::phong_blocks<F, K>) {
     if (!s.rgb && fast == nullptr) detail::open_phong_queue<F>(ctx, pr, queue);
   }
@@ -959,7 +959,7 @@ SCANSHADE_KERNEL std::uint64_t draw_convex(const raster_context& ctx, const poly
   if constexpr (lanes_on) lane_count = ctx.band_lanes != nullptr ? ctx.band_lanes : &own_count;
   [[maybe_unused]] detail::lane_only<lanes_on, lanes::steps> ls;
   [[maybe_unused]] std::uint64_t written = 0;
-  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded eight at a time (empty where the set has no blocks)
+  lanes::phong_queue_of<F> queue;  // exact Phong's pixels, shaded 32 at a time (empty where the set has no blocks)
   if constexpr (lanes::phong_blocks<F, K>) {
     if (!s.rgb) detail::open_phong_queue<F>(ctx, pr, queue);
   }

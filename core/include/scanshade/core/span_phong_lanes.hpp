@@ -5,8 +5,8 @@
 // loop of raster.hpp draws every pixel.
 //
 // The pixels of a polygon's spans are queued (phong_queue below) and shaded
-// eight at a time. Every lane computes the scalar pixel's integers, step for
-// step: the normal's planes at the pixel rounded to Q30 (phong_span), its
+// in blocks of eight lanes. Every lane computes the scalar pixel's integers,
+// step for step: the normal's planes at the pixel rounded to Q30, its
 // squared length, the 1/sqrt (rsqrt_fixed's seed table and Newton steps), the
 // unit normal, the dot products, the specular table and the channel sums with
 // their roundings and saturation. Where the scalar code branches (a dark
@@ -46,11 +46,12 @@ template <features F, int K>
 inline constexpr bool phong_blocks = phong_lanes_isa && F.span_lanes > 1 && K == 4 && is_rgb565(F.format) && !F.dither &&
                                      F.color && directional_only<F>;
 
-// A polygon's Phong pixels waiting to be shaded eight at a time (raster.hpp:
-// phong_span queues each pixel that passes the depth test, with its
-// normal's planes there, and shades the queue when it is full and
-// when the polygon's draw ends): a polygon's eight lanes are full whatever
-// its spans' lengths (the bench sphere's spans are five pixels on average).
+// A polygon's Phong pixels waiting to be shaded, up to four blocks of eight
+// (raster.hpp: queue_phong_span queues each pixel that passes the depth
+// test, with its normal's planes there, and shades the queue when it is full and
+// when the polygon's draw ends): the lanes are full whatever the spans'
+// lengths, but in a polygon's last flush (the bench sphere's spans are five
+// pixels on average).
 // Each pixel is covered once by a polygon, so its colour written late is
 // the one written at once; the queue is empty again before the next polygon
 // draws.
