@@ -173,20 +173,19 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span(const band_target& t, bool dither, i
 // The unit normal of a Phong pixel (flipped for a back face, sign -1) from
 // the interpolated one n (Q46): renormalised by a 1/sqrt by table and Newton,
 // no division
-// (the normal's planes rounded to Q30: m, then phong_unit_of)
 template <features F>
-SCANSHADE_HOT inline vec3_q30 phong_unit_of(const vec3_q30& m, int sign) {
+SCANSHADE_HOT inline vec3_q30 phong_unit_normal(const std::int64_t* n, int sign) {
+  const vec3_q30 m{static_cast<std::int32_t>(shift_right_round(n[0], edge_extra_bits)),
+                   static_cast<std::int32_t>(shift_right_round(n[1], edge_extra_bits)),
+                   static_cast<std::int32_t>(shift_right_round(n[2], edge_extra_bits))};
   const std::int64_t l2 = dot_q60(m, m);
   const std::int64_t inv = rsqrt_fixed<60, 30, F.renormalise_newton>(static_cast<std::uint64_t>(l2));
   return {static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.x), 30)),
           static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.y), 30)),
           static_cast<std::int32_t>(sign * shift_right_round(mul_i64_i32(inv, m.z), 30))};
 }
-SCANSHADE_HOT inline std::int32_t phong_q30(std::int64_t n) { return static_cast<std::int32_t>(shift_right_round(n, edge_extra_bits)); }
-template <features F>
-SCANSHADE_HOT inline vec3_q30 phong_unit_normal(const std::int64_t* n, int sign) {
-  return phong_unit_of<F>(vec3_q30{phong_q30(n[0]), phong_q30(n[1]), phong_q30(n[2])}, sign);
-}
+// (one plane rounded as phong_unit_normal rounds it: the queue's lanes, round_narrow)
+constexpr std::int32_t phong_q30(std::int64_t n) { return static_cast<std::int32_t>(shift_right_round(n, edge_extra_bits)); }
 
 // An intensity sum (Q16) rounded to 0..255: the sum saturates at 255 and its
 // terms are non-negative for a scene's non-negative intensities, so one test
@@ -338,9 +337,13 @@ SCANSHADE_KERNEL std::uint64_t phong_span(const raster_context& ctx, const polyg
         for (int k = 0; k < 3; ++k) pq[k] = shift_right_round(p[k], edge_extra_bits);
         c = illuminate<F>(sc, lights, sc.light_count, mat, u, pq);
       }
-      int r, g, b;
-      phong_rgb(c, r, g, b);
-      store_pixel<F>(t, x, row, r, g, b, dither);
+      // (phong_rgb's rounding, with a store in each branch: on a Cortex-M0+ 0.35 M
+      // fewer instructions a generic Phong frame than one store after it)
+      constexpr std::int32_t half = std::int32_t{1} << (intensity_bits - 1);
+      const int r = (c.c[0] + half) >> intensity_bits, g = (c.c[1] + half) >> intensity_bits,
+                b = (c.c[2] + half) >> intensity_bits;
+      if (((r | g | b) & ~0xff) == 0) store_pixel<F>(t, x, row, r, g, b, dither);
+      else store_pixel<F>(t, x, row, clamp_u8(r), clamp_u8(g), clamp_u8(b), dither);
       ++written;
     }
     n[0] += da1[0]; n[1] += da1[1]; n[2] += da1[2];
