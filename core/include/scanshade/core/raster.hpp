@@ -78,10 +78,12 @@ SCANSHADE_KERNEL std::uint64_t gouraud_span_565(const band_target& t, int row, i
 // The depth test of the general span loops: z Q15, in 64 bits (Q15 of
 // 0..65535 nearly fills 31 bits, and the step after the last pixel, or a
 // value just past far, must not overflow).
-template <features F>
+// Clamp false: the caller knows z stays inside 0..65535 (no clamp needed).
+template <features F, bool Clamp = true>
 SCANSHADE_HOT inline bool depth_pass(std::uint16_t* zrow, int x, std::int64_t z) {
   if constexpr (F.depth_test) {
-    const auto z16 = static_cast<int>(clamp_i64((z + (1 << (depth_span_bits - 1))) >> depth_span_bits, 0, 65535));
+    const std::int64_t zr = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
+    const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
     if (z16 >= zrow[x]) return false;  // nearer wins; ties keep what was drawn first
     zrow[x] = static_cast<std::uint16_t>(z16);
   }
@@ -269,13 +271,7 @@ SCANSHADE_HOT inline std::uint64_t queue_phong_span(const band_target& t, lanes:
   int x = xa;
   auto queue_span = [&]<bool Clamp>() SCANSHADE_HOT_LAMBDA {
     for (; x <= xb; ++x, z += dz, n[0] += dn[0], n[1] += dn[1], n[2] += dn[2]) {
-      if constexpr (F.depth_test) {
-        // (depth_pass, without its clamp where the span's depth stays inside 0..65535)
-        const std::int64_t zr = (z + (1 << (depth_span_bits - 1))) >> depth_span_bits;
-        const auto z16 = static_cast<int>(Clamp ? clamp_i64(zr, 0, 65535) : zr);
-        if (z16 >= zrow[x]) continue;
-        zrow[x] = static_cast<std::uint16_t>(z16);
-      }
+      if (!depth_pass<F, Clamp>(zrow, x, z)) continue;
       const int i = q.count;
       q.n[0][i] = n[0];
       q.n[1][i] = n[1];
