@@ -1,7 +1,9 @@
 // The RGB565 + depth span loops eight pixels at a time, for hosts with SIMD
 // registers (SSE2, NEON: features.span_lanes 8); targets without them
-// (Cortex-M0+) keep the scalar loops in raster.hpp (span_lanes 1). Written with the compiler's generic vector types, so
-// there is no intrinsic and no per-architecture code here.
+// (Cortex-M0+) keep the scalar loops in raster.hpp (span_lanes 1). Written with the compiler's generic vector types;
+// the register width decides only how they are held (span32: one 256-bit
+// register with AVX2, two 128-bit ones with SSE2 or NEON) and how the upper
+// halves are taken out (SSE2's one intrinsic, a signed pack), never a value.
 //
 // The values are the scalar loop's, exactly: lane i of a block starting at
 // pixel x holds v + (x - x0 + i) dv, which is what stepping v by dv pixel by
@@ -65,28 +67,61 @@ inline void set_steps(steps& s, std::int32_t dz, std::int32_t dr, std::int32_t d
 
 // The upper 16-bit half of each 32-bit lane. With AVX2 a shuffle of the
 // halves (two byte shuffles and a lane permute); elsewhere a shift and a
-// narrowing conversion (GCC 12: one uzp2 on AArch64, shifts and vmovn on
-// 32-bit NEON, shifts and unpacks on SSE2; there it made the shuffle
-// lane-by-lane moves through general registers).
+// narrowing conversion (the 128-bit SIMD targets take span32's below).
 [[gnu::always_inline]] inline u16x8 upper_halves(u32x8 v) {
 #if defined(__AVX2__)
   const auto h = reinterpret_cast<u16x16>(v);
   if constexpr (std::endian::native == std::endian::little) return __builtin_shufflevector(h, h, 1, 3, 5, 7, 9, 11, 13, 15);
   else return __builtin_shufflevector(h, h, 0, 2, 4, 6, 8, 10, 12, 14);
-#elif defined(__SSE2__)
-  // the arithmetic shift by 16 leaves each lane in [-2^15, 2^15), where the
-  // signed saturating pack keeps its low 16 bits, the upper half: two shifts
-  // and one pack (GCC 12 makes the narrowing conversion five unpacks)
-  typedef std::int32_t i32x8_ __attribute__((vector_size(32)));
-  const i32x8_ s = reinterpret_cast<i32x8_>(v) >> 16;
-  __m128i lo, hi;
-  __builtin_memcpy(&lo, &s, sizeof lo);
-  __builtin_memcpy(&hi, reinterpret_cast<const char*>(&s) + sizeof lo, sizeof hi);
-  return reinterpret_cast<u16x8>(_mm_packs_epi32(lo, hi));
 #else
   return __builtin_convertvector(v >> 16, u16x8);
 #endif
 }
+
+// A span's eight 32-bit values as the loop holds them: with AVX2 one
+// register (u32x8); with 128-bit registers (SSE2 without AVX2, NEON) two
+// native halves, which GCC 12 keeps in registers from block to block (a
+// u32x8 it kept on the stack there, loaded and stored at every block).
+#if defined(__AVX2__) || !(defined(__SSE2__) || defined(__ARM_NEON))
+using span32 = u32x8;
+[[gnu::always_inline]] inline const u32x8& span32_of(const u32x8& v) { return v; }
+#else
+typedef std::uint32_t u32x4 __attribute__((vector_size(16)));
+struct span32 {
+  u32x4 a, b;  // lanes 0..3 and 4..7
+  friend span32 operator+(const span32& x, const span32& y) { return {x.a + y.a, x.b + y.b}; }
+  friend span32 operator<<(const span32& x, int k) { return {x.a << k, x.b << k}; }
+  friend span32 operator>>(const span32& x, int k) { return {x.a >> k, x.b >> k}; }
+  span32& operator+=(const span32& y) {
+    a += y.a;
+    b += y.b;
+    return *this;
+  }
+  std::uint32_t operator[](int i) const { return i < 4 ? a[i] : b[i - 4]; }
+};
+[[gnu::always_inline]] inline span32 span32_of(const u32x8& v) {
+  span32 w;
+  __builtin_memcpy(&w.a, &v, sizeof w.a);
+  __builtin_memcpy(&w.b, reinterpret_cast<const char*>(&v) + sizeof w.a, sizeof w.b);
+  return w;
+}
+// upper_halves of the two halves: the same lanes in the same order
+[[gnu::always_inline]] inline u16x8 upper_halves(const span32& v) {
+#if defined(__SSE2__)
+  // the arithmetic shift by 16 leaves each lane in [-2^15, 2^15), where the
+  // signed saturating pack keeps its low 16 bits, the upper half: two shifts
+  // and one pack (GCC 12 makes the narrowing conversion five unpacks)
+  typedef std::int32_t i32x4_ __attribute__((vector_size(16)));
+  const auto lo = reinterpret_cast<__m128i>(reinterpret_cast<i32x4_>(v.a) >> 16);
+  const auto hi = reinterpret_cast<__m128i>(reinterpret_cast<i32x4_>(v.b) >> 16);
+  return reinterpret_cast<u16x8>(_mm_packs_epi32(lo, hi));
+#else
+  const auto a = reinterpret_cast<u16x8>(v.a), b = reinterpret_cast<u16x8>(v.b);
+  if constexpr (std::endian::native == std::endian::little) return __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
+  else return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14);
+#endif
+}
+#endif
 
 constexpr i16x8 splat16(std::int16_t v) { return i16x8{v, v, v, v, v, v, v, v}; }
 
@@ -143,13 +178,13 @@ template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
   // word 2k + hi (hi 1 where the target is little-endian)
   const auto v32 = reinterpret_cast<u32x8>(v);
   constexpr int hi = std::endian::native == std::endian::little ? 1 : 0;
-  u32x8 vz = __builtin_shufflevector(v32, v32, hi, hi, hi, hi, hi, hi, hi, hi) + st.lz;
-  u32x8 vr{}, vg{}, vb{};
+  span32 vz = span32_of(__builtin_shufflevector(v32, v32, hi, hi, hi, hi, hi, hi, hi, hi) + st.lz);
+  span32 vr{}, vg{}, vb{};
   if constexpr (Gouraud) {
     constexpr int r = 2 + hi, g = 4 + hi, b = 6 + hi;
-    vr = __builtin_shufflevector(v32, v32, r, r, r, r, r, r, r, r) + st.lr;
-    vg = __builtin_shufflevector(v32, v32, g, g, g, g, g, g, g, g) + st.lg;
-    vb = __builtin_shufflevector(v32, v32, b, b, b, b, b, b, b, b) + st.lb;
+    vr = span32_of(__builtin_shufflevector(v32, v32, r, r, r, r, r, r, r, r) + st.lr);
+    vg = span32_of(__builtin_shufflevector(v32, v32, g, g, g, g, g, g, g, g) + st.lg);
+    vb = span32_of(__builtin_shufflevector(v32, v32, b, b, b, b, b, b, b, b) + st.lb);
   }
   if (written.blocks > 32000 - 512) written.flush();  // a row has at most 512 blocks
   for (;;) {
@@ -217,8 +252,12 @@ template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
     n -= width;
     if (n <= 0) return;
     x += width;
-    if constexpr (Depth) vz += st.bz;
-    if constexpr (Gouraud) { vr += st.br; vg += st.bg; vb += st.bb; }
+    if constexpr (Depth) vz += span32_of(st.bz);
+    if constexpr (Gouraud) {
+      vr += span32_of(st.br);
+      vg += span32_of(st.bg);
+      vb += span32_of(st.bb);
+    }
   }
 }
 
