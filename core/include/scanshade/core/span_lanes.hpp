@@ -39,8 +39,11 @@ typedef std::uint16_t u16x16 __attribute__((vector_size(32)));
 // The nearest 5-bit and 6-bit codes of 8-bit values (0..255). The span
 // writes the same expressions on whole vectors. (No function here takes or
 // returns a 32-byte vector: without AVX that is an ABI GCC warns about.)
-constexpr int code5(int v) { return (v * 31 + 131) >> 8; }
-constexpr int code6(int v) { return (v * 63 + 129) >> 8; }
+// (of an int, or of each lane of a vector of 16-bit lanes)
+template <class T>
+constexpr T code5(T v) { return (v * 31 + 131) >> 8; }
+template <class T>
+constexpr T code6(T v) { return (v * 63 + 129) >> 8; }
 
 // Per-triangle lane constants: lane i's offset i dv, and the block step 8 dv.
 struct steps {
@@ -239,7 +242,7 @@ template <int Sb, int Zb, bool Gouraud, bool Swap, bool Depth = true>
       // on two of sixteen halves: 3 narrowings and 13 operations, against 26
       // and one (bench sphere Gouraud without AVX2: 8% of the frame)
       const u16x8 r8 = upper_halves(vr >> (Sb - 16)), g8 = upper_halves(vg >> (Sb - 16)), b8 = upper_halves(vb >> (Sb - 16));
-      px = (((r8 * 31 + 131) >> 8) << 11) | (((g8 * 63 + 129) >> 8) << 5) | ((b8 * 31 + 131) >> 8);
+      px = (code5(r8) << 11) | (code6(g8) << 5) | code5(b8);
 #endif
       if constexpr (Swap) px = (px << 8) | (px >> 8);
     } else {
