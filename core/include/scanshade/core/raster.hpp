@@ -415,10 +415,18 @@ SCANSHADE_HOT inline void triangle_lower(const TS& ts, edge_cover& e) {
   cover_jump(e, ts.row_b + 1 - ts.lower_row);
 }
 
-// Leaves the edges, stepped past the band's last row row1, for the next band.
+// Leaves the edges, stepped past the band's last row row1, for the next band
+// (which then takes no division to reach its first row: triangle_edges_at
+// jumps each edge from the row it was left at, exactly, wherever that is).
+// After the triangle's last row nothing reads them again (the next frame sets
+// it up anew), so a build for speed skips them there (a build for size keeps
+// the 20-odd bytes: on a Cortex-M0+ the test saves 0.2% of a frame).
 template <class TS>
 SCANSHADE_HOT inline void triangle_edges_leave(TS& ts, std::int64_t row1, const edge_cover& lng,
                                                         const edge_cover& sht) {
+  if constexpr (!build_for_size) {
+    if (row1 >= ts.row_bottom) return;
+  }
   const auto next = static_cast<std::int32_t>(row1 + 1);
   copy_cover(ts.lng, lng);
   ts.lng_row = next;
