@@ -109,6 +109,41 @@ TEST(WidePieces, CrossProductMatchesThePlainProducts) {
   EXPECT_GT(narrow, 1000u);  // both paths ran
 }
 
+// cross_i64_i32 (a x - b y, 64-bit a and b, 32-bit x and y): its 32-bit-word
+// path (a, b inside int32, |x|, |y| < 2^14) and its wide one, against the
+// host's products, at the bounds of the narrow path (every a x - b y inside
+// int64, as plane_of's bounds keep it).
+TEST(WidePieces, GradientNumeratorMatchesThePlainProducts) {
+  const std::int64_t wide_edges[] = {0, 1, -1, 0xffff, 0x10000, -0x10000, -0x10001, 0x7fffffff, INT32_MIN,
+                                     std::int64_t{INT32_MAX} + 1, std::int64_t{INT32_MIN} - 1, 255 << 16, -(255 << 16)};
+  const std::int32_t narrow_edges[] = {0, 1, -1, 3840, -3840, 0x3fff, -0x3fff, -0x4000, 0x4000, -0x4001, 1 << 30, -(1 << 30)};
+  auto want = [](std::int64_t a, std::int32_t x, std::int64_t b, std::int32_t y) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(std::int64_t{x}) -
+                                     static_cast<std::uint64_t>(b) * static_cast<std::uint64_t>(std::int64_t{y}));
+  };
+  for (std::int64_t a : wide_edges)
+    for (std::int32_t x : narrow_edges)
+      for (std::int64_t b : wide_edges)
+        for (std::int32_t y : narrow_edges) ASSERT_EQ(w::cross_i64_i32(a, x, b, y), want(a, x, b, y)) << a << " " << x << " " << b << " " << y;
+  std::uint64_t state = 0x9e3779b97f4a7c15u;
+  auto next = [&state] {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  };
+  std::uint64_t narrow = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto r = next();
+    // (|a|, |b| <= 2^31: the exact a x - b y inside int64, as plane_of's bounds keep it)
+    const auto a = static_cast<std::int64_t>(next()) >> (32 + (r & 31)), b = static_cast<std::int64_t>(next()) >> (32 + ((r >> 6) & 31));
+    const auto x = static_cast<std::int32_t>(next() >> 32) >> (1 + ((r >> 12) & 15) + ((r >> 16) & 15)),
+               y = static_cast<std::int32_t>(next() >> 32) >> (1 + ((r >> 20) & 15) + ((r >> 24) & 15));
+    ASSERT_EQ(w::cross_i64_i32(a, x, b, y), want(a, x, b, y)) << a << " " << x << " " << b << " " << y;
+    narrow += (a == static_cast<std::int32_t>(a) && b == static_cast<std::int32_t>(b) && x > -0x4000 && x < 0x4000 &&
+               y > -0x4000 && y < 0x4000);
+  }
+  EXPECT_GT(narrow, 1000u);  // both paths ran
+}
+
 // div_2by1_u32 (Knuth's algorithm D in 16-bit digits) against the 64-bit
 // division, at the estimate's correction edges (d's low half all ones or
 // zero, n1 just below d) and at random; and reciprocal_62 (its 32-bit path

@@ -354,11 +354,11 @@ SCANSHADE_HOT constexpr bool plane_of(const triangle_frame& f, std::int64_t va, 
                                               std::int64_t& c, std::int64_t& gx, std::int64_t& gy) {
   constexpr int to_px = plane_reciprocal_bits - edge_extra_bits - subpixel_bits;
   const std::int64_t d1 = vb - va, d2 = vc - va;
-  // (the coordinate differences fit 32 bits: 64 x 32 products, mul_i64_i32)
+  // (the coordinate differences fit 32 bits: 64 x 32 products, cross_i64_i32)
   const auto dx1 = static_cast<std::int32_t>(f.dx1), dy1 = static_cast<std::int32_t>(f.dy1), dx2 = static_cast<std::int32_t>(f.dx2),
              dy2 = static_cast<std::int32_t>(f.dy2);
-  const std::int64_t nx = times_sign(mul_i64_i32(d1, dy2) - mul_i64_i32(d2, dy1), f.sign),
-                     ny = times_sign(mul_i64_i32(d2, dx1) - mul_i64_i32(d1, dx2), f.sign);  // < 2^plane_numerator_bits
+  const std::int64_t nx = times_sign(cross_i64_i32(d1, dy2, d2, dy1), f.sign),
+                     ny = times_sign(cross_i64_i32(d2, dx1, d1, dx2), f.sign);  // < 2^plane_numerator_bits
   if (!(gradient_fits(nx, f.cabs) && gradient_fits(ny, f.cabs))) return false;
   // (nx, ny below 2^32 for most triangles of a small panel: NarrowA)
   gx = mul_shift_half_up<to_px, true>(nx, f.inv);

@@ -268,6 +268,33 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_i64_i32(std::int64_t a, std::int3
   }
 }
 
+// a x - b y for 64-bit a, b and 32-bit x, y (a plane's gradient numerator:
+// attribute differences times coordinate differences), modulo 2^64 as the
+// plain products (the callers' bounds keep it inside int64). Where
+// wide_mul16, a and b fit int32 and |x|, |y| < 2^14 (an intensity or depth
+// difference across a triangle of a small panel's image: 240 px is 3840 in
+// 1/16 px), in 32-bit words without the two mul_i64_i32 calls: with a =
+// 2^16 ah + al (ah = a >> 16, |ah| < 2^15; 0 <= al < 2^16), a x - b y =
+// 2^16 (ah x - bh y) + (al x - bl y), each product below 2^30 in magnitude
+// and each difference inside int32.
+SCANSHADE_WIDE_CALL constexpr std::int64_t cross_i64_i32(std::int64_t a, std::int32_t x, std::int64_t b, std::int32_t y) {
+  if constexpr (wide_mul16) {
+    constexpr std::uint32_t half = 1u << 14;  // |v| < 2^14 exactly when v + 2^14 < 2^15 as unsigned
+    const bool small = ((static_cast<std::uint32_t>(x) + half) | (static_cast<std::uint32_t>(y) + half)) < (half << 1);
+    if (small && a == static_cast<std::int32_t>(a) && b == static_cast<std::int32_t>(b)) {
+      const auto a32 = static_cast<std::int32_t>(a), b32 = static_cast<std::int32_t>(b);
+      const std::int32_t hi = (a32 >> 16) * x - (b32 >> 16) * y;          // arithmetic shifts (C++20)
+      const std::int32_t lo = (a32 & 0xffff) * x - (b32 & 0xffff) * y;
+      // 2^16 hi + lo in 32-bit words (64-bit shifts are library calls at -Os on ARMv6-M)
+      const std::uint32_t hl = static_cast<std::uint32_t>(hi) << 16;
+      const std::uint32_t rl = hl + static_cast<std::uint32_t>(lo);
+      const std::uint32_t rh = static_cast<std::uint32_t>(hi >> 16) + static_cast<std::uint32_t>(lo >> 31) + (rl < hl ? 1u : 0u);
+      return static_cast<std::int64_t>((std::uint64_t{rh} << 32) | rl);
+    }
+  }
+  return mul_i64_i32(a, x) - mul_i64_i32(b, y);
+}
+
 // a x for a 64-bit a and 0 <= x < 2^16 (a pixel column: images are at
 // most 4096 wide), modulo 2^64 as a plain product (callers whose bounds keep
 // it inside int64): where wide_mul16 three 32-bit multiplies inline, a = 2^32
