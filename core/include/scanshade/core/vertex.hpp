@@ -250,8 +250,11 @@ constexpr std::int64_t signed_area2(const screen_vertex* v, std::uint32_t n) {
 // The sample line of pixel row j, 16 j + 8 (1/16 px), and the first row
 // whose sample line is at or below y: ceil((y - 8) / 16).
 constexpr std::int32_t sample_line(std::int64_t row) { return static_cast<std::int32_t>(row * subpixel_one + sample_offset); }
+// (in 32 bits: a snapped coordinate is below 2^screen_coordinate_bits in
+// magnitude, so y + 7 cannot overflow; on a 32-bit CPU no 64-bit shift)
 constexpr std::int64_t first_row_from(std::int32_t y) {
-  return (std::int64_t{y} - sample_offset + subpixel_one - 1) >> subpixel_bits;
+  static_assert(screen_coordinate_bits < 31);
+  return (y - sample_offset + subpixel_one - 1) >> subpixel_bits;
 }
 
 // Rows whose sample points y_min <= 16 j + 8 < y_max may be covered.
