@@ -626,36 +626,40 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
     // shift (on a Cortex-M0+ a shift of the two words and a call a plane a
     // row).
     static_assert(cdown <= 32 && zdown <= 32);
-    struct plane_walk {
-      std::uint64_t at, step[2];  // the value at the crossing (biased); its step a row, without and with the carry
-    };
-    plane_walk wz, wr, wg, wb;  // (wz set and read only with the depth test)
+    // each plane's value at the crossing (biased), and its step a row without
+    // and with the carry, attribute k's at k (z 0, set and read only with the
+    // depth test; r, g, b 1..3): arrays in memory, stepped through the row's
+    // step pointer (as scalars GCC kept a second copy of each value, 12
+    // instructions a row on a Cortex-M0+)
+    struct plane_walks {
+      std::uint64_t at[4], step[2][4];
+    } w;
     edge_cover& le = ts.long_left ? lng : sht;
     edge_cover& re = ts.long_left ? sht : lng;
     auto left_at = [&](std::int32_t row) {  // once a band, and at b
       const auto q = static_cast<std::int32_t>(le.q), sq = static_cast<std::int32_t>(le.sq);
-      auto walk_of = [&]<int down>(const plane& p, plane_walk& w, std::uint64_t bias) {
+      auto walk_of = [&]<int down>(const plane& p, int k, std::uint64_t bias) {
         constexpr int up = 32 - down;
         // (a row, and a crossing right of pixel 0, is below 2^16: the inline
         // 64 x 16 product, not the call; a plane triangle's corners are
         // inside 2^plane_coordinate_bits sub-pixels)
         static_assert(detail::image_bits <= 16 && detail::plane_coordinate_bits - subpixel_bits <= 16);
         const std::int64_t at_q = q >= 0 ? mul_i64_u16(p.gx, static_cast<std::uint32_t>(q)) : mul_i64_i32(p.gx, q);
-        w.at = (u(p.c) + bias + u(mul_i64_u16(p.gy, static_cast<std::uint32_t>(row))) + u(at_q)) << up;
+        w.at[k] = (u(p.c) + bias + u(mul_i64_u16(p.gy, static_cast<std::uint32_t>(row))) + u(at_q)) << up;
         // (most edges of a small triangle move 0 or 1 pixel a row: no product)
-        w.step[0] = (u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)))) << up;
-        w.step[1] = w.step[0] + (u(p.gx) << up);
+        w.step[0][k] = (u(p.gy) + (sq == 0 ? 0u : sq == 1 ? u(p.gx) : u(mul_i64_i32(p.gx, sq)))) << up;
+        w.step[1][k] = w.step[0][k] + (u(p.gx) << up);
       };
-      if constexpr (F.depth_test) walk_of.template operator()<zdown>(pz, wz, zbias);
-      walk_of.template operator()<cdown>(pr_, wr, cbias);
-      walk_of.template operator()<cdown>(pg, wg, cbias);
-      walk_of.template operator()<cdown>(pb, wb, cbias);
+      if constexpr (F.depth_test) walk_of.template operator()<zdown>(pz, 0, zbias);
+      walk_of.template operator()<cdown>(pr_, 1, cbias);
+      walk_of.template operator()<cdown>(pg, 2, cbias);
+      walk_of.template operator()<cdown>(pb, 3, cbias);
     };
     // a walked value in the span format: its upper word, gx (0 - q) further
     // where the crossing is left of pixel 0 (rare: a call of its own)
     auto upper = [](std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); };
-    auto left_of_0 = [&]<int down>(const plane& p, const plane_walk& w, edge_word lq) {
-      return upper(w.at + (u(mul_i64_i32(p.gx, static_cast<std::int32_t>(-lq))) << (32 - down)));
+    auto left_of_0 = [&]<int down>(const plane& p, int k, edge_word lq) {
+      return upper(w.at[k] + (u(mul_i64_i32(p.gx, static_cast<std::int32_t>(-lq))) << (32 - down)));
     };
     // (rows in 32 bits: below max_image_px)
     const auto first = static_cast<std::int32_t>(row0), last = static_cast<std::int32_t>(row1);
@@ -678,11 +682,11 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
         // each plane's value in the span format, cdown fewer bits, rounded, plus
         // the span loop's rounding offset (detail::span_value: its low 32 bits
         // are the same for the unsigned shift)
-        std::uint32_t r = upper(wr.at), g = upper(wg.at), bl = upper(wb.at);
+        std::uint32_t r = upper(w.at[1]), g = upper(w.at[2]), bl = upper(w.at[3]);
         if (lq < 0) [[unlikely]] {
-          r = left_of_0.template operator()<cdown>(pr_, wr, lq);
-          g = left_of_0.template operator()<cdown>(pg, wg, lq);
-          bl = left_of_0.template operator()<cdown>(pb, wb, lq);
+          r = left_of_0.template operator()<cdown>(pr_, 1, lq);
+          g = left_of_0.template operator()<cdown>(pg, 2, lq);
+          bl = left_of_0.template operator()<cdown>(pb, 3, lq);
         }
         std::uint16_t* cp = color + x0;
         if constexpr (!F.depth_test) {
@@ -693,7 +697,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
           detail::gouraud_run_565<F>(cp, cp + n, r, g, bl, ts.steps.dc);
           written += n;
         } else {
-          std::uint32_t zu = lq < 0 ? left_of_0.template operator()<zdown>(pz, wz, lq) : upper(wz.at);
+          std::uint32_t zu = lq < 0 ? left_of_0.template operator()<zdown>(pz, 0, lq) : upper(w.at[0]);
           std::uint16_t* dp = depth + x0;
           std::uint32_t m = 0;
           for (std::uint32_t k = n; k > 0; --k, ++cp, ++dp) {
@@ -716,10 +720,8 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle_565(const raster_context& ctx, cons
       if constexpr (F.depth_test) depth += stride;
       const edge_word c = cover_step(le);
       cover_step(re);
-      if constexpr (F.depth_test) wz.at += wz.step[c];
-      wr.at += wr.step[c];
-      wg.at += wg.step[c];
-      wb.at += wb.step[c];
+      const std::uint64_t* st = w.step[c];
+      for (int k = first_plane_of(F); k < 4; ++k) w.at[k] += st[k];
     }
   } else {
     // The scalar flat form (targets without SIMD, where code size counts: a
