@@ -32,6 +32,15 @@ wide_fns_portable portable_wide() {
 namespace {
 namespace w = portable::scanshade;
 
+// A deterministic 64-bit sweep (Knuth's MMIX linear congruential generator)
+struct lcg {
+  std::uint64_t state;
+  std::uint64_t operator()() {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    return state;
+  }
+};
+
 // Edge values of each width and a deterministic sweep (an LCG), against the
 // plain products of the host (exact: the operands are 32-bit, or the 64 x 32
 // product is taken modulo 2^64 on both sides).
@@ -40,11 +49,7 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
   // (0x7fff, 0x8000, 0xffff8000, 0xffff7fff: the bounds of 16-bit operands)
   const std::uint32_t edges[] = {0u, 1u, 2u, 0xffffu, 0x10000u, 0x10001u, 0x7fffffffu, 0x80000000u, 0xfffeffffu,
                                  0xffff0000u, 0xffffffffu, 240u, 4095u, 0x7fffu, 0x8000u, 0xffff8000u, 0xffff7fffu};
-  std::uint64_t state = 0x9e3779b97f4a7c15u;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{0x9e3779b97f4a7c15u};
   std::uint32_t values[17 + 2000];
   std::size_t count = 0;
   for (std::uint32_t e : edges) values[count++] = e;
@@ -125,11 +130,7 @@ TEST(WidePieces, GradientNumeratorMatchesThePlainProducts) {
     for (std::int32_t x : narrow_edges)
       for (std::int64_t b : wide_edges)
         for (std::int32_t y : narrow_edges) ASSERT_EQ(w::cross_i64_i32(a, x, b, y), want(a, x, b, y)) << a << " " << x << " " << b << " " << y;
-  std::uint64_t state = 0x9e3779b97f4a7c15u;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{0x9e3779b97f4a7c15u};
   std::uint64_t narrow = 0;
   for (int i = 0; i < 200000; ++i) {
     const auto r = next();
@@ -194,11 +195,7 @@ TEST(WidePieces, DivByMatchesTheDivision) {
                                     0x7fffffffu, 0x80000000u, 0xfffffffbu, 0xffffffffu};
   const std::int64_t edges[] = {0, 1, -1, 2, -2, INT64_MAX, -INT64_MAX, INT64_MAX - 1, std::int64_t{1} << 62,
                                 -(std::int64_t{1} << 62), (std::int64_t{1} << 32) - 1, std::int64_t{1} << 32};
-  std::uint64_t state = 0x2545f4914f6cdd1du;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{0x2545f4914f6cdd1du};
   std::uint64_t checked = 0;
   for (int i = 0; i < 4000; ++i) {
     const std::uint64_t r = next();
@@ -262,11 +259,7 @@ TEST(WidePieces, MulDivRoundOnBothSidesOf2To63) {
 // result fits 62 bits (the callers' bound), both signs, ties and zero.
 template <int S>
 void expect_half_up_by(std::uint64_t seed) {
-  std::uint64_t state = seed;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{seed};
   // exact ties, (m / 2) 2^S for odd m, as the product (m 2^j) 2^(S - 1 - j)
   constexpr int j = (S - 1) / 2;
   for (const std::int64_t m : {0, 1, -1, 3, -3, 5, -5}) {
@@ -313,11 +306,7 @@ TEST(WidePieces, MulShiftHalfUpByAConstantIsTheExactRounding) {
 // zero and saturation; NarrowB's words where b is below 2^32.
 template <int S>
 void expect_round_by(std::uint64_t seed) {
-  std::uint64_t state = seed;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{seed};
   auto check = [](std::int64_t a, std::int64_t b) {
     ASSERT_EQ((w::mul_shift_round<S, true>(a, b)), test_ref::mul_shift_exact(a, b, S)) << a << " * " << b << " >> " << S;
     ASSERT_EQ((w::mul_shift_round<S>(a, b)), test_ref::mul_shift_exact(a, b, S)) << a << " * " << b << " >> " << S;
@@ -364,11 +353,7 @@ TEST(WidePieces, MulShiftRoundByAConstantIsTheExactRounding) {
 // 31, the estimate's corrections), and at random.
 TEST(WidePieces, DivU64ByMatchesTheDivision) {
   static_assert(w::wide_div_call, "the digit steps are the path under test");
-  std::uint64_t state = 0x2545f4914f6cdd1du;
-  auto next = [&state] {
-    state = state * 6364136223846793005u + 1442695040888963407u;
-    return state;
-  };
+  lcg next{0x2545f4914f6cdd1du};
   auto check = [](std::uint64_t n, std::uint64_t d) {
     ASSERT_EQ(w::div_u64_by(n, d), n / d) << n << " / " << d;
     ASSERT_EQ(w::mod_u64_by(n, d), n % d) << n << " % " << d;
