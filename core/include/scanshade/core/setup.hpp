@@ -527,8 +527,8 @@ constexpr bool lean_565(const scene& sc) {
 }
 
 // The rows whose sample lines lie in [y_lo, y_hi): first and last.
-constexpr std::int32_t first_row(std::int32_t y_lo) { return static_cast<std::int32_t>(first_row_from(y_lo)); }
-constexpr std::int32_t last_row(std::int32_t y_hi) { return static_cast<std::int32_t>(first_row_from(y_hi)) - 1; }
+constexpr std::int32_t first_row(std::int32_t y_lo) { return first_row_from(y_lo); }
+constexpr std::int32_t last_row(std::int32_t y_hi) { return first_row_from(y_hi) - 1; }
 
 namespace detail {
 

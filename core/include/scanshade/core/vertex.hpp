@@ -252,7 +252,7 @@ constexpr std::int64_t signed_area2(const screen_vertex* v, std::uint32_t n) {
 constexpr std::int32_t sample_line(std::int64_t row) { return static_cast<std::int32_t>(row * subpixel_one + sample_offset); }
 // (in 32 bits: a snapped coordinate is below 2^screen_coordinate_bits in
 // magnitude, so y + 7 cannot overflow; on a 32-bit CPU no 64-bit shift)
-constexpr std::int64_t first_row_from(std::int32_t y) {
+constexpr std::int32_t first_row_from(std::int32_t y) {
   static_assert(screen_coordinate_bits < 31);
   return (y - sample_offset + subpixel_one - 1) >> subpixel_bits;
 }
@@ -262,8 +262,8 @@ template <class V>  // screen_vertex*, or polygon_corners
 SCANSHADE_HOT constexpr void polygon_rows(const V& v, std::uint32_t n, std::int32_t& row_min, std::int32_t& row_max) {
   std::int32_t lo = v[0].y, hi = v[0].y;
   for (std::uint32_t i = 1; i < n; ++i) { lo = v[i].y < lo ? v[i].y : lo; hi = v[i].y > hi ? v[i].y : hi; }
-  row_min = static_cast<std::int32_t>(first_row_from(lo));
-  row_max = static_cast<std::int32_t>(first_row_from(hi)) - 1;
+  row_min = first_row_from(lo);
+  row_max = first_row_from(hi) - 1;
 }
 
 }  // namespace scanshade::core
