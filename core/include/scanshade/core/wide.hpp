@@ -584,21 +584,41 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_half_up(std::int64_t a, std
 }
 
 // ---- Square root without division ------------------------------------------
-// floor(sqrt(v)) digit by digit: 32 steps of a compare, a subtraction and
-// shifts. The floor is unique, so this is isqrt_u64's integer (math.hpp),
-// whose Newton steps are each a 64-bit division: a __aeabi_uldivmod call on
-// ARMv6-M (about 500 instructions in Unicorn; wide_div_call).
+// floor(sqrt(v)) digit by digit, two bits of v a step from the top. The floor
+// is unique, so this is isqrt_u64's integer (math.hpp), whose Newton steps are
+// each a 64-bit division: a __aeabi_uldivmod call on ARMv6-M (about 500
+// instructions in Unicorn; wide_div_call). After k steps the root r has k
+// bits and the remainder (v's top 2k bits less r^2) is at most 2 r, so the
+// next step's 4 rem + 2 bits is below 2^(k+3): 32-bit words for the first 30
+// steps, 64 bits for the last two only (on a Cortex-M0+ about 400
+// instructions; all 32 steps in 64 bits took about 1,000).
 constexpr std::uint64_t isqrt_digits_u64(std::uint64_t v) {
-  std::uint64_t r = 0, bit = std::uint64_t{1} << 62;
-  while (bit > v) bit >>= 2;
-  while (bit != 0) {
-    if (v >= r + bit) {
-      v -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
+  std::uint32_t root = 0, rem = 0;
+  // one step on w's top two bits (w: the bits of v still to come, from its top)
+  auto step = [&](std::uint32_t& w) __attribute__((always_inline)) {
+    rem = (rem << 2) | (w >> 30);
+    w <<= 2;
+    const std::uint32_t t = (root << 2) | 1u;  // (2 r + 1)^2 - (2 r)^2
+    root <<= 1;
+    if (rem >= t) {
+      rem -= t;
+      root |= 1u;
     }
-    bit >>= 2;
+  };
+  auto w = static_cast<std::uint32_t>(v >> 32);
+  for (int k = 0; k < 16; ++k) step(w);
+  w = static_cast<std::uint32_t>(v);
+  for (int k = 0; k < 14; ++k) step(w);
+  std::uint64_t r = root, m = rem;  // w: v's last 4 bits, at its top
+  for (int k = 0; k < 2; ++k) {
+    m = (m << 2) | (w >> 30);
+    w <<= 2;
+    const std::uint64_t t = (r << 2) | 1u;
+    r <<= 1;
+    if (m >= t) {
+      m -= t;
+      r |= 1u;
+    }
   }
   return r;
 }
