@@ -15,8 +15,10 @@ executed block charged to the function symbol it lies in: inlined code counts
 for its caller); --calls N the N busiest call sites (callee, the caller's
 function and source line by addr2line, calls); --lines N the N source lines
 (the innermost inlined location of each executed instruction, by addr2line)
-that execute the most instructions. All three over the whole run (start-up
-and every frame).
+that execute the most instructions; --inclusive REGEX, per function whose
+demangled name matches, the instructions executed from its entry until it
+returns to its caller, callees included (the outermost call where calls
+nest). All four over the whole run (start-up and every frame).
 
 Prints one JSON object; exit status 0 when every frame matches, 1 when one
 does not (or the run faults), 2 on bad arguments.
@@ -156,6 +158,8 @@ def main():
                     help="also list the N call sites that make the most calls, with their source lines")
     ap.add_argument("--lines", type=int, default=0, metavar="N",
                     help="also list the N source lines that execute the most instructions")
+    ap.add_argument("--inclusive", metavar="REGEX",
+                    help="also count, per function whose demangled name matches, the instructions from its entry to its return")
     ap.add_argument("--addr2line", default="arm-none-eabi-addr2line")
     ap.add_argument("--keep", help="directory to keep the host PNGs and the emulator's frames (PPM) in")
     args = ap.parse_args()
@@ -186,6 +190,19 @@ def main():
     per_block_size = {}  # (address, size) -> times executed, for --lines
     entries = set(a & ~1 for n, a in syms.items() if args.calls)  # function starts, for --calls
     call_sites = {}  # (callee start, return address) -> calls
+    watched = {}  # --inclusive: function start -> name
+    if args.inclusive:
+        try:
+            pattern = re.compile(args.inclusive)
+        except re.error as e:
+            fail(f"--inclusive {args.inclusive}: {e}")
+        for a, name in text_symbols(args.nm, args.elf).items():
+            if pattern.search(name):
+                watched[a] = name
+        if not watched:
+            fail(f"{args.elf}: no function matches --inclusive {args.inclusive}")
+    inside = []  # the watched calls under way: [name, return address, stack pointer at entry, instructions]
+    inclusive = {}  # name -> [calls, instructions]
 
     def on_block(u, address, size, _):
         k = (address, size)
@@ -194,6 +211,16 @@ def main():
             n = thumb_count(u.mem_read(address, size), address, size)
             cache[k] = n
         state["count"] += n
+        if watched:
+            if inside and address == inside[-1][1] and u.reg_read(A.UC_ARM_REG_SP) >= inside[-1][2]:
+                name, _r, _s, m = inside.pop()  # returned to the caller
+                e = inclusive.setdefault(name, [0, 0])
+                e[0] += 1
+                e[1] += m
+            if address in watched and not any(c[0] == watched[address] for c in inside):
+                inside.append([watched[address], u.reg_read(A.UC_ARM_REG_LR) & ~1, u.reg_read(A.UC_ARM_REG_SP), 0])
+            for c in inside:
+                c[3] += n
         if args.profile:
             per_block[address] = per_block.get(address, 0) + n
         if args.lines:
@@ -297,17 +324,12 @@ def main():
                 f.write(b"P6 %d %d 255\n" % (w, h) + bytes(emu))
     result["frames"] = frames
     result["match"] = ok
+    if watched:
+        result["inclusive"] = [{"function": f, "calls": c, "instructions": n}
+                               for f, (c, n) in sorted(inclusive.items(), key=lambda kv: -kv[1][1])]
     if args.profile or args.calls:
         # functions by address (text symbols, demangled), each block charged to the one it lies in
-        text = subprocess.run([args.nm, "-C", "-n", "--defined-only", args.elf], check=True, capture_output=True, text=True).stdout
-        names = {}  # address -> name; of aliases (__muldi3 = __aeabi_lmul) the __aeabi_ one
-        for line in text.splitlines():
-            p = line.split(" ", 2)
-            if len(p) == 3 and p[1] in "TtWw":
-                a = int(p[0], 16) & ~1
-                if a not in names or p[2].startswith("__aeabi_"):
-                    names[a] = re.sub(r" \[clone [^]]*\]$", "", p[2])
-        starts = sorted(names.items())
+        starts = sorted(text_symbols(args.nm, args.elf).items())
         import bisect
         keys = [a for a, _ in starts]
         per_function = {}
@@ -351,6 +373,19 @@ def main():
                            for l, n in sorted(per_line.items(), key=lambda kv: -kv[1])[:args.lines]]
     print(json.dumps(result))
     return 0 if ok else 1
+
+
+def text_symbols(nm, elf):
+    """Function start -> demangled name; of aliases (__muldi3 = __aeabi_lmul) the __aeabi_ one."""
+    text = subprocess.run([nm, "-C", "-n", "--defined-only", elf], check=True, capture_output=True, text=True).stdout
+    names = {}
+    for line in text.splitlines():
+        p = line.split(" ", 2)
+        if len(p) == 3 and p[1] in "TtWw":
+            a = int(p[0], 16) & ~1
+            if a not in names or p[2].startswith("__aeabi_"):
+                names[a] = re.sub(r" \[clone [^]]*\]$", "", p[2])
+    return names
 
 
 def source_lines(addr2line, elf, addresses):
