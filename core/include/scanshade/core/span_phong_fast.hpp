@@ -154,12 +154,25 @@ constexpr std::int64_t mul_round(std::int64_t a, std::int64_t b, int s) {
   return mul_shift_round(a, b, s);
 }
 // (m30 keeps its own body: a shift by a constant 30 is inline at -Os on
-// ARMv6-M, where mul_round's run-time shift was a call: +2.7% fast Phong)
+// ARMv6-M, where mul_round's run-time shift was a call: +2.7% fast Phong.)
+// Of the set-up's products that do not fit 32 x 32 bits (a third-derivative
+// bound of 2^33..2^35 times a weight, a reciprocal of 2^31 or more), nearly
+// all have one operand below 2^32 in magnitude: where there are no 128-bit
+// integers (32-bit targets), that one takes mul_shift_round's narrow road,
+// two 32 x 32 pieces instead of four and a 128-bit shift; the same integer.
 constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
   if constexpr (narrow_first) {
     if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), 30);
   }
+#if !defined(__SIZEOF_INT128__)
+  {
+    const std::uint64_t ma = a < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
+    if ((ma >> 32) == 0) return mul_shift_round<30, true>(b, a);
+    return mul_shift_round<30, true>(a, b);
+  }
+#else
   return mul_shift_round(a, b, 30);
+#endif
 }
 constexpr std::int64_t abs64(std::int64_t v) { return v < 0 ? -v : v; }
 
