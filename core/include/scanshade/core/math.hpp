@@ -81,37 +81,53 @@ constexpr std::int64_t shift_signed_round(std::int64_t v, int s) {
 }
 }  // namespace detail
 
+namespace detail {
+// The seed and Newton steps of rsqrt_fixed for m in [2^60, 2^62): y near
+// 2^30 / sqrt(m / 2^60), Q30. Every operand is positive and below 2^32 (y in
+// (1/2, 1] and r in [1, 4) as Q30, ry2 near 1, 3 - ry2 near 2): each product
+// is a 32 x 32 -> 64 one (mul_u32_wide: no 64-bit multiply call on ARMv6-M,
+// inline there: the lambda it was wrapped in was a call of its own, six a
+// root); one function for every rsqrt_fixed of the same Steps.
+template <int Steps>
+SCANSHADE_WIDE_CALL constexpr std::int64_t rsqrt_newton(std::uint64_t m) {
+  const auto r = static_cast<std::uint32_t>(m >> 30);  // Q30 in [1, 4)
+  auto y = static_cast<std::uint32_t>(rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)]);
+  // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
+  for (int step = 0; step < Steps; ++step) {
+    const auto y2 = static_cast<std::uint32_t>((mul_u32_wide(y, y) + (std::uint64_t{1} << 29)) >> 30);        // Q30
+    const auto ry2 = static_cast<std::uint32_t>((mul_u32_wide(r, y2) + (std::uint64_t{1} << 29)) >> 30);      // Q30, near 1
+    y = static_cast<std::uint32_t>((mul_u32_wide(y, (std::uint32_t{3} << 30) - ry2) + (std::uint64_t{1} << 30)) >> 31);
+  }
+  return y;
+}
+}  // namespace detail
+
 // 1/sqrt(x) for x > 0 given with FX fraction bits (FX even), result with FO
 // fraction bits, saturated to int64. Relative error below 2^-29: an 8-bit
 // table seed, then two Newton steps y' = y (3 - r y^2) / 2. x = 0 gives 0
 // (the defined result for a vector that interpolated to zero length).
+// x = m 4^k with m in [2^60, 2^62); a Q60 squared length near 1 (every
+// per-pixel normal) has k = 0 or -1, taken with constant shifts and no bit
+// count (on a Cortex-M0+ the count and a 64-bit shift by a variable count
+// are library calls): the same integers as the general road.
 template <int FX, int FO, int Steps = 2>
 constexpr std::int64_t rsqrt_fixed(std::uint64_t x) {
   static_assert(FX % 2 == 0, "rsqrt_fixed needs an even number of fraction bits");
+  // 1/sqrt(x) = y / 2^30 * 2^-30 * 2^-k * 2^(FX/2); times 2^FO: y 2^-s
+  constexpr int s0 = 60 - FX / 2 - FO;  // s at k = 0
+  auto scaled = [](std::int64_t y, int s) {
+    if (s < 0 && y > (INT64_MAX >> (-s))) return INT64_MAX;
+    return detail::shift_signed_round(y, s);
+  };
+  if ((x >> 58) != 0 && (x >> 62) == 0) {
+    if ((x >> 60) != 0) return scaled(detail::rsqrt_newton<Steps>(x), s0);
+    return scaled(detail::rsqrt_newton<Steps>(x << 2), s0 - 1);
+  }
   if (x == 0) return 0;
   const int e = bit_width_u64(x) - 1;
-  // x = m * 4^k with m in [2^60, 2^62)
   const int k = (e - 60) >> 1;  // floor((e - 60) / 2) (an arithmetic shift)
   const std::uint64_t m = k >= 0 ? (x >> (2 * k)) : (x << (-2 * k));
-  const std::int64_t r = static_cast<std::int64_t>(m >> 30);  // Q30 in [1, 4)
-  std::int64_t y = detail::rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)];
-  // every operand is positive and below 2^32 (y in (1/2, 1] and r in [1, 4)
-  // as Q30, ry2 near 1, 3 - ry2 near 2): each product is a 32 x 32 -> 64 one
-  // (mul_u32_wide: no 64-bit multiply call on ARMv6-M), the same integers
-  auto mul = [](std::int64_t a, std::int64_t b) {
-    return static_cast<std::int64_t>(mul_u32_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)));
-  };
-  // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
-  auto round = [](std::int64_t v, int sh) { return (v + (std::int64_t{1} << (sh - 1))) >> sh; };
-  for (int step = 0; step < Steps; ++step) {
-    const std::int64_t y2 = round(mul(y, y), 30);       // Q30
-    const std::int64_t ry2 = round(mul(r, y2), 30);     // Q30, near 1
-    y = round(mul(y, (std::int64_t{3} << 30) - ry2), 31);
-  }
-  // 1/sqrt(x) = y / 2^30 * 2^-30 * 2^-k * 2^(FX/2); times 2^FO
-  const int s = 60 + k - FX / 2 - FO;
-  if (s < 0 && y > (INT64_MAX >> (-s))) return INT64_MAX;
-  return detail::shift_signed_round(y, s);
+  return scaled(detail::rsqrt_newton<Steps>(m), s0 + k);
 }
 
 // 1/x for x > 0 with FX fraction bits, result with FO fraction bits. Table
