@@ -88,16 +88,20 @@ namespace detail {
 // is a 32 x 32 -> 64 one (mul_u32_wide: no 64-bit multiply call on ARMv6-M,
 // inline there: the lambda it was wrapped in was a call of its own, six a
 // root); one function for every rsqrt_fixed of the same Steps.
+// One Newton step y' = y (3 - r y^2) / 2 (a function of its own where
+// wide_mul16: with its three products inline in the caller, GCC spilled
+// their words at every step)
+SCANSHADE_WIDE_CALL constexpr std::uint32_t rsqrt_step(std::uint32_t y, std::uint32_t r) {
+  // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
+  const auto y2 = static_cast<std::uint32_t>((mul_u32_wide(y, y) + (std::uint64_t{1} << 29)) >> 30);    // Q30
+  const auto ry2 = static_cast<std::uint32_t>((mul_u32_wide(r, y2) + (std::uint64_t{1} << 29)) >> 30);  // Q30, near 1
+  return static_cast<std::uint32_t>((mul_u32_wide(y, (std::uint32_t{3} << 30) - ry2) + (std::uint64_t{1} << 30)) >> 31);
+}
 template <int Steps>
 SCANSHADE_WIDE_CALL constexpr std::int64_t rsqrt_newton(std::uint64_t m) {
   const auto r = static_cast<std::uint32_t>(m >> 30);  // Q30 in [1, 4)
   auto y = static_cast<std::uint32_t>(rsqrt_seeds.v[static_cast<std::size_t>((m >> 54) - 64)]);
-  // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
-  for (int step = 0; step < Steps; ++step) {
-    const auto y2 = static_cast<std::uint32_t>((mul_u32_wide(y, y) + (std::uint64_t{1} << 29)) >> 30);        // Q30
-    const auto ry2 = static_cast<std::uint32_t>((mul_u32_wide(r, y2) + (std::uint64_t{1} << 29)) >> 30);      // Q30, near 1
-    y = static_cast<std::uint32_t>((mul_u32_wide(y, (std::uint32_t{3} << 30) - ry2) + (std::uint64_t{1} << 30)) >> 31);
-  }
+  for (int step = 0; step < Steps; ++step) y = rsqrt_step(y, r);
   return y;
 }
 }  // namespace detail
