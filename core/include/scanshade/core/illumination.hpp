@@ -263,6 +263,16 @@ constexpr const directional_terms* cached_directional(directional_cache& c, cons
   return c.prepared ? &c.terms : nullptr;
 }
 
+namespace detail {
+// round(w nl / 2^30) + round(s f / 2^30) for int32 operands: a channel's
+// diffuse and specular terms, both products in one function where wide_mul16
+// (one call a channel instead of two, per pixel of exact Phong on a
+// Cortex-M0+); the same integers.
+SCANSHADE_WIDE_CALL constexpr std::int64_t weighted_pair_q30(std::int32_t w, std::int32_t nl, std::int32_t s, std::int32_t f) {
+  return shift_right_round(mul_i32_wide(w, nl), 30) + shift_right_round(mul_i32_wide(s, f), 30);
+}
+}  // namespace detail
+
 // I for a unit eye-space normal n under prepared terms: illuminate's integers.
 template <features F>
 constexpr rgb_q16 illuminate_directional(const directional_terms& d, const vec3_q30& n) {
@@ -288,9 +298,9 @@ constexpr rgb_q16 illuminate_directional(const directional_terms& d, const vec3_
     for (int c = 0; c < channels; ++c) {
       // int32 weights, nl and the factor (in [0, 2^30]) inside int32: 32 x 32 products (wide.hpp: no
       // 64-bit multiply call on ARMv6-M), illuminate's integers
-      std::int64_t term = shift_right_round(mul_i32_wide_call(t.diffuse[c], nl), 30);
-      if constexpr (F.specular)
-        term += shift_right_round(mul_i32_wide_call(t.specular[c], static_cast<std::int32_t>(spec_q30)), 30);
+      std::int64_t term = 0;
+      if constexpr (F.specular) term = detail::weighted_pair_q30(t.diffuse[c], nl, t.specular[c], static_cast<std::int32_t>(spec_q30));
+      else term = shift_right_round(mul_i32_wide_call(t.diffuse[c], nl), 30);
       acc[c] = saturating_add_intensity(acc[c], term);
     }
   }
