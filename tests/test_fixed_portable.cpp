@@ -58,6 +58,7 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
     values[count++] = static_cast<std::uint32_t>(r >> (32 + (r & 31)));  // every magnitude
   }
   for (std::size_t i = 0; i < count; ++i) {
+    ASSERT_EQ(w::square_u32_wide(values[i]), std::uint64_t{values[i]} * values[i]) << values[i] << "^2";
     for (std::size_t j = i; j < count; j += 1 + (j % 37)) {
       const std::uint32_t a = values[i], b = values[j];
       ASSERT_EQ(w::mul_u32_wide(a, b), std::uint64_t{a} * b) << a << " * " << b;

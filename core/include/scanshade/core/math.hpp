@@ -93,7 +93,7 @@ namespace detail {
 // their words at every step)
 SCANSHADE_WIDE_CALL constexpr std::uint32_t rsqrt_step(std::uint32_t y, std::uint32_t r) {
   // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
-  const auto y2 = static_cast<std::uint32_t>((mul_u32_wide(y, y) + (std::uint64_t{1} << 29)) >> 30);    // Q30
+  const auto y2 = static_cast<std::uint32_t>((square_u32_wide(y) + (std::uint64_t{1} << 29)) >> 30);    // Q30
   const auto ry2 = static_cast<std::uint32_t>((mul_u32_wide(r, y2) + (std::uint64_t{1} << 29)) >> 30);  // Q30, near 1
   return static_cast<std::uint32_t>((mul_u32_wide(y, (std::uint32_t{3} << 30) - ry2) + (std::uint64_t{1} << 30)) >> 31);
 }

@@ -65,6 +65,19 @@ SCANSHADE_WIDE_INLINE constexpr std::uint64_t mul_u32_wide(std::uint32_t a, std:
   }
 }
 
+// a^2, 32 -> 64 bits, exact: with a = 2^16 ah + al, a^2 = 2^32 ah^2 + 2^17
+// ah al + al^2, three 16 x 16 products where wide_mul16 (mul_u32_wide takes four).
+SCANSHADE_WIDE_INLINE constexpr std::uint64_t square_u32_wide(std::uint32_t a) {
+  if constexpr (!wide_mul16) {
+    return std::uint64_t{a} * a;
+  } else {
+    const std::uint32_t al = a & 0xffffu, ah = a >> 16;
+    const std::uint32_t ll = al * al, m = ah * al, hh = ah * ah;
+    const std::uint32_t lo = ll + (m << 17);
+    return (std::uint64_t{hh + (m >> 15) + (lo < ll ? 1u : 0u)} << 32) | lo;
+  }
+}
+
 // a b, signed 32 x 32 -> 64 bits, exact. With a = 2^16 ah + al (ah = a >> 16
 // signed, al = a & 0xffff), a b = 2^32 ah bh + 2^16 (ah bl + al bh) + al bl:
 // ah bh within 2^30, the cross terms each inside int32 (|ah| <= 2^15, bl <
