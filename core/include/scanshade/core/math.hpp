@@ -79,24 +79,21 @@ constexpr std::int64_t shift_signed_round(std::int64_t v, int s) {
   // s > 0: round right; s < 0: left (callers keep the result in range)
   return s >= 0 ? shift_right_round(v, s) : v * (std::int64_t{1} << (-s));
 }
-}  // namespace detail
 
-namespace detail {
-// The seed and Newton steps of rsqrt_fixed for m in [2^60, 2^62): y near
-// 2^30 / sqrt(m / 2^60), Q30. Every operand is positive and below 2^32 (y in
-// (1/2, 1] and r in [1, 4) as Q30, ry2 near 1, 3 - ry2 near 2): each product
-// is a 32 x 32 -> 64 one (mul_u32_wide: no 64-bit multiply call on ARMv6-M,
-// inline there: the lambda it was wrapped in was a call of its own, six a
-// root); one function for every rsqrt_fixed of the same Steps.
-// One Newton step y' = y (3 - r y^2) / 2 (a function of its own where
-// wide_mul16: with its three products inline in the caller, GCC spilled
-// their words at every step)
+// One Newton step of rsqrt_fixed, y' = y (3 - r y^2) / 2. Every operand is
+// positive and below 2^32 (y in (1/2, 1] and r in [1, 4) as Q30, ry2 near 1,
+// 3 - ry2 near 2): each product is a 32 x 32 -> 64 one (square_u32_wide,
+// mul_u32_wide: no 64-bit multiply call on ARMv6-M). A function of its own
+// where wide_mul16: with its products inline in the step loop GCC spilled
+// their words at every step.
 SCANSHADE_WIDE_CALL constexpr std::uint32_t rsqrt_step(std::uint32_t y, std::uint32_t r) {
   // (positive values: rounded by adding half, shift_right_round's integers without its sign term)
   const auto y2 = static_cast<std::uint32_t>((square_u32_wide(y) + (std::uint64_t{1} << 29)) >> 30);    // Q30
   const auto ry2 = static_cast<std::uint32_t>((mul_u32_wide(r, y2) + (std::uint64_t{1} << 29)) >> 30);  // Q30, near 1
   return static_cast<std::uint32_t>((mul_u32_wide(y, (std::uint32_t{3} << 30) - ry2) + (std::uint64_t{1} << 30)) >> 31);
 }
+// The seed and Newton steps for m in [2^60, 2^62): y near 2^30 / sqrt(m /
+// 2^60), Q30; one function for every rsqrt_fixed of the same Steps.
 template <int Steps>
 SCANSHADE_WIDE_CALL constexpr std::int64_t rsqrt_newton(std::uint64_t m) {
   const auto r = static_cast<std::uint32_t>(m >> 30);  // Q30 in [1, 4)

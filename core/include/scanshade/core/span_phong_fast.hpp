@@ -165,11 +165,8 @@ constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
     if (fits_i32(a) && fits_i32(b)) return shift_right_round(mul32(a, b), 30);
   }
 #if !defined(__SIZEOF_INT128__)
-  {
-    const std::uint64_t ma = a < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
-    if ((ma >> 32) == 0) return mul_shift_round<30, true>(b, a);
-    return mul_shift_round<30, true>(a, b);
-  }
+  const std::uint64_t ma = a < 0 ? std::uint64_t{0} - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
+  return (ma >> 32) == 0 ? mul_shift_round<30, true>(b, a) : mul_shift_round<30, true>(a, b);
 #else
   return mul_shift_round(a, b, 30);
 #endif

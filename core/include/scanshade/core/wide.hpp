@@ -603,7 +603,7 @@ SCANSHADE_WIDE_CALL constexpr std::int64_t mul_shift_half_up(std::int64_t a, std
 // instructions in Unicorn; wide_div_call). After k steps the root r has k
 // bits and the remainder (v's top 2k bits less r^2) is at most 2 r, so the
 // next step's 4 rem + 2 bits is below 2^(k+3): 32-bit words for the first 30
-// steps, 64 bits for the last two only (on a Cortex-M0+ about 400
+// steps, 64 bits for the last two only (on a Cortex-M0+ about 560
 // instructions; all 32 steps in 64 bits took about 1,000).
 constexpr std::uint64_t isqrt_digits_u64(std::uint64_t v) {
   std::uint32_t root = 0, rem = 0;
