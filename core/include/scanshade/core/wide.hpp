@@ -384,9 +384,11 @@ struct u128 {
 constexpr u128 mul_u64(std::uint64_t a, std::uint64_t b) {
   const auto a0 = static_cast<std::uint32_t>(a), a1 = static_cast<std::uint32_t>(a >> 32);
   const auto b0 = static_cast<std::uint32_t>(b), b1 = static_cast<std::uint32_t>(b >> 32);
-  // (an operand below 2^32, as a span's fraction is, skips two of the four pieces)
+  // (an operand below 2^32, as a span's fraction is, skips two of the four
+  // pieces; a high word below 2^16 is each product's second factor, where
+  // mul_u32_wide takes two 16-bit pieces instead of four)
   const std::uint64_t p00 = mul_u32_wide(a0, b0), p01 = b1 != 0 ? mul_u32_wide(a0, b1) : 0u,
-                      p10 = a1 != 0 ? mul_u32_wide(a1, b0) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide(a1, b1) : 0u;
+                      p10 = a1 != 0 ? mul_u32_wide(b0, a1) : 0u, p11 = a1 != 0 && b1 != 0 ? mul_u32_wide(a1, b1) : 0u;
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   return {p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32), (mid << 32) | (p00 & 0xffffffffu)};
 }
