@@ -79,6 +79,38 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
   }
 }
 
+// sum_squares_i32 and cube_q30_up (fast Phong's set-up: a vector's length,
+// a segment's L^3) against the host's 64-bit arithmetic, at the edges (every
+// sign, INT32_MIN, the 16-bit pieces' bounds; cube_q30_up up to its bound
+// 2^31 - 1) and on a sweep of every magnitude.
+TEST(WidePieces, SumOfSquaresAndCubeMatchThePlainProducts) {
+  const std::int32_t edges[] = {0, 1, -1, 0x7fff, -0x8000, 0x8000, 0xffff, -0xffff, 0x10000, 1 << 30, -(1 << 30),
+                                0x7fffffff, INT32_MIN, INT32_MIN + 1};
+  lcg next{0x2545f4914f6cdd1du};
+  auto any = [&] {
+    const std::uint64_t r = next();
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(r >> 32) >> (r & 31));
+  };
+  auto plain_sum = [](std::int32_t x, std::int32_t y, std::int32_t z) {
+    return static_cast<std::uint64_t>(std::int64_t{x} * x) + static_cast<std::uint64_t>(std::int64_t{y} * y) +
+           static_cast<std::uint64_t>(std::int64_t{z} * z);
+  };
+  for (std::int32_t x : edges)
+    for (std::int32_t y : edges)
+      for (std::int32_t z : edges) ASSERT_EQ(w::sum_squares_i32(x, y, z), plain_sum(x, y, z)) << x << " " << y << " " << z;
+  for (int i = 0; i < 200000; ++i) {
+    const std::int32_t x = any(), y = any() * ((i & 1) != 0 ? -1 : 1), z = any() * ((i & 2) != 0 ? -1 : 1);
+    ASSERT_EQ(w::sum_squares_i32(x, y, z), plain_sum(x, y, z)) << x << " " << y << " " << z;
+  }
+  auto plain_cube = [](std::int64_t l) { return ((((l * l) >> 30) + 1) * l >> 30) + 1; };
+  const std::uint32_t cube_edges[] = {0u, 1u, 0xffffu, 0x10000u, 1u << 30, (1u << 30) + 1, 0x7ffffffeu, 0x7fffffffu};
+  for (std::uint32_t l : cube_edges) ASSERT_EQ(w::cube_q30_up(l), plain_cube(l)) << l;
+  for (int i = 0; i < 200000; ++i) {
+    const auto l = static_cast<std::uint32_t>(any()) & 0x7fffffffu;
+    ASSERT_EQ(w::cube_q30_up(l), plain_cube(l)) << l;
+  }
+}
+
 // div_by (one divisor's reciprocal, then a high product and one correction
 // per quotient: fast Phong's per-segment coefficients) against the division,
 // at the edges of the numerator and divisor ranges and on a sweep of every

@@ -203,15 +203,24 @@ constexpr std::int64_t table_slope_q30(const specular_table& t, std::int64_t s) 
   return mul_shift_round(std::int64_t{t.g[i + 1]} - t.g[i], t.index_scale, 16) + 1;
 }
 
-constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) {  // |v| of a Q30 vector, Q30
+// |v| of a Q30 vector, Q30. Where the components fit int32 (a unit
+// vector's cross product or step: always), sum_squares_i32 (on a Cortex-M0+
+// three 32 x 32 squares inline, not three 64 x 64 __aeabi_lmul calls); the
+// same sum.
+constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) {
+  if (fits_i32(x) && fits_i32(y) && fits_i32(z))
+    return static_cast<std::int64_t>(isqrt_u64(
+        sum_squares_i32(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y), static_cast<std::int32_t>(z))));
   return static_cast<std::int64_t>(isqrt_u64(static_cast<std::uint64_t>(x * x + y * y + z * z)));
 }
 
-// (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step w >= 2.
+// (step w)^3 (step Q30 per pixel, the result Q30), rounded up; 2^62 when step
+// w >= 2. (step >= 1, w in [1, fast_phong_max_segment + 1]: l = step w, and
+// below 2^31 cube_q30_up's 32 x 32 products; the same integers.)
 constexpr std::int64_t segment_cube_q30(std::int64_t step, std::int64_t w) {
   const std::int64_t l = step * w;
   if (l >= (std::int64_t{1} << 31)) return std::int64_t{1} << 62;
-  return ((((l * l) >> 30) + 1) * l >> 30) + 1;
+  return cube_q30_up(static_cast<std::uint32_t>(l));
 }
 
 // The longest segment w in [1, fast_phong_max_segment] with (step w)^3 <= t, by bisection (0 when none).

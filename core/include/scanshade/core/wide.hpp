@@ -78,6 +78,24 @@ SCANSHADE_WIDE_INLINE constexpr std::uint64_t square_u32_wide(std::uint32_t a) {
   }
 }
 
+// x^2 + y^2 + z^2 for int32 components, modulo 2^64 (below 3 2^62: exact
+// in uint64): each square square_u32_wide's three pieces where wide_mul16 (a
+// vector's length in fast Phong's set-up; there the plain products of the
+// caller's int64 values are __aeabi_lmul calls).
+SCANSHADE_WIDE_INLINE constexpr std::uint64_t sum_squares_i32(std::int32_t x, std::int32_t y, std::int32_t z) {
+  // (|v| as uint32: 2^31 for INT32_MIN)
+  auto mag = [](std::int32_t v) { return v < 0 ? 0u - static_cast<std::uint32_t>(v) : static_cast<std::uint32_t>(v); };
+  return square_u32_wide(mag(x)) + square_u32_wide(mag(y)) + square_u32_wide(mag(z));
+}
+
+// ((l^2 >> 30) + 1) l >> 30, plus 1: l^3 in Q30 for l in Q30, rounded up,
+// for l < 2^31 (l^2 >> 30, plus 1, is then below 2^32, and its product with l
+// below 2^63): two 32 x 32 products (where wide_mul16 in pieces).
+SCANSHADE_WIDE_INLINE constexpr std::int64_t cube_q30_up(std::uint32_t l) {
+  const auto sq = static_cast<std::uint32_t>((square_u32_wide(l) >> 30) + 1);
+  return static_cast<std::int64_t>(mul_u32_wide(sq, l) >> 30) + 1;
+}
+
 // a b, signed 32 x 32 -> 64 bits, exact. With a = 2^16 ah + al (ah = a >> 16
 // signed, al = a & 0xffff), a b = 2^32 ah bh + 2^16 (ah bl + al bh) + al bl:
 // ah bh within 2^30, the cross terms each inside int32 (|ah| <= 2^15, bl <
