@@ -448,8 +448,11 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     g16 = abs64(a16[k]) > g16 ? abs64(a16[k]) : g16;
     g16 = abs64(b16[k]) > g16 ? abs64(b16[k]) : g16;
   }
+  // (the largest m with g16 >> (16 - m) at most one / 2, that is g16 below
+  // lim 2^(16-m): lim doubled a step, no 64-bit shift by a variable count,
+  // on a Cortex-M0+ an __aeabi_lasr call a step)
   int m = 16;
-  while (m > 0 && (g16 >> (16 - m)) > (one >> 1)) --m;
+  for (std::int64_t lim = (one >> 1) + 1; m > 0 && g16 >= lim; lim *= 2) --m;
   std::int64_t ext = 0;
   for (int i = 0; i < 3; ++i) {
     const std::int64_t ex = abs64(div_floor(vs[i]->x, subpixel_one) - xc), ey = abs64(div_floor(vs[i]->y, subpixel_one) - yc);
