@@ -172,6 +172,10 @@ constexpr std::int64_t m30(std::int64_t a, std::int64_t b) {
 #endif
 }
 constexpr std::int64_t abs64(std::int64_t v) { return v < 0 ? -v : v; }
+// k v for a small constant k (below 2^16): mul_i64_u16, on a Cortex-M0+ two
+// 16-bit pieces and a 32-bit product (GCC at -Os makes 3 v, even -2 v, an
+// __aeabi_lmul call); the same integer modulo 2^64
+constexpr std::int64_t times_small(std::int64_t v, std::uint32_t k) { return mul_i64_u16(v, k); }
 
 // Derivative bounds of phi = n.V/|n| along unit-speed lines of the plane
 // (Q30): d1, d2, d3.
@@ -189,7 +193,7 @@ constexpr dot_bounds bounds_of(std::int64_t beta, std::int64_t c0, std::int64_t 
   dot_bounds d{};
   d.d1 = m30(beta + cm, ih) + 1;
   d.d2 = m30(f2 + 2 * m30(beta, cm), ih2) + 1;
-  d.d3 = m30(9 * cm + 3 * m30(beta, f2), ih3) + 1;
+  d.d3 = m30(times_small(cm, 9) + times_small(m30(beta, f2), 3), ih3) + 1;
   return d;
 }
 
@@ -291,9 +295,9 @@ constexpr taylor2 taylor_of(const quadratic_basis& q, const vec3_q30& x) {
   t.v = ux;
   t.x = ax - m30(ux, q.ua);
   t.y = bx - m30(ux, q.ub);
-  t.xx = -2 * m30(ax, q.ua) - m30(ux, q.aa) + 3 * m30(ux, m30(q.ua, q.ua));
-  t.xy = -m30(ax, q.ub) - m30(bx, q.ua) - m30(ux, q.ab) + 3 * m30(ux, m30(q.ua, q.ub));
-  t.yy = -2 * m30(bx, q.ub) - m30(ux, q.bb) + 3 * m30(ux, m30(q.ub, q.ub));
+  t.xx = -times_small(m30(ax, q.ua), 2) - m30(ux, q.aa) + times_small(m30(ux, m30(q.ua, q.ua)), 3);
+  t.xy = -m30(ax, q.ub) - m30(bx, q.ua) - m30(ux, q.ab) + times_small(m30(ux, m30(q.ua, q.ub)), 3);
+  t.yy = -times_small(m30(bx, q.ub), 2) - m30(ux, q.bb) + times_small(m30(ux, m30(q.ub, q.ub)), 3);
   return t;
 }
 
@@ -383,7 +387,10 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     n0[k] = times_sign(shift_right_round(at, fast_plane_extra_bits), sign);
     if (abs64(n0[k]) > 2 * one) return false;
   }
-  const std::int64_t l2 = n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2];  // Q60
+  // Q60: |n0| <= 2^31 each, so sum_squares_i32 of them as int32 (2^31 becomes
+  // INT32_MIN, whose magnitude it takes as 2^31): the same squares
+  const auto l2 = static_cast<std::int64_t>(
+      sum_squares_i32(static_cast<std::int32_t>(n0[0]), static_cast<std::int32_t>(n0[1]), static_cast<std::int32_t>(n0[2])));
   if (l2 < (std::int64_t{1} << 58)) return false;  // |n0| < 1/2: the normals spread too far
   const std::int64_t k0 = rsqrt_fixed<60, 30>(static_cast<std::uint64_t>(l2));
   const vec3_q30 u0{static_cast<std::int32_t>(m30(n0[0], k0)), static_cast<std::int32_t>(m30(n0[1], k0)),
@@ -410,8 +417,13 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   // the plane's unit normal k (scale-free: the cross product of two edges)
   const std::int64_t e1[3] = {nv[1][0] - nv[0][0], nv[1][1] - nv[0][1], nv[1][2] - nv[0][2]};
   const std::int64_t e2[3] = {nv[2][0] - nv[0][0], nv[2][1] - nv[0][1], nv[2][2] - nv[0][2]};
-  const std::int64_t cr[3] = {(e1[1] * e2[2] - e1[2] * e2[1]) >> 17, (e1[2] * e2[0] - e1[0] * e2[2]) >> 17,
-                              (e1[0] * e2[1] - e1[1] * e2[0]) >> 17};
+  // (|e| < 2^31: each component is within one of u0's in both normals, so the
+  // products are 32 x 32 ones, cross_i32)
+  auto cross_of = [&](int i, int j) {
+    return cross_i32(static_cast<std::int32_t>(e1[i]), static_cast<std::int32_t>(e2[j]), static_cast<std::int32_t>(e1[j]),
+                     static_cast<std::int32_t>(e2[i])) >> 17;
+  };
+  const std::int64_t cr[3] = {cross_of(1, 2), cross_of(2, 0), cross_of(0, 1)};
   std::int64_t h = one - rr, c0 = one;  // without a plane: |n| >= 1 - R, |c| <= 1
   bool have_k = false;
   vec3_q30 kk{};
@@ -519,7 +531,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
     const dot_bounds bx = bounds_of(beta_of(lt.direction), c0, rr, ih);
     for (int c = 0; c < 3; ++c) {
       const int cc = c < channels ? c : 0;
-      const std::int64_t w = shift_right_round(std::int64_t{mat.diffuse[cc]} * lt.intensity[cc], 16);  // Q16 LSB
+      const std::int64_t w = shift_right_round(mul_i32_wide_call(mat.diffuse[cc], lt.intensity[cc]), 16);  // Q16 LSB
       fl.diffuse[c] = static_cast<std::int32_t>(w);
       diffuse_w[nl][c] = static_cast<std::int32_t>(w);
       const std::int64_t kd = m30(w, bx.d3) + 1;  // the diffuse part, the same in both forms
@@ -554,7 +566,7 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
       if (s_err >= one / 2) quad = false;
       for (int c = 0; c < 3; ++c) {
         const int cc = c < channels ? c : 0;
-        const std::int64_t w = shift_right_round(std::int64_t{mat.specular} * lt.intensity[cc], 16);  // Q16 LSB
+        const std::int64_t w = shift_right_round(mul_i32_wide_call(mat.specular, lt.intensity[cc]), 16);  // Q16 LSB
         out.weight[nl][c] = static_cast<std::int32_t>(w);
         wspec[c] += w;
         const std::int64_t ws = m30(w, slope) + 1;  // LSB per unit of S
