@@ -222,7 +222,7 @@ constexpr std::int64_t vlen_q30(std::int64_t x, std::int64_t y, std::int64_t z) 
 // w >= 2. (step >= 1, w in [1, fast_phong_max_segment + 1]: l = step w, and
 // below 2^31 cube_q30_up's 32 x 32 products; the same integers.)
 constexpr std::int64_t segment_cube_q30(std::int64_t step, std::int64_t w) {
-  const std::int64_t l = step * w;
+  const std::int64_t l = times_small(step, static_cast<std::uint32_t>(w));
   if (l >= (std::int64_t{1} << 31)) return std::int64_t{1} << 62;
   return cube_q30_up(static_cast<std::uint32_t>(l));
 }
@@ -478,7 +478,11 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
   const std::int64_t e_s = quad ? ext << (30 - m) : 0;
   const std::int64_t powers = one + 2 * e_s + 2 * m30(e_s, e_s) + 1;
   // the stored S coefficients' rounding over the triangle: 2^-47 (1 + 2E + 3E^2), Q30 (rounded up)
-  const std::int64_t s_round = ((1 + 2 * ext + 3 * ext * ext) >> 17) + 1;
+  // (ext is below 2^16 on the plane kernel, whose corners are inside
+  // plane_coordinate_bits: a 64 x 16 product)
+  const std::int64_t ext2_3 = ext < (std::int64_t{1} << 16) ? times_small(times_small(ext, 3), static_cast<std::uint32_t>(ext))
+                                                            : 3 * ext * ext;
+  const std::int64_t s_round = ((1 + 2 * ext + ext2_3) >> 17) + 1;
 
   // ---- the terms and the bound's coefficients per channel (Q16 LSB)
   constexpr int channels = F.color ? 3 : 1;
@@ -549,9 +553,9 @@ inline bool setup_phong_fast(fast_phong_terms& out, const std::int64_t* pc, cons
         s1 = bh.d1;
         s3 = bh.d3;
       } else {
-        s0 = shift_right_round(2 * std::int64_t{dot_q30(u0, lt.direction)} * u0.z, 30) - lt.direction.z;
+        s0 = shift_right_round(times_small(mul_i32_wide_call(dot_q30(u0, lt.direction), u0.z), 2), 30) - lt.direction.z;
         s1 = 2 * (bx.d1 + bz.d1);
-        s3 = 2 * (bx.d3 + 3 * m30(bx.d2, bz.d1) + 3 * m30(bx.d1, bz.d2) + bz.d3);
+        s3 = times_small(bx.d3 + times_small(m30(bx.d2, bz.d1), 3) + times_small(m30(bx.d1, bz.d2), 3) + bz.d3, 2);
       }
       const std::int64_t s_hi = s0 + m30(s1, rr) + (one >> 20);
       s3_max = s3 > s3_max ? s3 : s3_max;
