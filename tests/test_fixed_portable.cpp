@@ -223,6 +223,57 @@ TEST(WidePieces, TwoByOneDivisionAndReciprocal62MatchTheDivision) {
   EXPECT_GT(checked, 1000000u);
 }
 
+// reciprocal_word (the seed table and three Newton steps, then one step up
+// on the exact remainder) against the 64-bit division: at each seed cell's
+// edges, 2^31 and 2^32 - 1, a stride through every d and at random; and
+// reciprocal_62_u32 (2^t R plus the fraction's floor, then one step up on
+// the remainder) at every shift count, with each seed cell's edges shifted
+// down, 2^30 and its neighbours (the division from there), and at random.
+// The whole range of both was checked on the host once, 2^31 d and 2^32 w.
+TEST(WidePieces, WordReciprocalAndReciprocal62U32MatchTheDivision) {
+  static_assert(w::div32_call, "the reciprocal is the path under test");
+  lcg next{0x9e3779b97f4a7c15u};
+  auto check_d = [](std::uint32_t d) {
+    const w::word_reciprocal got = w::reciprocal_word(d);
+    const std::uint64_t v = ~std::uint64_t{0} / d - (std::uint64_t{1} << 32);
+    ASSERT_EQ(got.v, v) << d;
+    ASSERT_EQ(got.r, (~std::uint64_t{0} - ((std::uint64_t{1} << 32) + v) * d) + 1u) << d;
+  };
+  for (std::uint32_t j = 32; j < 64; ++j) {
+    const std::uint32_t edge = j << 26;
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      check_d(edge + k);
+      check_d((edge | ((1u << 26) - 1u)) - k);
+    }
+  }
+  for (std::uint32_t d : {0x80000000u, 0x80000001u, 0xfffffffeu, 0xffffffffu}) check_d(d);
+  for (std::uint64_t d = 0x80000000u; d < (std::uint64_t{1} << 32); d += 4099) check_d(static_cast<std::uint32_t>(d));
+  for (int i = 0; i < 1000000; ++i) check_d(static_cast<std::uint32_t>(next() >> 32) | 0x80000000u);
+
+  auto check_w = [](std::uint32_t x) {
+    if (x == 0) return;
+    ASSERT_EQ(w::reciprocal_62_u32(x), (std::int64_t{1} << 62) / x) << x;
+  };
+  for (int k = 0; k < 32; ++k) {
+    const std::uint32_t p = std::uint32_t{1} << k;
+    for (std::uint32_t m = 0; m < 4; ++m) {
+      check_w(p + m);
+      check_w(p - m);
+      check_w((p | (p >> 1)) - m);
+    }
+    for (std::uint32_t j = 32; j < 64; ++j)
+      for (std::uint32_t m = 0; m < 2; ++m) {
+        check_w(((j << 26) >> (31 - k)) + m);
+        check_w((((j + 1u) << 26) - 1u) >> (31 - k));
+      }
+  }
+  for (std::uint32_t x : {1u, 2u, 3u, (1u << 30) - 1u, 1u << 30, (1u << 30) + 1u, 0x80000000u, 0xffffffffu}) check_w(x);
+  for (int i = 0; i < 1000000; ++i) {
+    const auto r = next();
+    check_w(static_cast<std::uint32_t>(r >> 32) >> (r & 31));
+  }
+}
+
 TEST(WidePieces, DivByMatchesTheDivision) {
   const std::uint32_t divisors[] = {1u, 2u, 3u, 4u, 7u, 255u, 1023u * 1023u, 1024u * 1024u, 0xffffu, 0x10000u, 0x10001u,
                                     0x7fffffffu, 0x80000000u, 0xfffffffbu, 0xffffffffu};
