@@ -762,10 +762,7 @@ SCANSHADE_KERNEL std::uint64_t draw_triangle(const raster_context& ctx, const po
   edge_cover& le = ts.long_left ? lng : sht;
   edge_cover& re = ts.long_left ? sht : lng;
   std::int64_t rowv[K];
-  // (row0 is a row of the band, 0 <= row0 < 2^16: a 64 x 16 product, on a
-  // Cortex-M0+ not the 64 x 64 helper)
-  static_assert(detail::image_bits <= 16);
-  for (int k = 0; k < K; ++k) rowv[k] = ts.c_of(k) + mul_i64_u16(ts.gy_of(k), static_cast<std::uint32_t>(row0));
+  for (int k = 0; k < K; ++k) rowv[k] = ts.c_of(k) + ts.gy_of(k) * row0;
   std::uint64_t covered = 0;
   const std::int64_t x_max = t.width - 1;
   [[maybe_unused]] detail::fast_quad_rows quad_rows;  // (fast Phong's whole-triangle form: its rows stepped)
