@@ -154,55 +154,132 @@ inline constexpr bool div32_call = false;
 #endif
 
 // (n1 2^32 + n0) / d for d with bit 31 set and n1 < d (the quotient fits 32
-// bits): quotient and remainder by two steps of Knuth's algorithm D in
-// 16-bit digits, each digit estimated from d's top half d1 and corrected at
-// most twice. (The estimate is at most 2^16 + 1, so its product with d's low
-// half stays below 2^32.) Where a 64-bit division is a library call of
-// several hundred instructions on a Cortex-M0+.
+// bits), where a 64-bit division is a library call of several hundred
+// instructions (a Cortex-M0+, M4, ARMv7-A).
 //
-// Each estimate is floor(top / d1): a 32-bit division, or where that too is
-// a call (div32_call) a product with v = floor((2^31 - 1) / d1), one
-// division for every digit by d (digit_reciprocal; d1 >= 2^15, so v < 2^16
-// and both 16 x 16 pieces below fit 32 bits): top v / 2^31 is below
-// top / d1 and above it less 2 (top < 2^32), the pieces' truncation loses
-// less than 2^-15 more, so the product is at most 3 short, and counting up
-// while the remainder reaches d1 gives the same quotient and remainder.
+// Where a 32-bit division is a call too (div32_call), by d's reciprocal
+// v = floor((2^64 - 1) / d) - 2^32, Moller and Granlund's ("Improved division
+// by invariant integers", 2011): v, from a 32-byte seed table and three
+// Newton steps, made exact by its remainder (reciprocal_word), then per
+// quotient word one 32 x 32 -> 64 product, one 32-bit multiply back and at
+// most two corrections (their algorithm 4). On a Cortex-M0+ in Unicorn
+// floor(2^62 / w) took about 333 instructions by the 16-bit digits below
+// (a __clzsi2 call, an __aeabi_uidiv for v = floor((2^31 - 1) / d1) and two
+// digit steps of about 90), and takes fewer than 200 so.
+//
+// Elsewhere two steps of Knuth's algorithm D in 16-bit digits, each digit
+// floor(top / d1) (a division instruction) for d's top half d1, corrected at
+// most twice. (The estimate is at most 2^16 + 1, so its product with d's low
+// half stays below 2^32.)
 struct quotient_u32 {
   std::uint32_t q, r;
 };
-constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? 0x7fffffffu / (d >> 16) : 0u; }
+namespace detail {
+inline constexpr std::uint8_t reciprocal_seed[32] = {  // round(2^14 / (j + 1/2)) - 256 for j = d >> 26 = 32..63
+    248, 233, 219, 206, 193, 181, 170, 159, 149, 139, 130, 121, 112, 104, 96, 89,
+    82,  75,  68,  62,  56,  50,  45,  39,  34,  29,  24,  19,  15,  10,  6,  2};
+}  // namespace detail
+// floor(a b / 2^32), exact: four 16 x 16 products whose partial sums stay
+// below 2^32 ((2^16 - 1)^2 + 2 (2^16 - 1) < 2^32), no carry tests.
+SCANSHADE_WIDE_INLINE constexpr std::uint32_t mul_high_u32(std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t al = a & 0xffffu, ah = a >> 16, bl = b & 0xffffu, bh = b >> 16;
+  const std::uint32_t t = ah * bl + ((al * bl) >> 16);
+  const std::uint32_t u = al * bh + (t & 0xffffu);
+  return ah * bh + (t >> 16) + (u >> 16);
+}
+// For d with bit 31 set, v = floor((2^64 - 1) / d) - 2^32 from a seed of
+// 2^40 / d (the table on d's top five bits after the leading one, within
+// 2^-6) and three Newton steps y + y e, e = 1 - d y: the first two in 32-bit
+// words on d's top 16 and 21 bits (their scaled e at most 2^18 and below 2^25
+// in magnitude, so each taken modulo 2^32 is exact); the third on all of d,
+// its e = 2^48 - ceil(y d / 2) modulo 2^32 (the paper's trick: y within 2 to
+// 4 below 2^49 / d keeps y d / 2 within 2^32 below 2^48; the 21 bits rounded
+// up and every step flooring keep it below). Checked for every d in
+// [2^31, 2^32) on the host: each e in those bounds, the third y in its
+// window, v exact or one short; the exact remainder says which, and is
+// returned: r = 2^64 - (2^32 + v) d, in [1, d] (r - 1 is (2^64 - 1) mod d).
+struct word_reciprocal {
+  std::uint32_t v, r;  // v = floor((2^64 - 1) / d) - 2^32; r = 2^64 - (2^32 + v) d, in [1, d]
+};
+SCANSHADE_WIDE_INLINE constexpr word_reciprocal reciprocal_word(std::uint32_t d) {
+  const std::uint32_t y0 = 256u + detail::reciprocal_seed[(d >> 26) - 32u];  // 2^40 / d
+  const auto e0 = static_cast<std::int32_t>((1u << 24) - (d >> 16) * y0);   // 2^24 - d16 y0
+  const std::uint32_t y1 = (y0 << 8) + static_cast<std::uint32_t>((static_cast<std::int32_t>(y0) * e0) >> 16);  // 2^48/d
+  const std::uint32_t d21 = (d >> 11) + 1u;
+  const auto e1 = static_cast<std::int32_t>(0u - d21 * y1);  // 2^37 - d21 y1
+  // 2^49 / d
+  const std::uint32_t y2 = 2u * y1 + static_cast<std::uint32_t>((static_cast<std::int32_t>(y1) * (e1 >> 12)) >> 24);
+  const std::uint32_t e2 = 0u - y2 * (d >> 1) - ((d & 1u) != 0 ? (y2 + 1u) >> 1 : 0u);  // 2^48 - ceil(y2 d / 2)
+  std::uint32_t v = (y2 << 15) + (mul_high_u32(y2, e2) >> 1);  // 2^15 y2 + floor(y2 e2 / 2^33), less 2^32
+  // 2^64 - 1 - (2^32 + v) d = ~(2^32 (d + p1) + p0) for v d = 2^32 p1 + p0: below 2 d, its high word 0 or 1
+  const std::uint32_t high = ~(d + mul_high_u32(v, d));
+  std::uint32_t r = ~(v * d);
+  if (high != 0 || r >= d) {
+    ++v;
+    r -= d;
+  }
+  return {v, r + 1u};
+}
+
+// div_2by1_u32's v for d: reciprocal_word's where div32_call (one function: three callers), else unused
+SCANSHADE_WIDE_CALL constexpr std::uint32_t digit_reciprocal(std::uint32_t d) { return div32_call ? reciprocal_word(d).v : 0u; }
+// the s that normalises d > 0 (d 2^s has bit 31 set): where div32_call by
+// halving (__builtin_clz is a __clzsi2 call there)
+constexpr int normalise_shift(std::uint32_t d) {
+  if constexpr (div32_call) {
+    int s = 0;
+    if ((d >> 16) == 0) { d <<= 16; s = 16; }
+    if ((d >> 24) == 0) { d <<= 8; s += 8; }
+    if ((d >> 28) == 0) { d <<= 4; s += 4; }
+    if ((d >> 30) == 0) { d <<= 2; s += 2; }
+    if ((d >> 31) == 0) s += 1;
+    return s;
+  } else {
+    return __builtin_clz(d);
+  }
+}
 // (v: digit_reciprocal(d))
 constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
-  const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
-  auto digit = [=](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {  // (v read only where div32_call)
-    std::uint32_t r = 0;
-    if constexpr (div32_call) {
-      q = ((top >> 16) * v + (((top & 0xffffu) * v) >> 16)) >> 15;
-      r = top - q * d1;
-      while (r >= d1) {
-        ++q;
-        r -= d1;
-      }
-    } else {
-      q = top / d1;
-      r = top - q * d1;
-    }
-    const std::uint32_t m = q * d0;
-    r = (r << 16) | next;
-    if (r < m) {
-      --q;
+  if constexpr (div32_call) {
+    // Moller and Granlund's division by v (their algorithm 4): the estimate
+    // from v n1 + (n1, n0), one multiply back, at most two corrections
+    const std::uint64_t p = mul_u32_wide(v, n1);
+    const auto pl = static_cast<std::uint32_t>(p);
+    const std::uint32_t q0 = pl + n0;
+    std::uint32_t q1 = static_cast<std::uint32_t>(p >> 32) + n1 + (q0 < pl ? 1u : 0u) + 1u;
+    std::uint32_t r = n0 - q1 * d;
+    if (r > q0) {
+      --q1;
       r += d;
-      if (r >= d && r < m) {  // (no carry out of r + d, and still short)
+    }
+    if (r >= d) {  // (rare)
+      ++q1;
+      r -= d;
+    }
+    return {q1, r};
+  } else {
+    const std::uint32_t d1 = d >> 16, d0 = d & 0xffffu;
+    (void)v;
+    auto digit = [=](std::uint32_t top, std::uint32_t next, std::uint32_t& q) {
+      q = top / d1;
+      std::uint32_t r = top - q * d1;
+      const std::uint32_t m = q * d0;
+      r = (r << 16) | next;
+      if (r < m) {
         --q;
         r += d;
+        if (r >= d && r < m) {  // (no carry out of r + d, and still short)
+          --q;
+          r += d;
+        }
       }
-    }
-    return r - m;
-  };
-  std::uint32_t q1 = 0, q0 = 0;
-  const std::uint32_t r1 = digit(n1, n0 >> 16, q1);
-  const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
-  return {(q1 << 16) | q0, r0};
+      return r - m;
+    };
+    std::uint32_t q1 = 0, q0 = 0;
+    const std::uint32_t r1 = digit(n1, n0 >> 16, q1);
+    const std::uint32_t r0 = digit(r1, n0 & 0xffffu, q0);
+    return {(q1 << 16) | q0, r0};
+  }
 }
 constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d) {
   return div_2by1_u32(n1, n0, d, digit_reciprocal(d));
@@ -218,7 +295,7 @@ struct quotient_u64 {
   std::uint32_t r;
 };
 constexpr quotient_u64 div_u64_u32(std::uint64_t n, std::uint32_t d) {
-  const int s = __builtin_clz(d);
+  const int s = normalise_shift(d);
   const std::uint32_t dn = d << s;
   const auto hi = static_cast<std::uint32_t>(n >> 32), lo = static_cast<std::uint32_t>(n);
   // n 2^s = n2 2^64 + n1 2^32 + n0 (the shifts by 32 - s in two steps: none by 32)
@@ -675,105 +752,23 @@ struct divisor_u32 {
 constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? div_u64_u32(~std::uint64_t{0}, d).q : 0}; }
 
 
-// ---- floor(2^62 / w) without a division instruction ------------------------
-// Where div32_call, w's reciprocal by Moller and Granlund's reciprocal of a
-// normalised word ("Improved division by invariant integers", 2011) instead of
-// Knuth's digits: those took about 333 instructions a call on a Cortex-M0+ in
-// Unicorn (a __clzsi2 call, one __aeabi_uidiv and two div_2by1_u32), this
-// about 142 and no library call (the Gouraud bench sphere makes 821 a frame,
-// 3.6% fewer instructions), for 248 bytes of code and the 32-byte table.
-//
-// For d with bit 31 set, v = floor((2^64 - 1) / d) - 2^32 from a seed of
-// 2^40 / d (a 32-byte table on d's top five bits after the leading one,
-// within 2^-6) and three Newton steps y + y e, e = 1 - d y: the first two in
-// 32-bit words on d's top 16 and 21 bits (their scaled e at most 2^18 and
-// below 2^25 in magnitude, so each taken modulo 2^32 is exact); the third on
-// all of d, its e = 2^48 - ceil(y d / 2) modulo 2^32 (the paper's trick: y
-// within 2 to 4 below 2^49 / d keeps y d / 2 within 2^32 below 2^48; the 21
-// bits rounded up and every step flooring keep it below). Checked for every
-// d in [2^31, 2^32) on the host: each e in those bounds, the third y in its
-// window, v exact or one short; the exact remainder says which, and is
-// returned: r = 2^64 - (2^32 + v) d, in [1, d] (r - 1 is (2^64 - 1) mod d).
-namespace detail {
-inline constexpr std::uint8_t reciprocal_seed[32] = {  // round(2^14 / (j + 1/2)) - 256 for j = d >> 26 = 32..63
-    248, 233, 219, 206, 193, 181, 170, 159, 149, 139, 130, 121, 112, 104, 96, 89,
-    82,  75,  68,  62,  56,  50,  45,  39,  34,  29,  24,  19,  15,  10,  6,  2};
-}  // namespace detail
-// floor(a b / 2^32), exact: four 16 x 16 products whose partial sums stay
-// below 2^32 ((2^16 - 1)^2 + 2 (2^16 - 1) < 2^32), no carry tests.
-SCANSHADE_WIDE_INLINE constexpr std::uint32_t mul_high_u32(std::uint32_t a, std::uint32_t b) {
-  const std::uint32_t al = a & 0xffffu, ah = a >> 16, bl = b & 0xffffu, bh = b >> 16;
-  const std::uint32_t t = ah * bl + ((al * bl) >> 16);
-  const std::uint32_t u = al * bh + (t & 0xffffu);
-  return ah * bh + (t >> 16) + (u >> 16);
-}
-struct word_reciprocal {
-  std::uint32_t v, r;  // v = floor((2^64 - 1) / d) - 2^32; r = 2^64 - (2^32 + v) d, in [1, d]
-};
-SCANSHADE_WIDE_INLINE constexpr word_reciprocal reciprocal_word(std::uint32_t d) {
-  const std::uint32_t y0 = 256u + detail::reciprocal_seed[(d >> 26) - 32u];  // 2^40 / d
-  const auto e0 = static_cast<std::int32_t>((1u << 24) - (d >> 16) * y0);   // 2^24 - d16 y0
-  const std::uint32_t y1 = (y0 << 8) + static_cast<std::uint32_t>((static_cast<std::int32_t>(y0) * e0) >> 16);  // 2^48/d
-  const std::uint32_t d21 = (d >> 11) + 1u;
-  const auto e1 = static_cast<std::int32_t>(0u - d21 * y1);  // 2^37 - d21 y1
-  // 2^49 / d
-  const std::uint32_t y2 = 2u * y1 + static_cast<std::uint32_t>((static_cast<std::int32_t>(y1) * (e1 >> 12)) >> 24);
-  const std::uint32_t e2 = 0u - y2 * (d >> 1) - ((d & 1u) != 0 ? (y2 + 1u) >> 1 : 0u);  // 2^48 - ceil(y2 d / 2)
-  std::uint32_t v = (y2 << 15) + (mul_high_u32(y2, e2) >> 1);  // 2^15 y2 + floor(y2 e2 / 2^33), less 2^32
-  // 2^64 - 1 - (2^32 + v) d = ~(2^32 (d + p1) + p0) for v d = 2^32 p1 + p0: below 2 d, its high word 0 or 1
-  const std::uint32_t high = ~(d + mul_high_u32(v, d));
-  std::uint32_t r = ~(v * d);
-  if (high != 0 || r >= d) {
-    ++v;
-    r -= d;
-  }
-  return {v, r + 1u};
-}
-
-// floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, and 2^(62+s) / d.
-//
-// Where div32_call (ARMv6-M), by d's reciprocal: with R = 2^32 + v and
-// r = 2^64 - R d (reciprocal_word), 2^(62+s) / d = 2^t (R + r / d) for
-// t = s - 2 >= 0 (w < 2^30), and 2^t r / d is 2^t r R / 2^64 and less than
-// 2^(t-32) more (2^64 / d - R = r / d <= 1); so 2^t R + floor(2^t r R / 2^64)
-// is the quotient or one short, and the remainder 2^62 - q w, below 2 w <
-// 2^32, says which: its low word, one multiply. s by halving (__builtin_clz
-// is a __clzsi2 call there). A w from 2^30 (no caller's common case: a
-// vertex 64 units away, a triangle of 2^21 px^2) takes div_u64_u32.
-//
-// Elsewhere, 2^(62+s) in two 32-bit quotient words (div_2by1_u32).
-SCANSHADE_WIDE_INLINE constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
-  if constexpr (div32_call) {
-    if ((w >> 30) != 0) return static_cast<std::int64_t>(div_u64_u32(std::uint64_t{1} << 62, w).q);
-    std::uint32_t d = w << 2;
-    int t = 0;  // s - 2
-    if ((d >> 16) == 0) { d <<= 16; t = 16; }
-    if ((d >> 24) == 0) { d <<= 8; t += 8; }
-    if ((d >> 28) == 0) { d <<= 4; t += 4; }
-    if ((d >> 30) == 0) { d <<= 2; t += 2; }
-    if ((d >> 31) == 0) { d <<= 1; t += 1; }
-    const word_reciprocal rec = reciprocal_word(d);
-    // 2^t R in two words (the shifts by 32 - t in two steps: none by 32), the fraction's floor (below 2^t) in
-    // its low word's zero bits
-    const std::uint32_t h = rec.r + mul_high_u32(rec.r, rec.v);  // floor(r R / 2^32)
-    std::uint32_t hi = (1u << t) | ((rec.v >> 1) >> (31 - t));
-    std::uint32_t lo = (rec.v << t) | ((h >> 1) >> (31 - t));
-    if (0u - lo * w >= w) {  // 2^62 - q w modulo 2^32
-      ++lo;
-      hi += lo == 0 ? 1u : 0u;
-    }
-    return static_cast<std::int64_t>((std::uint64_t{hi} << 32) | lo);
-  } else {
-    const int s = __builtin_clz(w);
-    const std::uint32_t d = w << s;
-    const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
-    const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
-    const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
-    const std::uint32_t v = digit_reciprocal(d);  // (0: each digit a division instruction)
-    const quotient_u32 hi = div_2by1_u32(n2, n1, d, v);
-    const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d, v);
-    return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
-  }
+// floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, the power
+// 2^(62+s) divided in two 32-bit quotient words (div_2by1_u32; where
+// div32_call by d's reciprocal, one reciprocal_word a call: on a Cortex-M0+
+// in Unicorn about 230 instructions). (A form of its own, 2^t (2^32 + v) plus
+// the remainder's share, took about 142 and made the Gouraud bench sphere
+// 1.3% faster again, but its 84 bytes more code took the exact Phong ELF
+// past its 16 KiB: 16,484 B.)
+constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
+  const int s = normalise_shift(w);
+  const std::uint32_t d = w << s;
+  const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
+  const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
+  const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
+  const std::uint32_t v = digit_reciprocal(d);  // (one reciprocal for both quotient words)
+  const quotient_u32 hi = div_2by1_u32(n2, n1, d, v);
+  const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d, v);
+  return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
 }
 
 // floor(2^62 / w) for w > 0 (a set-up's plane reciprocal, a vertex's 1/w):
