@@ -79,6 +79,32 @@ TEST(WidePieces, NarrowProductsMatchThePlainProducts) {
   }
 }
 
+// normalise_shift and bit_width_u64_words (the halving that stands in for
+// __builtin_clz, a library call on ARMv6-M) against the host's clz, at every
+// bit position (each power of two and its neighbours) and on a sweep.
+TEST(WidePieces, NormaliseShiftAndBitWidthMatchTheHostsCount) {
+  lcg next{0x6a09e667f3bcc909u};
+  auto check = [](std::uint64_t v) {
+    ASSERT_EQ(w::bit_width_u64_words(v), v == 0 ? 0 : 64 - __builtin_clzll(v)) << v;
+    const auto lo = static_cast<std::uint32_t>(v);
+    if (lo != 0) {
+      ASSERT_EQ(w::normalise_shift(lo), __builtin_clz(lo)) << lo;
+    }
+  };
+  check(0);
+  for (int b = 0; b < 64; ++b) {
+    const std::uint64_t p = std::uint64_t{1} << b;
+    check(p);
+    check(p - 1);
+    check(p + 1);
+    check(p | (p >> 1));
+  }
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t r = next();
+    check(r >> (r & 63));
+  }
+}
+
 // sum_squares_i32 and cube_q30_up (fast Phong's set-up: a vector's length,
 // a segment's L^3) against the host's 64-bit arithmetic, at the edges (every
 // sign, INT32_MIN, the 16-bit pieces' bounds; cube_q30_up up to its bound

@@ -29,7 +29,10 @@ constexpr std::int32_t dot_q30(const vec3_q30& a, const vec3_q30& b) {
   return static_cast<std::int32_t>(shift_right_round(dot_q60(a, b), 30));
 }
 
-constexpr int bit_width_u64(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
+constexpr int bit_width_u64(std::uint64_t v) {
+  if constexpr (div32_call) return bit_width_u64_words(v);  // (wide.hpp: no __clzdi2)
+  return v == 0 ? 0 : 64 - __builtin_clzll(v);
+}
 
 // Integer square root, floor(sqrt(v)). Per vertex and at set-up only.
 // (Where a 64-bit division is a library call, wide_div_call, the digit-by-digit

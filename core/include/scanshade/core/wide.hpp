@@ -238,6 +238,14 @@ constexpr int normalise_shift(std::uint32_t d) {
     return __builtin_clz(d);
   }
 }
+// the bits of v (0 for 0), by normalise_shift: math.hpp's bit_width_u64
+// where div32_call (there __builtin_clzll is a __clzdi2 call, and its
+// __clzsi2: 0.1 KiB of a Cortex-M0+ ELF)
+constexpr int bit_width_u64_words(std::uint64_t v) {
+  const auto hi = static_cast<std::uint32_t>(v >> 32), lo = static_cast<std::uint32_t>(v);
+  if (hi != 0) return 64 - normalise_shift(hi);
+  return lo == 0 ? 0 : 32 - normalise_shift(lo);
+}
 // (v: digit_reciprocal(d))
 constexpr quotient_u32 div_2by1_u32(std::uint32_t n1, std::uint32_t n0, std::uint32_t d, std::uint32_t v) {
   if constexpr (div32_call) {
