@@ -181,7 +181,7 @@ inline constexpr std::uint8_t reciprocal_seed[32] = {  // round(2^14 / (j + 1/2)
 }  // namespace detail
 // floor(a b / 2^32), exact: four 16 x 16 products whose partial sums stay
 // below 2^32 ((2^16 - 1)^2 + 2 (2^16 - 1) < 2^32), no carry tests.
-SCANSHADE_WIDE_INLINE constexpr std::uint32_t mul_high_u32(std::uint32_t a, std::uint32_t b) {
+SCANSHADE_WIDE_CALL constexpr std::uint32_t mul_high_u32(std::uint32_t a, std::uint32_t b) {
   const std::uint32_t al = a & 0xffffu, ah = a >> 16, bl = b & 0xffffu, bh = b >> 16;
   const std::uint32_t t = ah * bl + ((al * bl) >> 16);
   const std::uint32_t u = al * bh + (t & 0xffffu);
@@ -760,23 +760,47 @@ struct divisor_u32 {
 constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? div_u64_u32(~std::uint64_t{0}, d).q : 0}; }
 
 
-// floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, the power
-// 2^(62+s) divided in two 32-bit quotient words (div_2by1_u32; where
-// div32_call by d's reciprocal, one reciprocal_word a call: on a Cortex-M0+
-// in Unicorn about 230 instructions). (A form of its own, 2^t (2^32 + v) plus
-// the remainder's share, took about 142 and made the Gouraud bench sphere
-// 1.3% faster again, but its 84 bytes more code took the exact Phong ELF
-// past its 16 KiB: 16,484 B.)
+// floor(2^62 / w) for 0 < w < 2^32: w normalised to d = w 2^s, and 2^(62+s) / d.
+//
+// Where div32_call (ARMv6-M), by d's reciprocal: with R = 2^32 + v and
+// r = 2^64 - R d (in [1, d], so the low word of -v d), 2^(62+s) / d =
+// 2^t (R + r / d) for t = s - 2 >= 0 (w < 2^30), and 2^t r / d is
+// 2^t r R / 2^64 and less than 2^(t-32) more (2^64 / d - R = r / d <= 1); so
+// 2^t R + floor(2^t r R / 2^64) is the quotient or one short, and the
+// remainder 2^62 - q w, below 2 w < 2^32, says which: its low word, one
+// multiply. On a Cortex-M0+ in Unicorn about 150 instructions (Knuth's
+// 16-bit digits below took 333: a __clzsi2 call, an __aeabi_uidiv and two
+// digit steps). A w from 2^30 (no caller's common case: a vertex 64 units
+// away, a triangle of 2^21 px^2) takes div_u64_u32.
+//
+// Elsewhere, 2^(62+s) in two 32-bit quotient words (div_2by1_u32).
 constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
   const int s = normalise_shift(w);
   const std::uint32_t d = w << s;
-  const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
-  const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
-  const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
-  const std::uint32_t v = digit_reciprocal(d);  // (one reciprocal for both quotient words)
-  const quotient_u32 hi = div_2by1_u32(n2, n1, d, v);
-  const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d, v);
-  return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
+  if constexpr (div32_call) {
+    if ((w >> 30) != 0) return static_cast<std::int64_t>(div_u64_u32(std::uint64_t{1} << 62, w).q);
+    const int t = s - 2;
+    const std::uint32_t v = digit_reciprocal(d);
+    const std::uint32_t r = 0u - v * d;
+    // 2^t R in two words (the shifts by 32 - t in two steps: none by 32), the
+    // fraction's floor (below 2^t) in its low word's zero bits
+    const std::uint32_t h = r + mul_high_u32(r, v);  // floor(r R / 2^32)
+    std::uint32_t hi = (1u << t) | ((v >> 1) >> (31 - t));
+    std::uint32_t lo = (v << t) | ((h >> 1) >> (31 - t));
+    if (0u - lo * w >= w) {  // 2^62 - q w modulo 2^32
+      ++lo;
+      hi += lo == 0 ? 1u : 0u;
+    }
+    return static_cast<std::int64_t>((std::uint64_t{hi} << 32) | lo);
+  } else {
+    const int p = 62 + s;  // 2^p: 62..93, in words n2 n1 (n0 = 0); n2 <= 2^29 < d
+    const std::uint32_t n2 = p >= 64 ? std::uint32_t{1} << (p - 64) : 0u;
+    const std::uint32_t n1 = p >= 64 ? 0u : std::uint32_t{1} << (p - 32);
+    const std::uint32_t v = digit_reciprocal(d);  // (0: each digit a division instruction)
+    const quotient_u32 hi = div_2by1_u32(n2, n1, d, v);
+    const quotient_u32 lo = div_2by1_u32(hi.r, 0u, d, v);
+    return static_cast<std::int64_t>((std::uint64_t{hi.q} << 32) | lo.q);
+  }
 }
 
 // floor(2^62 / w) for w > 0 (a set-up's plane reciprocal, a vertex's 1/w):
