@@ -162,10 +162,10 @@ inline constexpr bool div32_call = false;
 // by invariant integers", 2011): v, from a 32-byte seed table and three
 // Newton steps, made exact by its remainder (reciprocal_word), then per
 // quotient word one 32 x 32 -> 64 product, one 32-bit multiply back and at
-// most two corrections (their algorithm 4). On a Cortex-M0+ in Unicorn
-// floor(2^62 / w) took about 333 instructions by the 16-bit digits below
-// (a __clzsi2 call, an __aeabi_uidiv for v = floor((2^31 - 1) / d1) and two
-// digit steps of about 90), and takes fewer than 200 so.
+// most two corrections (their algorithm 4). On a Cortex-M0+ in Unicorn a
+// step takes about 50 instructions (Knuth's digits, which it replaced there,
+// about 90 after an __aeabi_uidiv for v = floor((2^31 - 1) / d1)), and
+// div_u64_u32 about 256 with the reciprocal and the normalising shift.
 //
 // Elsewhere two steps of Knuth's algorithm D in 16-bit digits, each digit
 // floor(top / d1) (a division instruction) for d's top half d1, corrected at
@@ -768,7 +768,7 @@ constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? d
 // 2^t r R / 2^64 and less than 2^(t-32) more (2^64 / d - R = r / d <= 1); so
 // 2^t R + floor(2^t r R / 2^64) is the quotient or one short, and the
 // remainder 2^62 - q w, below 2 w < 2^32, says which: its low word, one
-// multiply. On a Cortex-M0+ in Unicorn about 150 instructions (Knuth's
+// multiply. On a Cortex-M0+ in Unicorn about 165 instructions (Knuth's
 // 16-bit digits below took 333: a __clzsi2 call, an __aeabi_uidiv and two
 // digit steps). A w from 2^30 (no caller's common case: a vertex 64 units
 // away, a triangle of 2^21 px^2) takes div_u64_u32.
