@@ -50,10 +50,10 @@ constexpr unit_and_length normalise_q24(const std::int64_t v[3]) {
   int s = 0;
   while ((m >> s) >= (std::int64_t{1} << 30)) ++s;
   std::int64_t w[3];
-  std::uint64_t d2 = 0;
   for (int i = 0; i < 3; ++i) w[i] = shift_right_round(v[i], s);
   // (|w| <= 2^30: int32 squares, sum_squares_i32; on a Cortex-M0+ not three __aeabi_lmul calls)
-  d2 = sum_squares_i32(static_cast<std::int32_t>(w[0]), static_cast<std::int32_t>(w[1]), static_cast<std::int32_t>(w[2]));
+  const std::uint64_t d2 =
+      sum_squares_i32(static_cast<std::int32_t>(w[0]), static_cast<std::int32_t>(w[1]), static_cast<std::int32_t>(w[2]));
   if (d2 == 0) return {{0, 0, 0}, 0};
   // |w| in units of 2^-(24 - s); 1/|w| as Q30 of the true reciprocal length
   // needs FX = 2 * (24 - s), which is even.

@@ -768,10 +768,10 @@ constexpr divisor_u32 divisor_of(std::uint32_t d) { return {d, wide_div_call ? d
 // 2^t r R / 2^64 and less than 2^(t-32) more (2^64 / d - R = r / d <= 1); so
 // 2^t R + floor(2^t r R / 2^64) is the quotient or one short, and the
 // remainder 2^62 - q w, below 2 w < 2^32, says which: its low word, one
-// multiply. On a Cortex-M0+ in Unicorn about 165 instructions (Knuth's
-// 16-bit digits below took 333: a __clzsi2 call, an __aeabi_uidiv and two
-// digit steps). A w from 2^30 (no caller's common case: a vertex 64 units
-// away, a triangle of 2^21 px^2) takes div_u64_u32.
+// multiply. On a Cortex-M0+ in Unicorn about 165 instructions (the 16-bit
+// digits this replaced there took 333: a __clzsi2 call, an __aeabi_uidiv and
+// two digit steps). A w from 2^30 (no caller's common case: a vertex 64
+// units away, a triangle of 2^21 px^2) takes div_u64_u32.
 //
 // Elsewhere, 2^(62+s) in two 32-bit quotient words (div_2by1_u32).
 constexpr std::int64_t reciprocal_62_u32(std::uint32_t w) {
